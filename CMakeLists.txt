@@ -1,0 +1,43 @@
+cmake_minimum_required(VERSION 3.25)
+project(adcs_hil VERSION 0.1.0 DESCRIPTION "Hardware-in-the-loop bench for a magnetorquer-only CubeSat ADCS" LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# Every executable lands in <build dir>/bin (build/bin with the default preset).
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+
+option(ADCS_WERROR "Treat warnings as errors (on under CI)" OFF)
+option(ADCS_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(ADCS_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(ADCS_BUILD_FUZZERS "Build libFuzzer targets (needs clang; built in a separate clang build tree)" OFF)
+set(ADCS_SANITIZE "" CACHE STRING "Sanitizers: '', 'address,undefined' or 'thread'")
+
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(AdcsWarnings)
+include(AdcsDependencies)
+
+if(ADCS_SANITIZE)
+  add_compile_options(-fsanitize=${ADCS_SANITIZE} -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${ADCS_SANITIZE})
+endif()
+
+enable_testing()
+
+# Module order follows the dependency rules of ARCHITECTURE.md.
+add_subdirectory(protocol)
+add_subdirectory(astro)
+add_subdirectory(plant)
+add_subdirectory(flight)
+add_subdirectory(daemon)
+add_subdirectory(bench)
+if(ADCS_BUILD_TESTS OR ADCS_BUILD_FUZZERS OR ADCS_BUILD_BENCHMARKS)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,1 @@
+# astro: not built yet

@@ -1,0 +1,1 @@
+# flight/core: not built yet

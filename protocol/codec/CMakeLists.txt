@@ -1,0 +1,1 @@
+# protocol/codec: not built yet

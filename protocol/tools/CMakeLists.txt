@@ -1,0 +1,1 @@
+# protocol/tools: not built yet

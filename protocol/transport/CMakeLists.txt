@@ -1,0 +1,1 @@
+# protocol/transport: not built yet

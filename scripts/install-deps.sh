@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package adcs-hil needs, and only what is missing.
+# Called by the README's two quick-start commands (scripts/test.sh and scripts/main-job.sh).
+# Idempotent: a second run with everything present does nothing but check.
+set -euo pipefail
+
+packages=(
+  # toolchain
+  g++ clang cmake ninja-build pkg-config
+  # libraries (ARCHITECTURE.md "Build")
+  libeigen3-dev libboost-dev libspdlog-dev libgtest-dev libgmock-dev libbenchmark-dev
+  libsocketcan-dev libtomlplusplus-dev libcli11-dev libexpected-dev
+  # the fuzzer runtime (libFuzzer ships with clang 14)
+  libclang-rt-14-dev
+  # independent CAN peers for the vcan suite and the DBC check
+  can-utils python3-can python3-canmatrix python3-numpy python3-matplotlib
+  # the VM runner for a real vcan0 on kernels without CAN (docs/vcan-runner.md)
+  qemu-system-x86 busybox-static iproute2 kmod cpio gzip
+  # timing reference (cyclictest)
+  rt-tests
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if ((${#missing[@]} == 0)); then
+  echo "install-deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+
+echo "install-deps: installing ${#missing[@]} missing packages: ${missing[*]}"
+SUDO=""
+if [[ $(id -u) -ne 0 ]]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+echo "install-deps: done"

@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# The README's main-job command: install what is missing, build, and run the jnanam-commissioning
+# scenario closed-loop over the bus in lock-step (vcan0 when present, the UDP loopback fallback otherwise),
+# then write the report and print where the run directory and its metrics are.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/install-deps.sh
+cmake --preset release >/dev/null
+cmake --build --preset release -j "$(nproc)"
+if [[ ! -x build/bin/adcs-bench ]]; then
+  echo "main-job: build/bin/adcs-bench is not built yet (the closed-loop harness, issue 6, has not landed)" >&2
+  exit 3
+fi
+out="runs/jnanam-commissioning-$(date -u +%Y%m%dT%H%M%SZ)"
+build/bin/adcs-bench run config/scenarios/jnanam-commissioning.toml --bus auto --clock lockstep --out "$out"
+build/bin/adcs-bench report "$out"
+echo "main-job: run directory $out, metrics $out/metrics.json, report $out/index.html"

@@ -1,0 +1,14 @@
+# Test suites, one folder per module (each owns its CMakeLists.txt), plus integration and vcan.
+# Labels: unit, integration, vcan (needs a live vcan0: run through scripts/vcan-run.sh), python.
+if(ADCS_BUILD_TESTS)
+  add_subdirectory(protocol)
+  add_subdirectory(transport)
+  add_subdirectory(astro)
+  add_subdirectory(plant)
+  add_subdirectory(flight)
+  add_subdirectory(integration)
+  add_subdirectory(vcan)
+endif()
+if(ADCS_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()

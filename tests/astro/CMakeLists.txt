@@ -1,0 +1,1 @@
+# tests/astro: not built yet

@@ -1,0 +1,1 @@
+# tests/flight: not built yet

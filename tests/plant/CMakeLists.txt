@@ -1,0 +1,1 @@
+# tests/plant: not built yet

@@ -1,0 +1,1 @@
+# tests/transport: not built yet

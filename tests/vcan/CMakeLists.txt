@@ -1,0 +1,1 @@
+# tests/vcan: not built yet
