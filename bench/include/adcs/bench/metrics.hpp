@@ -1,0 +1,93 @@
+#pragma once
+// The run metrics of adcs-bench (issue 6), computed as a black box from the plant's truth.csv and from
+// what the flight software reported on the bus (bus.log). Definitions follow the JNANAM design
+// document, "Error Metric / Pointing Error":
+//  - performance error e_p: rotation from the commanded profile attitude to the true attitude,
+//    q_err = q_BI_true * conj(q_BI_ref); knowledge error e_k: q_BI_true * conj(q_BI_est).
+//  - per-axis errors are the components of the error rotation vector in body axes (the small-angle
+//    Euler angles the document plots per axis); the document's "Overall Mean APE" (table (e):
+//    1.6602 deg = mean of 3.8487, 0.1719, 0.96) is the mean of the three per-axis mean absolute errors,
+//    i.e. MATLAB mean(abs(err(:))) in its listing, so ape_mean_deg uses that definition too;
+//    ape_angle_mean_deg is the mean total rotation angle, reported alongside.
+//  - sunlit / eclipse split by the truth's sun_fraction (>= 0.5 is sunlit).
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace adcs::bench {
+
+using Quat = std::array<double, 4>;  // w, x, y, z (Hamilton)
+using Vec3 = std::array<double, 3>;
+
+struct TruthSample {
+  double t_s = 0.0;
+  Quat q_BI{1, 0, 0, 0};
+  Vec3 omega_BI_B{};
+  Vec3 r_I_km{};
+  Vec3 v_I_km_s{};
+  double sunFraction = 1.0;
+};
+
+struct EstimateSample {
+  double t_s = 0.0;
+  Quat q_BI_est{1, 0, 0, 0};
+};
+
+struct ModeSample {
+  double t_s = 0.0;
+  int mode = 0;  // the ICD's mode code
+};
+
+// Which orbit-frame convention the commanded (nadir) profile uses.
+enum class OrbitFrame {
+  Jnanam,   // JNANAM: X nadir, Z along velocity, Y = orbit normal (JNANAM document, "Orbit Frame")
+  Pegasus,  // Pegasus: x flight direction, z nadir, y = z x x (thesis)
+};
+
+// Rotation I -> O of the profile at position r and velocity v (any consistent units).
+Quat referenceAttitude(OrbitFrame frame, const Vec3& r_I, const Vec3& v_I);
+
+Quat quatMultiply(const Quat& a, const Quat& b);
+Quat quatConjugate(const Quat& q);
+// Rotation vector (rad) of q, the shortest rotation (w >= 0 branch).
+Vec3 rotationVector(const Quat& q);
+
+struct PointingStats {
+  std::size_t samples = 0;
+  double apeMean_deg = 0.0;       // document definition: mean over axes of mean |e_p,i|
+  double apeP95_deg = 0.0;        // 95th percentile of the pooled per-axis |e_p,i|
+  double apeAngleMean_deg = 0.0;  // mean total rotation angle
+  Vec3 apeAxisMean_deg{};
+  double akeMean_deg = 0.0;       // same definition, knowledge error (samples with an estimate)
+  double akeP95_deg = 0.0;
+  Vec3 akeAxisMean_deg{};
+  std::size_t akeSamples = 0;
+};
+
+struct MetricsInput {
+  std::vector<TruthSample> truth;
+  std::vector<EstimateSample> estimates;  // sorted by time
+  std::vector<ModeSample> modes;          // sorted by time
+  OrbitFrame frame = OrbitFrame::Jnanam;
+  int nominalModeCode = 0;
+  double detumbleThreshold_rad_s = 0.035;  // JNANAM "Triggers": Detumbling -> Nominal, each axis
+  double estimateMaxAge_s = 0.15;          // an estimate older than this does not count for a sample
+  double windowStart_s = 0.0;
+  double windowEnd_s = 1e300;
+  double settleBound_deg = 10.0;           // Pegasus: within +-10 deg (thesis)
+};
+
+struct Metrics {
+  std::optional<double> detumbleEnd_s;
+  std::optional<double> nominalEntry_s;
+  std::optional<double> settle_s;  // first time after which every per-axis |e_p| stays <= settleBound
+  double windowStart_s = 0.0;
+  double windowEnd_s = 0.0;
+  PointingStats sunlit;
+  PointingStats eclipse;
+};
+
+Metrics computeMetrics(const MetricsInput& in);
+
+}  // namespace adcs::bench

@@ -1,0 +1,74 @@
+#include "adcs/daemon/deadline_pacer.hpp"
+
+#include <cerrno>
+#include <ctime>
+#include <sched.h>
+#include <sys/mman.h>
+
+namespace adcs::daemon {
+namespace {
+constexpr std::int64_t kNsPerS = 1'000'000'000;
+
+timespec toTimespec(std::int64_t ns) {
+  timespec ts{};
+  ts.tv_sec = static_cast<time_t>(ns / kNsPerS);
+  ts.tv_nsec = static_cast<long>(ns % kNsPerS);
+  return ts;
+}
+}  // namespace
+
+std::int64_t monotonicNow_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * kNsPerS + static_cast<std::int64_t>(ts.tv_nsec);
+}
+
+DeadlinePacer::DeadlinePacer(std::int64_t wallPeriod_ns, std::int64_t missThreshold_ns)
+    : wallPeriod_ns_(wallPeriod_ns > 0 ? wallPeriod_ns : 1), missThreshold_ns_(missThreshold_ns) {}
+
+void DeadlinePacer::start() {
+  start_ns_ = monotonicNow_ns();
+  next_ = 0;
+  stats_ = {};
+}
+
+std::int64_t DeadlinePacer::waitNext() {
+  const std::int64_t deadline = nextDeadline_ns();
+  const timespec ts = toTimespec(deadline);
+  // Absolute sleep; EINTR (a signal such as SIGINT) returns early: loop until the deadline or let the
+  // caller notice its stop flag after the cycle.
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+    if (monotonicNow_ns() >= deadline) break;
+  }
+  const std::int64_t lateness = monotonicNow_ns() - deadline;
+  const std::int64_t clamped = lateness > 0 ? lateness : 0;
+  ++stats_.cycles;
+  stats_.sumLateness_ns += static_cast<double>(clamped);
+  if (clamped > stats_.maxLateness_ns) stats_.maxLateness_ns = clamped;
+  if (clamped > missThreshold_ns_) ++stats_.misses;
+  ++next_;
+  return clamped;
+}
+
+RealtimeSetupResult trySetupRealtime(bool wantFifo, int priority, bool wantLock) {
+  RealtimeSetupResult r;
+  if (wantFifo) {
+    sched_param sp{};
+    sp.sched_priority = priority;
+    if (sched_setscheduler(0, SCHED_FIFO, &sp) == 0) {
+      r.fifo = true;
+    } else {
+      r.fifoErrno = errno;
+    }
+  }
+  if (wantLock) {
+    if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0) {
+      r.locked = true;
+    } else {
+      r.lockErrno = errno;
+    }
+  }
+  return r;
+}
+
+}  // namespace adcs::daemon
