@@ -1,1 +1,11 @@
-# flight/core: not built yet
+# flight/core: the flight software as a pure library (ARCHITECTURE.md). astro + Eigen only;
+# no clock, no I/O, no logging, no heap allocation in the control cycle.
+set(ADCS_FLIGHT_CORE_SOURCES
+  src/attitude.cpp
+  src/parameter_table.cpp
+)
+add_library(adcs_flight_core STATIC ${ADCS_FLIGHT_CORE_SOURCES})
+add_library(adcs::flight_core ALIAS adcs_flight_core)
+target_include_directories(adcs_flight_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(adcs_flight_core PUBLIC adcs_astro Eigen3::Eigen tl::expected)
+adcs_set_warnings(adcs_flight_core)

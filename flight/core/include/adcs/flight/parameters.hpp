@@ -1,0 +1,182 @@
+#pragma once
+// Flight parameters: one struct, validated before use (ARCHITECTURE.md "Errors"). Every scalar is
+// also reachable by a stable ParamId for the CANopen object dictionary (parameter_table.hpp);
+// docs/flight.md lists IDs, names, units, ranges and the seed each default comes from.
+#include <array>
+#include <cstdint>
+#include <string_view>
+
+#include <tl/expected.hpp>
+
+#include "adcs/flight/attitude.hpp"
+
+namespace adcs::flight {
+
+enum class DetumbleLaw : int {
+  BDot = 0,           // JNANAM eq. 31-32 (m = -K bdot), Algorithm 6
+  GyroProjected = 1,  // Pegasus eq. 3.4 with the time-optimal gain of eq. 3.5-3.6
+};
+enum class AttitudeLaw : int {
+  JnanamPd = 0,       // JNANAM eq. 34-35
+  LoveraAstolfi = 1,  // Pegasus eq. 3.41, table 4.8 gains
+};
+enum class SaturationMethod : int {
+  PerAxisClip = 0,          // JNANAM Algorithm 6
+  DirectionPreserving = 1,  // JNANAM eq. 83 (Forbes-Damaren scaling)
+};
+enum class EstimatorVariant : int {
+  Mekf = 0,        // JNANAM Algorithms 4-5, with the eclipse handling of docs/flight.md
+  PegasusEkf = 1,  // Pegasus sec. 3.2: switched off in eclipse, k_Sigma/k_Q tuning (table 4.7)
+};
+enum class SunVectorMethod : int {
+  OppositeFaceDifference = 0,  // JNANAM eq. 81
+  MaxIntensity = 1,            // Pegasus eq. 2.38
+};
+enum class OrbitSource : int {
+  GnssElseSgp4 = 0,  // GNSS r/v when valid, otherwise SGP4 on the uploaded TLE
+  Sgp4Only = 1,
+  GnssOnly = 2,
+};
+enum class Discretisation : int {
+  VanLoan = 0,     // matrix exponential, JNANAM Algorithm 4 lines 3-7
+  FirstOrder = 1,  // Phi = I + F dt, Qd = G Q G^T dt (cheap fallback, for comparison)
+};
+
+struct ModeParameters {
+  double safeBatteryEnter{0.15};               // state of charge [0..1] below which -> Safe ("Triggers")
+  double safeBatteryExit{0.25};                // SoC above which Safe -> Stand-by (hysteresis, docs)
+  double standbyToDetumbleRate_radps{2.72};    // |omega| trigger, "Triggers"
+  double detumbleToNominalRate_radps{0.035};   // per-axis B-dot rate estimate, "Triggers"
+  double nominalToDetumbleRate_radps{0.087};   // any axis, "Triggers"
+  double detumbleToNominalDwell_s{30.0};       // condition must hold this long (docs)
+  double nominalToDetumbleDwell_s{2.0};
+  double diagnosticsFailDwell_s{5.0};
+  double standbyToDetumbleDwell_s{1.0};
+  bool autoDetumbleFromStandby{true};          // the 2.72 rad/s trigger enabled
+  bool startInDetumbling{false};               // false: commissioning sequence (start in Stand-by)
+};
+
+struct SensorParameters {
+  Vec3 magOffset_T{Vec3::Zero()};            // subtracted from the sensor reading (hard iron)
+  Vec3 magScale{Vec3::Ones()};               // multiplied after the offset
+  Vec3 magMisalignment_rad{Vec3::Zero()};    // small-angle rotation S -> B
+  Vec3 gyroOffset_radps{Vec3::Zero()};
+  Vec3 gyroScale{Vec3::Ones()};
+  Vec3 gyroMisalignment_rad{Vec3::Zero()};
+  Vec3 gyroTempCoeff_radpsPerK{Vec3::Zero()};  // zero-rate offset drift (BMX160 +-0.05 deg/s/K)
+  double gyroRefTemperature_K{298.15};
+  double magMinNorm_T{5.0e-6};   // plausibility: LEO field is 18..65 uT
+  double magMaxNorm_T{1.0e-4};
+  double gyroMaxRate_radps{35.0};  // plausibility (BMX160 +-2000 deg/s)
+  bool useMedian{false};           // median of the samples in a cycle ("Sensor processing algorithms")
+  std::array<double, 6> cssScale{1, 1, 1, 1, 1, 1};           // face order +X,-X,+Y,-Y,+Z,-Z
+  std::array<double, 6> cssDarkCurrent_A{0, 0, 0, 0, 0, 0};
+  double cssFullSunCurrent_A{1.0e-3};   // current of one face under normal full sun (I_s, eq. 76)
+  double cssSunThreshold{0.3};          // sum of |opposite differences| / I_s below this = no sun
+  SunVectorMethod sunVectorMethod{SunVectorMethod::OppositeFaceDifference};
+};
+
+struct EphemerisParameters {
+  int igrfDegree{10};             // IGRF truncation degree (1..13)
+  OrbitSource orbitSource{OrbitSource::GnssElseSgp4};
+  double updatePeriod_s{1.0};     // "once every 1 second" (On-board ephemeris, Sampling frequency)
+  bool useEclipseModel{true};     // Algorithm 2 as a sanity check on the sun sensor
+};
+
+struct DetumbleParameters {
+  DetumbleLaw law{DetumbleLaw::BDot};
+  double bdotGain_Am2PerTps{1.0e9};       // K of eq. 31; seed "B-dot gain 1" with b in nT (docs)
+  double bdotFilterTimeConstant_s{0.3};   // low-pass on eq. 32 for the command; 0 = raw eq. 32
+  double rateFilterTimeConstant_s{10.0};  // low-pass on eq. 3 for the trigger
+  double gyroGain_Nms{0.0};               // k_b of eq. 3.4; 0 = time-optimal k_b* of eq. 3.6
+};
+
+struct EstimatorParameters {
+  EstimatorVariant variant{EstimatorVariant::Mekf};
+  Discretisation discretisation{Discretisation::VanLoan};
+  double gyroArw_radpsPerRtHz{1.0e-3};   // sigma_v, angle random walk density
+  double gyroRrw_radps2PerRtHz{2.0e-5};  // sigma_u, bias random walk density
+  double magSigma_rad{0.012};            // 1-sigma of the measured field direction
+  double sunSigma_rad{0.03};             // 1-sigma of the measured sun direction
+  double eclipseQScale{1.0};             // "Q Variance during eclipse" (Analyses) as a scale
+  double eclipseMagRScale{1.0};          // R_mag scale in eclipse
+  double penumbraSunRScale{1.0e5};       // "R Variance during eclipse = 1e5 R" used in penumbra
+  double gateChi2{16.27};                // 3-dof chi-square 99.9 % innovation gate
+  double initAttitudeSigma_rad{0.1};
+  double initBiasSigma_radps{0.01};
+  int divergenceRejectCount{50};         // consecutive gated rejections -> reset to Wahba
+  bool albedoEnabled{false};
+  double albedoFactor{0.3};              // Earth albedo fraction seen by a nadir-facing diode
+  int wahbaSamples{5};                   // n of eq. 20-23
+  double pegasusKSigma{5.0e3};           // table 4.7
+  double pegasusKQ{10.0};                // table 4.7
+  double pegasusSigmaOmega_radps{1.0e-3};  // table 4.4
+  double pegasusSigmaBeta_radps{21.3e-3};  // table 4.4
+  double pegasusSigmaB_T{3.22e-7};         // table 4.4
+  double pegasusSigmaS{10.2e-3};           // table 4.4
+};
+
+struct ControlParameters {
+  AttitudeLaw law{AttitudeLaw::JnanamPd};
+  Vec3 kp{1.0e-5 * 17.0, 1.0e-5 * 161.0, 1.0e-5 * 139.0};   // "Analyses": Kp = 1e-5 diag(17,161,139)
+  Vec3 kd{1.0e-4 * 152.0, 1.0e-4 * 117.0, 1.0e-4 * 142.0};  // Kd = 1e-4 diag(152,117,142)
+  double eclipseKpScale{1.2};  // "PD Kp gain during eclipse 1.2 Kp"
+  double eclipseKdScale{2.0};  // "PD Kd gain during eclipse 2 Kd"
+  double laEpsilon{1.0e-5};    // Pegasus table 4.8
+  double laKq{100.0};
+  double laKw{250.0};
+  Vec3 inertiaDiag_kgm2{2.2e-3, 2.2e-3, 2.2e-3};  // J_B for eq. 3.41 (1.3 kg 1U, docs)
+};
+
+struct ActuatorParameters {
+  Vec3 maxDipole_Am2{0.3, 0.3, 0.33};          // Variables Table "Maximum magnetic dipole"
+  SaturationMethod saturation{SaturationMethod::PerAxisClip};
+  Vec3 residualDipole_Am2{0.048, 0.051, 0.047};  // m_hat of eq. 86
+  bool residualCompensation{true};
+  Vec3 turns{700.0, 700.0, 325.0};               // N_coils
+  Vec3 area_m2{0.000151, 0.000151, 0.0085};      // A_coils (the table says mm^2; values are m^2)
+  Vec3 resistance_Ohm{2.7, 2.7, 12.9};           // R_coils
+  Vec3 coreFactor{2.6944, 2.6944, 1.0};          // mu_t = 0.3 (60/13.89)^1.5 for rods, 1 air coil
+  double actuationWindow{0.8};                   // fraction of the period the coils may be on
+  double controlPeriod_s{0.1};                   // nominal cycle (10 Hz)
+};
+
+struct GuidanceParameters {
+  int sunRollPanelAxis{2};          // body face index +X,-X,+Y,-Y (0..3) rolled toward the sun (ADC-8)
+  double maxOffNadir_rad{25.0 * 3.14159265358979323846 / 180.0};  // ADC-6
+};
+
+struct FlightParameters {
+  ModeParameters mode;
+  SensorParameters sensor;
+  EphemerisParameters ephemeris;
+  DetumbleParameters detumble;
+  EstimatorParameters estimator;
+  ControlParameters control;
+  ActuatorParameters actuator;
+  GuidanceParameters guidance;
+};
+
+enum class ParamErrorCode {
+  UnknownId,      // no parameter with this ID / name
+  OutOfRange,     // value outside [min, max] of its table entry
+  NotFinite,      // NaN or infinity
+  NotInteger,     // an integer/enum/bool parameter given a fractional value
+  Inconsistent,   // cross-field rule broken (e.g. exit threshold below enter threshold)
+};
+
+struct ParamError {
+  ParamErrorCode code{ParamErrorCode::OutOfRange};
+  std::uint16_t id{0};        // the parameter ID (0 when unknown)
+  std::string_view field{};   // stable parameter name, e.g. "mode.safeBatteryExit" (static storage)
+  double value{0.0};
+  double min{0.0};
+  double max{0.0};
+};
+
+const char* paramErrorCodeName(ParamErrorCode code) noexcept;
+
+/// Validate every field (ranges from the parameter table plus cross-field rules).
+tl::expected<void, ParamError> validate(const FlightParameters& p) noexcept;
+
+}  // namespace adcs::flight
