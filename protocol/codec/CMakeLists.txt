@@ -1,1 +1,15 @@
-# protocol/codec: not built yet
+# adcs_protocol_codec: the ICD codec. Standard library only (+ tl::expected for results).
+add_library(adcs_protocol_codec STATIC
+  src/codec.cpp
+  src/frame_text.cpp
+  src/object_dictionary.cpp
+  src/schedule.cpp
+  src/sdo.cpp
+  src/sdo_client.cpp
+  src/sdo_server.cpp
+  src/sync_tracker.cpp
+  src/tle_validator.cpp)
+target_include_directories(adcs_protocol_codec PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(adcs_protocol_codec PUBLIC tl::expected)
+target_compile_features(adcs_protocol_codec PUBLIC cxx_std_20)
+adcs_set_warnings(adcs_protocol_codec)

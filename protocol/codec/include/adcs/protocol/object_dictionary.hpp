@@ -1,0 +1,91 @@
+#pragma once
+// The ADCS object dictionary as a data table (docs/icd.md "Object dictionary"), and the handler
+// interface through which the flight app binds entries to its own parameter storage.
+//
+// Numeric entries are scaled integers (no floats on the wire): physical = raw * scale [unit].
+// The SDO server checks existence, access, size and the raw range [minRaw, maxRaw] of numeric entries,
+// and runs the entry's validator (e.g. the TLE pair check) BEFORE it calls OdHandler::write, so a
+// handler only ever sees values that passed the ICD's checks.
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string_view>
+
+#include <tl/expected.hpp>
+
+#include "adcs/protocol/sdo.hpp"
+
+namespace adcs::protocol {
+
+enum class OdType : std::uint8_t { Boolean, U8, U16, U32, U64, I8, I16, I32, I64, VisibleString };
+enum class OdAccess : std::uint8_t { ReadOnly, WriteOnly, ReadWrite, Const };
+enum class OdValidator : std::uint8_t { None, TlePair };
+
+struct OdEntry {
+  std::uint16_t index = 0;
+  std::uint8_t subindex = 0;
+  std::string_view name;         // lowerCamelCase, e.g. "kpGain_X"
+  OdType type = OdType::U8;
+  OdAccess access = OdAccess::ReadOnly;
+  std::int64_t minRaw = 0;       // numeric types: inclusive raw range
+  std::int64_t maxRaw = 0;
+  double scale = 1.0;            // physical = raw * scale
+  std::string_view unit;         // unit of the physical value ("rad/s", "N m", "-", ...)
+  std::size_t maxSize = 0;       // VisibleString: max bytes; numeric: 0 (size from type)
+  OdValidator validator = OdValidator::None;
+  std::string_view description;
+};
+
+std::size_t odTypeSize(OdType t);   // bytes of a numeric type, 0 for VisibleString
+bool odReadable(OdAccess a);
+bool odWritable(OdAccess a);
+std::string_view toString(OdType t);
+std::string_view toString(OdAccess a);
+
+// The ADCS object dictionary (static table, sorted by index then subindex).
+std::span<const OdEntry> adcsObjectDictionary();
+const OdEntry* findOdEntry(std::span<const OdEntry> od, SdoAddress a);
+bool odIndexExists(std::span<const OdEntry> od, std::uint16_t index);
+
+// Frequently used addresses (docs/icd.md lists them all).
+namespace od {
+inline constexpr SdoAddress kDeviceType{0x1000, 0};
+inline constexpr SdoAddress kErrorRegister{0x1001, 0};
+inline constexpr SdoAddress kProducerHeartbeatTime{0x1017, 0};
+inline constexpr SdoAddress kVendorId{0x1018, 1};
+inline constexpr SdoAddress kModeRequest{0x2000, 0};
+inline constexpr SdoAddress kCurrentMode{0x2001, 0};
+inline constexpr std::uint16_t kAttitudeProfile = 0x2010;  // sub 1 profile id, sub 2..5 q_RO w,x,y,z
+inline constexpr std::uint16_t kControllerParams = 0x2100;
+inline constexpr std::uint16_t kEstimatorParams = 0x2110;
+inline constexpr std::uint16_t kThresholds = 0x2120;
+inline constexpr SdoAddress kTimeSet{0x2130, 1};
+inline constexpr std::uint16_t kStatus = 0x2200;
+inline constexpr std::uint16_t kFaultCounters = 0x2210;
+inline constexpr SdoAddress kTleUpload{0x3100, 1};  // write: "line1\nline2[\n]" (segmented, validated)
+inline constexpr SdoAddress kTleActive{0x3100, 2};  // read: the active pair, same format
+inline constexpr SdoAddress kTleEpoch{0x3100, 3};   // read: epoch of the active TLE, ms since 1970 UTC
+}  // namespace od
+
+// Little-endian raw value <-> bytes for numeric entries (size = odTypeSize(type)).
+tl::expected<std::int64_t, SdoAbortCode> odRawFromBytes(const OdEntry& e, std::span<const std::uint8_t> bytes);
+// Writes odTypeSize(e.type) bytes into out (out.size() must be >= that; returns bytes written or abort).
+tl::expected<std::size_t, SdoAbortCode> odBytesFromRaw(const OdEntry& e, std::int64_t raw, std::span<std::uint8_t> out);
+// Physical <-> raw with the entry's scale, rounded and range-checked (ValueTooHigh/ValueTooLow).
+tl::expected<std::int64_t, SdoAbortCode> odRawFromPhysical(const OdEntry& e, double physical);
+double odPhysicalFromRaw(const OdEntry& e, std::int64_t raw);
+// The check the SDO server applies before OdHandler::write: size, range, validator.
+tl::expected<void, SdoAbortCode> odCheckWrite(const OdEntry& e, std::span<const std::uint8_t> bytes);
+
+// Bound by the application (adcs-fsw) to its parameter storage. Called by SdoServer only.
+class OdHandler {
+ public:
+  virtual ~OdHandler() = default;
+  // Fill `out` (capacity kSdoMaxObjectSize) with the entry's current value; return the byte count.
+  virtual tl::expected<std::size_t, SdoAbortCode> read(const OdEntry& entry, std::span<std::uint8_t> out) = 0;
+  // Apply an already validated value (numeric: exactly odTypeSize bytes, LE; string: the bytes).
+  virtual tl::expected<void, SdoAbortCode> write(const OdEntry& entry, std::span<const std::uint8_t> value) = 0;
+};
+
+}  // namespace adcs::protocol
