@@ -10,6 +10,7 @@
 #include <cmath>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>  // cross()
 
 namespace adcs::plant {
 

@@ -133,6 +133,7 @@ struct PlantCounters {
   std::uint64_t coilOverRated = 0;       // substeps with |I| > rated current on some coil
   std::uint64_t coilSaturated = 0;       // substeps with |m| clipped at m_max on some coil
   std::uint64_t nonFiniteCommand = 0;    // NaN/inf duties (treated as 0)
+  std::uint64_t environmentFailures = 0; // ephemeris failures (e.g. SGP4 decay): last good sample held
 };
 
 class PlantImpl;
@@ -146,6 +147,7 @@ struct EnvironmentSample {
   Eigen::Vector3d sunDir_I = Eigen::Vector3d::UnitX();
   double sunFraction = 1.0;
   Eigen::Matrix3d dcm_EI = Eigen::Matrix3d::Identity();   // TEME -> ECEF
+  bool ok = true;                                          // false: the models failed at t (e.g. decay)
 };
 
 class Ephemeris {
