@@ -1,0 +1,66 @@
+#!/bin/busybox sh
+# /init of the adcs-hil vcan guest (scripts/vcan-run.sh; docs/vcan-runner.md).
+# Loads the CAN and 9p modules, mounts the host root read-only at /host, the run's control folder
+# (writable) and any writable exports, creates vcan0, runs the job inside `chroot /host`, records its
+# exit status and powers off. Console (ttyS0) carries only our own diagnostics and the exit marker;
+# the job's stdout and stderr go to the virtio-serial ports named adcs.stdout and adcs.stderr, which the
+# host streams to the caller (virtio-serial, not extra UARTs: no line discipline, no lost bytes).
+/bin/busybox --install -s /bin
+export PATH=/bin:/sbin
+mount -t proc proc /proc
+mount -t sysfs sysfs /sys
+mount -t devtmpfs devtmpfs /dev
+
+say() { echo "adcs-guest: $*" >/dev/ttyS0; }
+finish() {
+  echo "$1" >/ctl/exit-status 2>/dev/null
+  sync
+  echo "ADCS-VCAN-EXIT=$1" >/dev/ttyS0
+  poweroff -f
+}
+
+while read -r m; do
+  [ -n "$m" ] || continue
+  insmod "/modules/$m.ko" 2>/dev/null || say "insmod $m failed"
+done </modules.order
+
+p9opts="trans=virtio,version=9p2000.L,msize=262144"
+mkdir -p /ctl /host
+mount -t 9p -o "$p9opts" ctl /ctl || { say "cannot mount the control export"; finish 125; }
+mount -t 9p -o "$p9opts,ro" hostroot /host || { say "cannot mount the host root"; finish 125; }
+mount -t proc proc /host/proc
+mount -t sysfs sysfs /host/sys
+mount -t devtmpfs devtmpfs /host/dev
+mkdir -p /host/dev/pts /host/dev/shm
+mount -t devpts devpts /host/dev/pts
+mount -t tmpfs tmpfs /host/dev/shm
+mount -t tmpfs tmpfs /host/tmp
+mount -t tmpfs tmpfs /host/run
+mkdir -p /host/tmp/adcs-ctl
+mount --bind /ctl /host/tmp/adcs-ctl
+# Writable exports: lines "TAG ABSOLUTE-HOST-PATH", mounted at the same path inside the guest.
+if [ -f /ctl/mounts ]; then
+  while read -r tag path; do
+    [ -n "$tag" ] || continue
+    [ -d "/host$path" ] || mkdir -p "/host$path"  # e.g. a folder under the guest's own /tmp
+    mount -t 9p -o "$p9opts" "$tag" "/host$path" || { say "cannot mount $path writable"; finish 125; }
+  done </ctl/mounts
+fi
+
+out=/dev/null
+err=/dev/null
+for port in /sys/class/virtio-ports/*; do
+  case "$(cat "$port/name" 2>/dev/null)" in
+    adcs.stdout) out=/dev/${port##*/} ;;
+    adcs.stderr) err=/dev/${port##*/} ;;
+  esac
+done
+[ "$out" != /dev/null ] || say "no stdout port: the command's output is lost"
+ip=/usr/sbin/ip
+chroot /host $ip link set lo up
+if ! chroot /host $ip link add dev vcan0 type vcan || ! chroot /host $ip link set up vcan0; then
+  say "cannot create vcan0"; finish 125
+fi
+
+chroot /host /bin/sh /tmp/adcs-ctl/job.sh </dev/null >"$out" 2>"$err"
+finish $?
