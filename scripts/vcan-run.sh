@@ -108,7 +108,8 @@ accel=tcg
 if [[ -r /dev/kvm && -w /dev/kvm ]]; then accel=kvm; fi
 start=$(date +%s.%N)
 set +e
-qemu-system-x86_64 -machine pc,accel=$accel -cpu max -m "${ADCS_VM_MEM:-1024}" -smp "${ADCS_VM_SMP:-2}" \
+timeout --kill-after=5 "$timeout_s" qemu-system-x86_64 -machine pc,accel=$accel -cpu max \
+  -m "${ADCS_VM_MEM:-1024}" -smp "${ADCS_VM_SMP:-2}" \
   -nodefaults -no-user-config -display none -no-reboot \
   -kernel "$kernel" -initrd "$initrd" \
   -append "console=ttyS0 quiet loglevel=1 panic=-1 rdinit=/init" \
@@ -118,19 +119,16 @@ qemu-system-x86_64 -machine pc,accel=$accel -cpu max -m "${ADCS_VM_MEM:-1024}" -
   -chardev "pipe,id=err,path=$run/err" -device virtserialport,chardev=err,name=adcs.stderr \
   "${virtfs[@]}" </dev/null >"$run/qemu.log" 2>&1 &
 qemu_pid=$!
-( sleep "$timeout_s"; kill "$qemu_pid" 2>/dev/null && echo timeout >"$run/timed-out" ) &
-watchdog=$!
 wait "$qemu_pid"
 qemu_rc=$?
 qemu_pid=
-kill "$watchdog" 2>/dev/null; wait "$watchdog" 2>/dev/null
 set -e
 for p in "${readers[@]}"; do wait "$p" 2>/dev/null || true; done
 readers=()
 elapsed=$(awk -v s="$start" -v e="$(date +%s.%N)" 'BEGIN { printf "%.1f", e - s }')
 
 if [[ "${ADCS_VM_VERBOSE:-0}" == 1 ]]; then sed 's/^/vcan-run: guest: /' "$run/console.log" >&2; fi
-if [[ -f "$run/timed-out" ]]; then
+if ((qemu_rc == 124 || qemu_rc == 137)); then
   echo "vcan-run: timeout after ${timeout_s} s; guest killed" >&2
   exit 124
 fi
