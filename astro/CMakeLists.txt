@@ -17,14 +17,16 @@ const std::string_view kIgrf14CoefficientsText = R\"IGRF14(@ADCS_ASTRO_IGRF_TEXT
 
 set(ADCS_ASTRO_SOURCES
   src/error.cpp
+  src/time.cpp
+  src/gmst.cpp
+  src/frames.cpp
+  src/orbit_frame.cpp
+  src/tle.cpp
+  src/sgp4.cpp
+  src/igrf.cpp
+  src/sun.cpp
+  src/eclipse.cpp
 )
-foreach(candidate IN ITEMS src/time.cpp src/gmst.cpp src/frames.cpp src/orbit_frame.cpp src/tle.cpp
-        src/sgp4.cpp src/igrf.cpp src/sun.cpp src/eclipse.cpp)
-  # Listed explicitly; the guard only keeps configure working while files land one by one.
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${candidate})
-    list(APPEND ADCS_ASTRO_SOURCES ${candidate})
-  endif()
-endforeach()
 
 add_library(adcs_astro STATIC ${ADCS_ASTRO_SOURCES} ${ADCS_ASTRO_IGRF_CPP})
 add_library(adcs::astro ALIAS adcs_astro)

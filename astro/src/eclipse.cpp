@@ -23,10 +23,13 @@ double visibleFraction(double a, double b, double c) noexcept {
   if (c >= a + b) return 1.0;
   if (c <= b - a) return 0.0;                  // Sun disk entirely behind the Earth
   if (c <= a - b) return 1.0 - (b * b) / (a * a);  // Earth disk inside the Sun disk (antumbra)
-  const double x = (c * c + a * a - b * b) / (2.0 * c);
-  const double y = std::sqrt(std::max(0.0, a * a - x * x));
-  const double area = a * a * std::acos(std::clamp(x / a, -1.0, 1.0)) +
-                      b * b * std::acos(std::clamp((c - x) / b, -1.0, 1.0)) - c * y;
+  // Overlap as two circular segments; half-angles by atan2 and the half chord from (a-x)(a+x) keep
+  // full precision near the tangencies (acos loses ~8 digits there).
+  const double x = (c * c + a * a - b * b) / (2.0 * c);  // Sun centre to the common chord
+  const double y = std::sqrt(std::max(0.0, (a - x) * (a + x)));  // half chord
+  const double thA = std::atan2(y, x);
+  const double thB = std::atan2(y, c - x);
+  const double area = a * a * (thA - std::sin(thA) * std::cos(thA)) + b * b * (thB - std::sin(thB) * std::cos(thB));
   return std::clamp(1.0 - area / (kPi * a * a), 0.0, 1.0);
 }
 

@@ -8,12 +8,10 @@ set(ADCS_ASTRO_TESTS
   test_astro_sun_eclipse
 )
 foreach(t IN LISTS ADCS_ASTRO_TESTS)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${t}.cpp)
-    add_executable(${t} ${t}.cpp)
-    target_link_libraries(${t} PRIVATE adcs_astro GTest::gtest_main)
-    target_compile_definitions(${t} PRIVATE ADCS_TEST_DATA_DIR="${ADCS_TEST_DATA_DIR}"
-                                            ADCS_DATA_DIR="${ADCS_DATA_DIR}")
-    adcs_set_warnings(${t})
-    gtest_discover_tests(${t} PROPERTIES LABELS unit)
-  endif()
+  add_executable(${t} ${t}.cpp)
+  target_link_libraries(${t} PRIVATE adcs_astro GTest::gtest_main)
+  target_compile_definitions(${t} PRIVATE ADCS_TEST_DATA_DIR="${ADCS_TEST_DATA_DIR}"
+                                          ADCS_DATA_DIR="${ADCS_DATA_DIR}")
+  adcs_set_warnings(${t})
+  gtest_discover_tests(${t} PROPERTIES LABELS unit)
 endforeach()
