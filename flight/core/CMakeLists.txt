@@ -1,8 +1,18 @@
 # flight/core: the flight software as a pure library (ARCHITECTURE.md). astro + Eigen only;
 # no clock, no I/O, no logging, no heap allocation in the control cycle.
 set(ADCS_FLIGHT_CORE_SOURCES
+  src/allocation.cpp
   src/attitude.cpp
+  src/control.cpp
+  src/detumbling.cpp
+  src/ephemeris.cpp
+  src/flight_core.cpp
+  src/guidance.cpp
+  src/mekf.cpp
+  src/mode_manager.cpp
   src/parameter_table.cpp
+  src/sensor_processing.cpp
+  src/wahba.cpp
 )
 add_library(adcs_flight_core STATIC ${ADCS_FLIGHT_CORE_SOURCES})
 add_library(adcs::flight_core ALIAS adcs_flight_core)

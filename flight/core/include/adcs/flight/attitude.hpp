@@ -8,6 +8,8 @@
 #include <cmath>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <Eigen/LU>
 
 namespace adcs::flight {
 

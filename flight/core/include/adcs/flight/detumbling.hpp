@@ -1,0 +1,44 @@
+#pragma once
+// Detumbling laws. JNANAM: B-dot m = -K bdot (eq. 31) with bdot by the finite difference of eq. 32
+// and the rate estimate of eq. 3 for the Detumbling -> Nominal trigger. Pegasus: gyro-based
+// u = -k_b (I - e_b e_b^T) omega (eq. 3.4) with the time-optimal gain k_b* (eq. 3.5-3.6).
+#include "adcs/flight/attitude.hpp"
+
+namespace adcs::flight {
+
+/// Finite-difference field derivative and rate estimate, with first-order low-pass filters.
+class BdotEstimator {
+ public:
+  /// Feed the calibrated field of this cycle; dt [s] since the previous sample. Returns false while
+  /// there is no previous sample (first call, after reset(), or a non-positive/too long dt).
+  bool update(const Vec3& magField_B_T, double dt, double bdotTau_s, double rateTau_s) noexcept;
+  void reset() noexcept { havePrevious_ = false; haveFiltered_ = false; }
+
+  [[nodiscard]] bool ready() const noexcept { return haveFiltered_; }
+  [[nodiscard]] const Vec3& bdotRaw_B() const noexcept { return bdotRaw_; }      // eq. 32 [T/s]
+  [[nodiscard]] const Vec3& bdot_B() const noexcept { return bdotFiltered_; }     // filtered [T/s]
+  [[nodiscard]] const Vec3& omegaRaw_B() const noexcept { return omegaRaw_; }     // eq. 3 [rad/s]
+  [[nodiscard]] const Vec3& omega_B() const noexcept { return omegaFiltered_; }   // filtered eq. 3
+
+ private:
+  bool havePrevious_{false};
+  bool haveFiltered_{false};
+  Vec3 previous_{Vec3::Zero()};
+  Vec3 bdotRaw_{Vec3::Zero()};
+  Vec3 bdotFiltered_{Vec3::Zero()};
+  Vec3 omegaRaw_{Vec3::Zero()};
+  Vec3 omegaFiltered_{Vec3::Zero()};
+};
+
+/// Eq. 3: omega ~= skew(b) (-bdot) / (b^T b), the rate component normal to b.
+Vec3 rateFromBdot(const Vec3& b_B, const Vec3& bdot_B) noexcept;
+
+/// Eq. 31: m = -K bdot (before saturation).
+inline Vec3 bdotDipole(const Vec3& bdot_B, double gain) noexcept { return -gain * bdot_B; }
+
+/// Pegasus eq. 3.4-3.6 in dipole form: tau = -k_b (I - e_b e_b^T) omega, m = (b x tau)/|b|^2 (eq. 82),
+/// k_b = gain if gain > 0, else the time-optimal k_b* = min_j(m_max_j / |m_j(k_b = 1)|) (eq. 3.6 with
+/// currents proportional to dipoles). Returns the unsaturated dipole (already at the limit for k_b*).
+Vec3 gyroDetumbleDipole(const Vec3& omega_B, const Vec3& b_B, const Vec3& maxDipole_Am2, double gain) noexcept;
+
+}  // namespace adcs::flight

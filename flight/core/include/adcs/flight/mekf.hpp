@@ -1,0 +1,79 @@
+#pragma once
+// Multiplicative extended Kalman filter (JNANAM eq. 18-27, Algorithms 4-5; Markley & Crassidis ch. 6)
+// in this library's convention (attitude.hpp): true q_BI = dq(dtheta) (x) q_hat, dq ~ [1, dtheta/2],
+// error state x = [dtheta, dbeta] (dbeta = beta - beta_hat), gyro model omega_meas = omega + beta + eta_v.
+//   F = [[-[omega_hat x], I], [0, 0]],  G = I6,  Qc = diag(sigma_v^2 I, sigma_u^2 I)
+//   H_v = [-[A(q_hat) r x], 0] for a unit vector measurement z = A(q) r.
+// (The seed's F has -I and H has +[A r x]: the same filter in Markley's product convention where the
+// error multiplies on the right and dtheta has the opposite sign. The Jacobians here are checked
+// against numerical differentiation in tests/flight/test_flight_mekf.cpp.)
+#include <Eigen/Core>
+
+#include "adcs/flight/attitude.hpp"
+#include "adcs/flight/parameters.hpp"
+
+namespace adcs::flight {
+
+using Mat6 = Eigen::Matrix<double, 6, 6>;
+using Vec6 = Eigen::Matrix<double, 6, 1>;
+using Mat36 = Eigen::Matrix<double, 3, 6>;
+
+struct Discrete {
+  Mat6 phi;  // state transition over dt
+  Mat6 qd;   // discrete process noise
+};
+
+/// Continuous error-state Jacobian F of the propagation (above).
+Mat6 errorStateJacobian(const Vec3& omegaHat_B) noexcept;
+
+/// Van Loan (Algorithm 4 lines 3-6): B = expm([[-F, G Q G^T], [0, F^T]] dt), Phi = B22^T, Qd = Phi B12.
+/// (The seed prints Phi = B_{7:12,7:12}; Van Loan's result is its transpose, docs/flight.md.)
+/// The 12x12 exponential is computed by scaling-and-squaring Taylor on its 6x6 blocks (exact in
+/// structure: the lower-left block is zero), no allocation.
+Discrete discretiseVanLoan(const Vec3& omegaHat_B, double sigmaV2, double sigmaU2, double dt) noexcept;
+
+/// First-order alternative: Phi = I + F dt, Qd = Qc dt.
+Discrete discretiseFirstOrder(const Vec3& omegaHat_B, double sigmaV2, double sigmaU2, double dt) noexcept;
+
+/// Matrix exponential of a 12x12 block upper-triangular matrix [[A11, A12], [0, A22]] (6x6 blocks).
+void expmBlockUpperTriangular(const Mat6& a11, const Mat6& a12, const Mat6& a22, Mat6& e11, Mat6& e12,
+                              Mat6& e22) noexcept;
+
+struct UpdateResult {
+  bool accepted{false};
+  double nis{0.0};  // normalised innovation squared y^T S^-1 y
+};
+
+class Mekf {
+ public:
+  void initialise(const Quat& q_BI, const Vec3& bias_B, double attitudeSigma_rad, double biasSigma_radps) noexcept;
+  [[nodiscard]] bool initialised() const noexcept { return initialised_; }
+  void reset() noexcept { initialised_ = false; }
+
+  /// Algorithm 4: quaternion on the bias-corrected gyro (eq. 26: bias constant), covariance by Phi/Qd.
+  void propagate(const Vec3& omegaMeas_B, double dt, double sigmaV2, double sigmaU2, Discretisation method) noexcept;
+  /// Propagate the quaternion only (no covariance change): the Pegasus "switched off" variant.
+  void propagateStateOnly(const Vec3& omegaMeas_B, double dt) noexcept;
+
+  /// Algorithm 5 for one unit-vector measurement z_B = A(q) r_I with isotropic sigma, gated by chi2.
+  UpdateResult updateVector(const Vec3& z_B, const Vec3& r_I, double sigma_rad, double gateChi2) noexcept;
+  /// Same with a caller-given prediction h and Jacobian H (e.g. the albedo sun model).
+  UpdateResult updateGeneric(const Vec3& z, const Vec3& h, const Mat36& H, double sigma, double gateChi2) noexcept;
+
+  /// Set the state directly (tests, Pegasus "assume on target" hold).
+  void setAttitude(const Quat& q_BI) noexcept { q_ = normalized(q_BI); }
+
+  [[nodiscard]] const Quat& attitude() const noexcept { return q_; }
+  [[nodiscard]] const Vec3& bias() const noexcept { return bias_; }
+  [[nodiscard]] const Mat6& covariance() const noexcept { return P_; }
+  [[nodiscard]] Vec3 omegaEstimate(const Vec3& omegaMeas_B) const noexcept { return omegaMeas_B - bias_; }
+  [[nodiscard]] bool healthy() const noexcept;  // finite, symmetric, positive diagonal
+
+ private:
+  bool initialised_{false};
+  Quat q_{};
+  Vec3 bias_{Vec3::Zero()};
+  Mat6 P_{Mat6::Identity()};
+};
+
+}  // namespace adcs::flight

@@ -1,0 +1,96 @@
+#include "adcs/flight/allocation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace adcs::flight {
+
+Vec3 projectNormalToField(const Vec3& u, const Vec3& b) noexcept {
+  const double n = b.norm();
+  if (!(n > 0.0)) return Vec3::Zero();
+  const Vec3 e = b / n;
+  const Mat3 s = skew(e);
+  return s.transpose() * s * u;  // eq. 38 as the seed writes it: skew(b_hat)' * skew(b_hat) * T
+}
+
+Vec3 dipoleForTorque(const Vec3& t, const Vec3& b) noexcept {
+  const double b2 = b.squaredNorm();
+  if (!(b2 > 0.0)) return Vec3::Zero();
+  return b.cross(t) / b2;
+}
+
+bool clipPerAxis(Vec3& m, const Vec3& max) noexcept {
+  bool clipped = false;
+  for (int i = 0; i < 3; ++i) {
+    if (m[i] > max[i]) {
+      m[i] = max[i];
+      clipped = true;
+    } else if (m[i] < -max[i]) {
+      m[i] = -max[i];
+      clipped = true;
+    }
+  }
+  return clipped;
+}
+
+bool scaleToLimits(Vec3& m, const Vec3& max) noexcept {
+  double k = 1.0;
+  for (int i = 0; i < 3; ++i) {
+    if (std::abs(m[i]) > max[i]) k = std::min(k, max[i] / std::abs(m[i]));
+  }
+  if (k < 1.0) {
+    m *= k;
+    // Rounding must never leave an axis a hair above its limit.
+    for (int i = 0; i < 3; ++i) m[i] = std::clamp(m[i], -max[i], max[i]);
+    return true;
+  }
+  return false;
+}
+
+Vec3 effectiveDipoleLimit(const ActuatorParameters& p) noexcept { return p.maxDipole_Am2 * p.actuationWindow; }
+
+CoilTelemetry coilTelemetry(const Vec3& m, const ActuatorParameters& p) noexcept {
+  CoilTelemetry t;
+  for (int i = 0; i < 3; ++i) {
+    const double k = p.coreFactor[i] * p.turns[i] * p.area_m2[i];  // eq. 87: m = mu_t N I A
+    t.current_A[i] = k > 0.0 ? m[i] / k : 0.0;
+    t.voltage_V[i] = t.current_A[i] * p.resistance_Ohm[i];
+    t.power_W[i] = std::abs(t.voltage_V[i] * t.current_A[i]);
+  }
+  return t;
+}
+
+PwmCommand pwmFromDipole(const Vec3& m, const ActuatorParameters& p) noexcept {
+  PwmCommand c;
+  for (int i = 0; i < 3; ++i) {
+    const auto ui = static_cast<std::size_t>(i);
+    double d = m[i] / p.maxDipole_Am2[i];
+    if (!std::isfinite(d)) d = 0.0;
+    d = std::clamp(d, -p.actuationWindow, p.actuationWindow);
+    c.dutyFraction[ui] = d;
+    c.dutyPermille[ui] = static_cast<std::int16_t>(std::lround(1000.0 * d));
+    if (c.dutyPermille[ui] != 0) c.enableMask = static_cast<std::uint8_t>(c.enableMask | (1u << i));
+  }
+  return c;
+}
+
+AllocationResult saturateDipole(const Vec3& m, const ActuatorParameters& p) noexcept {
+  AllocationResult r;
+  r.dipole_B_Am2 = m;
+  const Vec3 lim = effectiveDipoleLimit(p);
+  r.saturated = p.saturation == SaturationMethod::PerAxisClip ? clipPerAxis(r.dipole_B_Am2, lim)
+                                                              : scaleToLimits(r.dipole_B_Am2, lim);
+  return r;
+}
+
+AllocationResult allocateTorque(const Vec3& torque, const Vec3& b, const ActuatorParameters& p) noexcept {
+  const Vec3 tPerp = projectNormalToField(torque, b);
+  Vec3 m = dipoleForTorque(tPerp, b);
+  if (p.residualCompensation) m -= p.residualDipole_Am2;  // eq. 86
+  AllocationResult r = saturateDipole(m, p);
+  r.torqueProjected_B_Nm = tPerp;
+  return r;
+}
+
+}  // namespace adcs::flight

@@ -1,0 +1,124 @@
+#include "adcs/flight/ephemeris.hpp"
+
+#include <cmath>
+
+#include "adcs/astro/constants.hpp"
+#include "adcs/astro/frames.hpp"
+#include "adcs/astro/gmst.hpp"
+#include "adcs/astro/sun.hpp"
+#include "adcs/astro/time.hpp"
+
+namespace adcs::flight {
+
+double timelineSeconds(double day, double fraction) noexcept { return ((day - 2451545.0) + fraction) * 86400.0; }
+
+namespace {
+astro::JulianDate split(double day, double fraction) noexcept {
+  const double whole = std::floor(fraction);
+  return astro::JulianDate{day + whole, fraction - whole};
+}
+}  // namespace
+
+void OnboardEphemeris::full(double day, double frac, bool gnssUsable, const Vec3& rE, const Vec3& vE,
+                            const EphemerisParameters& p) noexcept {
+  EphemerisState s;
+  const astro::JulianDate jd = split(day, frac);
+  s.gmst_rad = astro::gmstRad(jd.total());  // UT1 = UTC (docs/astro.md)
+  // Position: GNSS when valid (and allowed), else SGP4 on the TLE.
+  const bool useGnss = gnssUsable && p.orbitSource != OrbitSource::Sgp4Only;
+  if (useGnss) {
+    s.r_I_m = astro::temeFromEcefPosition(rE, s.gmst_rad);
+    s.v_I_mps = astro::temeFromEcefVelocity(rE, vE, s.gmst_rad);
+    s.orbitValid = true;
+    s.fromGnss = true;
+  } else if (sgp4_ && p.orbitSource != OrbitSource::GnssOnly) {
+    const auto st = sgp4_->propagateTo(jd);
+    if (st) {
+      s.r_I_m = st->r_I;
+      s.v_I_mps = st->v_I;
+      s.orbitValid = s.r_I_m.allFinite() && s.v_I_mps.allFinite();
+    } else {
+      s.error = true;
+    }
+  }
+  // Sun (Algorithm 1).
+  const auto sun = astro::sunPositionMod(jd);
+  if (sun) {
+    s.sun_I = sun->unit_MOD;
+    s.sunValid = true;
+  } else {
+    s.error = true;
+  }
+  if (s.orbitValid) {
+    // IGRF at the configured degree; coefficients re-evaluated once a day.
+    const auto year = astro::decimalYear(jd);
+    if (year) {
+      if (!coeffs_ || coeffsDegree_ != p.igrfDegree || std::abs(*year - coeffsYear_) > 1.0 / 365.25) {
+        auto c = model_->coefficientsAt(*year, p.igrfDegree, astro::YearPolicy::Extrapolate);
+        if (c) {
+          coeffs_ = *c;
+          coeffsYear_ = *year;
+          coeffsDegree_ = p.igrfDegree;
+        } else {
+          s.error = true;
+        }
+      }
+    } else {
+      s.error = true;
+    }
+    if (coeffs_) {
+      const Vec3 r_E = astro::ecefFromTemePosition(s.r_I_m, s.gmst_rad);
+      const auto bE = coeffs_->fieldEcef(r_E);
+      if (bE) {
+        s.magField_I_T = astro::dcmEcefFromTeme(s.gmst_rad).transpose() * *bE;
+        s.fieldValid = s.magField_I_T.allFinite();
+      } else {
+        s.error = true;
+      }
+    }
+    if (s.sunValid && p.useEclipseModel) {
+      const auto sh = astro::shadowConical(s.r_I_m, sun->position_MOD());
+      if (sh) {
+        s.shadow = sh->state;
+        s.sunFraction = sh->sunFraction;
+      } else {
+        s.error = true;
+      }
+    }
+  }
+  state_ = s;
+}
+
+const EphemerisState& OnboardEphemeris::update(double day, double frac, bool gnssUsable, const Vec3& rE,
+                                               const Vec3& vE, const EphemerisParameters& p) noexcept {
+  const double t = timelineSeconds(day, frac);
+  const double sinceFull = t - lastFullTime_s_;
+  const bool due = forceFull_ || !state_.orbitValid || sinceFull >= p.updatePeriod_s - 1e-6 || sinceFull < 0.0 ||
+                   sinceFull > 10.0 * (p.updatePeriod_s + 1.0);
+  if (due) {
+    const Vec3 previousField = lastFullField_I_T;
+    const bool hadField = state_.fieldValid && !forceFull_;
+    full(day, frac, gnssUsable, rE, vE, p);
+    if (hadField && state_.fieldValid && sinceFull > 0.0 && sinceFull < 5.0) {
+      fieldRate_I_Tps = (state_.magField_I_T - previousField) / sinceFull;
+      haveFieldRate_ = true;
+    } else {
+      haveFieldRate_ = false;
+    }
+    lastFullField_I_T = state_.magField_I_T;
+    lastFullTime_s_ = t;
+    lastTime_s_ = t;
+    forceFull_ = false;
+    return state_;
+  }
+  // Between evaluations: advance linearly (the seed's 1 Hz model rate, docs/flight.md).
+  const double dt = t - lastTime_s_;
+  lastTime_s_ = t;
+  state_.error = false;
+  if (state_.orbitValid) state_.r_I_m += state_.v_I_mps * dt;
+  if (state_.fieldValid && haveFieldRate_) state_.magField_I_T = lastFullField_I_T + fieldRate_I_Tps * sinceFull;
+  state_.gmst_rad += astro::kEarthRotationRate * dt;
+  return state_;
+}
+
+}  // namespace adcs::flight

@@ -1,0 +1,455 @@
+#include "adcs/flight/flight_core.hpp"
+
+#include <cmath>
+
+#include "adcs/astro/igrf.hpp"
+#include "adcs/astro/sgp4.hpp"
+#include "adcs/astro/tle.hpp"
+#include "adcs/flight/allocation.hpp"
+#include "adcs/flight/control.hpp"
+#include "adcs/flight/detumbling.hpp"
+#include "adcs/flight/ephemeris.hpp"
+#include "adcs/flight/guidance.hpp"
+#include "adcs/flight/mekf.hpp"
+#include "adcs/flight/mode_manager.hpp"
+#include "adcs/flight/sensor_processing.hpp"
+#include "adcs/flight/wahba.hpp"
+
+namespace adcs::flight {
+
+class FlightCoreImpl {
+ public:
+  FlightCoreImpl(const FlightParameters& p, const astro::IgrfModel& model) noexcept
+      : params_(p), ephemeris_(model), modes_(p.mode.startInDetumbling ? Mode::Detumbling : Mode::Standby) {}
+
+  const CycleOutputs& step(const CycleInputs& in) noexcept;
+  void resetState() noexcept {
+    modes_.reset(params_.mode.startInDetumbling ? Mode::Detumbling : Mode::Standby);
+    bdot_.reset();
+    bias_.reset();
+    mekf_.reset();
+    guidance_.reset();
+    ephemeris_.invalidate();
+    haveTime_ = false;
+    consecutiveRejects_ = 0;
+    profile_ = ProfileCommand{};
+    const FaultCounters keep{};
+    out_ = CycleOutputs{};
+    out_.faults = keep;
+  }
+
+  FlightParameters params_;
+  OnboardEphemeris ephemeris_;
+  CycleOutputs out_{};
+
+ private:
+  void runEstimator(const ProcessedSensors& s, const EphemerisState& eph, bool sunForEstimator, bool eclipse,
+                    double dt) noexcept;
+
+  ModeManager modes_;
+  BdotEstimator bdot_{};
+  InitialBiasEstimator bias_{};
+  Mekf mekf_{};
+  Guidance guidance_{};
+  ProfileCommand profile_{};
+  bool haveTime_{false};
+  double lastTime_s_{0.0};
+  int consecutiveRejects_{0};
+};
+
+namespace {
+bool finiteOutputs(const CycleOutputs& o) noexcept {
+  return o.dipoleCommand_B_Am2.allFinite() && o.torqueCommand_B_Nm.allFinite() && isFinite(o.q_BI) &&
+         o.omega_BI_B_radps.allFinite();
+}
+}  // namespace
+
+void FlightCoreImpl::runEstimator(const ProcessedSensors& s, const EphemerisState& eph, bool sunForEstimator,
+                                  bool eclipse, double dt) noexcept {
+  const auto& e = params_.estimator;
+  const bool refsOk = eph.fieldValid && s.magUsable;
+  if (!mekf_.initialised()) {
+    // Initialisation: Wahba solutions (Algorithm 3) spaced in time, then the bias of eq. 20-23.
+    out_.estimatorState = EstimatorState::Collecting;
+    if (!s.gyroUsable) {
+      bias_.reset();
+      return;
+    }
+    bias_.addGyro(s.omega_B_radps, dt);
+    const double spacing = 2.0;  // s between solutions: Wahba noise / spacing sets the bias error
+    if (refsOk && sunForEstimator && eph.sunValid && bias_.wantsSolution(spacing)) {
+      const WahbaResult w = solveWahba(s.magField_B_T, eph.magField_I_T, 1.0, s.sun.sun_B, eph.sun_I, 1.0);
+      if (w.ok) bias_.addSolution(w.q_BI);
+    }
+    if (bias_.done(e.wahbaSamples)) {
+      // Propagate the last solution to now with the gyro it was collected with.
+      mekf_.initialise(bias_.lastSolution(), bias_.bias(), e.initAttitudeSigma_rad, e.initBiasSigma_radps);
+      consecutiveRejects_ = 0;
+      out_.estimatorState = EstimatorState::Running;
+    }
+    return;
+  }
+
+  const bool pegasus = e.variant == EstimatorVariant::PegasusEkf;
+  const Vec3 omegaMeas = s.gyroUsable ? s.omega_B_radps : Vec3(out_.omega_BI_B_radps + mekf_.bias());
+  if (pegasus && !sunForEstimator) {
+    // Pegasus sec. 3.2 "Earth's shadow": estimator switched off; q_hat = q_OI, bias and P held.
+    const OrbitFrameState o = jnanamOrbitFrame(eph.r_I_m, eph.v_I_mps);
+    if (o.ok) mekf_.setAttitude(o.q_OI);
+    out_.estimatorState = EstimatorState::Holding;
+    return;
+  }
+  double sigmaV2 = e.gyroArw_radpsPerRtHz * e.gyroArw_radpsPerRtHz;
+  double sigmaU2 = e.gyroRrw_radps2PerRtHz * e.gyroRrw_radps2PerRtHz;
+  if (pegasus) {
+    // Table 4.7 / eq. 3.40a: discrete Q = k_Q diag(sigma_w^2, sigma_beta^2) ~ Qc dt.
+    sigmaV2 = e.pegasusKQ * e.pegasusSigmaOmega_radps * e.pegasusSigmaOmega_radps * dt;
+    sigmaU2 = e.pegasusKQ * e.pegasusSigmaBeta_radps * e.pegasusSigmaBeta_radps * dt;
+  } else if (eclipse) {
+    sigmaV2 *= e.eclipseQScale;  // "Q Variance during eclipse"
+    sigmaU2 *= e.eclipseQScale;
+  }
+  mekf_.propagate(omegaMeas, dt, sigmaV2, sigmaU2, e.discretisation);
+  out_.estimatorState = EstimatorState::Running;
+
+  bool rejected = false;
+  if (refsOk) {
+    double sigma = e.magSigma_rad * (eclipse && !pegasus ? std::sqrt(e.eclipseMagRScale) : 1.0);
+    if (pegasus) sigma = std::sqrt(e.pegasusKSigma) * e.pegasusSigmaB_T / s.magField_B_T.norm();
+    const UpdateResult r = mekf_.updateVector(s.magField_B_T, eph.magField_I_T, sigma, e.gateChi2);
+    if (!r.accepted) {
+      ++out_.faults.magGated;
+      out_.diagnostics |= kDiagMagGated;
+      rejected = true;
+    }
+  }
+  if (sunForEstimator && eph.sunValid) {
+    double sigma = pegasus ? std::sqrt(e.pegasusKSigma) * e.pegasusSigmaS : e.sunSigma_rad;
+    if (!pegasus && eph.shadow == astro::ShadowState::Penumbra) sigma *= std::sqrt(e.penumbraSunRScale);
+    UpdateResult r;
+    if (e.albedoEnabled && eph.orbitValid) {
+      // Sun model with Earth albedo from nadir (JNANAM "Albedo compensation", eq. 76-81 without noise).
+      const Quat& q = mekf_.attitude();
+      const Vec3 s_B = rotate(q, eph.sun_I);
+      const Vec3 nadir_B = rotate(q, Vec3(-eph.r_I_m.normalized()));
+      const double aEff = e.albedoFactor * std::max(0.0, eph.sun_I.dot(eph.r_I_m.normalized()));
+      std::array<double, 6> c{};
+      Eigen::Matrix<double, 6, 3> dc = Eigen::Matrix<double, 6, 3>::Zero();
+      const auto& normals = photodiodeNormals_B();
+      for (std::size_t f = 0; f < 6; ++f) {
+        const Vec3& n = normals[f];
+        const double cs = n.dot(s_B), cn = n.dot(nadir_B);
+        if (cs > 0.0) {
+          c[f] += cs;
+          dc.row(static_cast<Eigen::Index>(f)) += s_B.cross(n).transpose();
+        }
+        if (cn > 0.0) {
+          c[f] += aEff * cn;
+          dc.row(static_cast<Eigen::Index>(f)) += aEff * nadir_B.cross(n).transpose();
+        }
+      }
+      const Vec3 u = combineFaces(c, params_.sensor.sunVectorMethod);
+      Mat3 du = Mat3::Zero();
+      for (int axis = 0; axis < 3; ++axis) {
+        const auto ip = static_cast<Eigen::Index>(2 * axis), im = ip + 1;
+        if (params_.sensor.sunVectorMethod == SunVectorMethod::OppositeFaceDifference) {
+          du.row(axis) = dc.row(ip) - dc.row(im);
+        } else {
+          du.row(axis) = c[static_cast<std::size_t>(ip)] >= c[static_cast<std::size_t>(im)] ? Eigen::RowVector3d(dc.row(ip))
+                                                                                             : Eigen::RowVector3d(-dc.row(im));
+        }
+      }
+      const double un = u.norm();
+      if (un > 1e-6) {
+        const Vec3 h = u / un;
+        Mat36 H = Mat36::Zero();
+        H.block<3, 3>(0, 0) = (Mat3::Identity() - h * h.transpose()) / un * du;
+        r = mekf_.updateGeneric(s.sun.sun_B, h, H, sigma, e.gateChi2);
+      }
+    } else {
+      r = mekf_.updateVector(s.sun.sun_B, eph.sun_I, sigma, e.gateChi2);
+    }
+    if (!r.accepted) {
+      ++out_.faults.sunGated;
+      out_.diagnostics |= kDiagSunGated;
+      rejected = true;
+    }
+  }
+  consecutiveRejects_ = rejected ? consecutiveRejects_ + 1 : 0;
+  if (!mekf_.healthy() || consecutiveRejects_ >= e.divergenceRejectCount) {
+    // Divergence: back to Wahba.
+    mekf_.reset();
+    bias_.reset();
+    consecutiveRejects_ = 0;
+    ++out_.faults.estimatorResets;
+    out_.diagnostics |= kDiagEstimatorReset;
+    out_.estimatorState = EstimatorState::Collecting;
+  }
+}
+
+const CycleOutputs& FlightCoreImpl::step(const CycleInputs& in) noexcept {
+  const FlightParameters& p = params_;
+  out_.diagnostics = 0;
+  out_.modeChanged = false;
+  ++out_.faults.cycles;
+
+  // Time and dt.
+  const double t = timelineSeconds(in.time.epochJdUtcDay, in.time.epochJdUtcFraction) +
+                   static_cast<double>(in.time.sinceEpoch_ns) * 1e-9;
+  const double jdFraction = in.time.epochJdUtcFraction + static_cast<double>(in.time.sinceEpoch_ns) * 1e-9 / 86400.0;
+  double dt = p.actuator.controlPeriod_s;
+  bool jump = !haveTime_;
+  if (haveTime_) {
+    const double d = t - lastTime_s_;
+    if (in.commands.timeSet || !(d > 0.0) || d > 5.0 * p.actuator.controlPeriod_s + 1.0) {
+      jump = true;
+    } else {
+      dt = d;
+    }
+  }
+  if (jump && haveTime_) {
+    ++out_.faults.timeJumps;
+    out_.diagnostics |= kDiagTimeJump;
+    bdot_.reset();
+    guidance_.reset();
+    ephemeris_.invalidate();
+  }
+  haveTime_ = true;
+  lastTime_s_ = t;
+
+  if (in.commands.profileValid) profile_ = in.commands.profile;
+
+  // Sensors.
+  const ProcessedSensors s = processSensors(in, p.sensor);
+  if (s.nanInInputs) {
+    ++out_.faults.nanDetected;
+    out_.diagnostics |= kDiagNanDetected;
+  }
+  if (!s.magUsable) { ++out_.faults.magUnusable; out_.diagnostics |= kDiagMagUnusable; }
+  if (!s.gyroUsable) { ++out_.faults.gyroUnusable; out_.diagnostics |= kDiagGyroUnusable; }
+  if (s.gyroSaturated) { ++out_.faults.gyroSaturated; out_.diagnostics |= kDiagGyroSaturated; }
+  if (!s.sunUsable) ++out_.faults.sunUnusable;
+  if (!s.gnssUsable) ++out_.faults.gnssUnusable;
+  if (s.batteryUsable && in.battery.stateOfCharge < p.mode.safeBatteryEnter) out_.diagnostics |= kDiagBatteryLow;
+
+  const bool safe = modes_.mode() == Mode::Safe;
+  // Ephemeris (not in Safe: "both sensors will be off").
+  EphemerisState eph = ephemeris_.state();
+  if (!safe) {
+    eph = ephemeris_.update(in.time.epochJdUtcDay, jdFraction, s.gnssUsable, in.gnss.r_E_m, in.gnss.v_E_mps, p.ephemeris);
+    if (eph.error) {
+      ++out_.faults.ephemerisErrors;
+      out_.diagnostics |= kDiagEphemerisError;
+    }
+  }
+  if (!eph.orbitValid) out_.diagnostics |= kDiagNoOrbit;
+
+  // B-dot estimator (eq. 32, eq. 3).
+  if (!safe && s.magUsable) {
+    bdot_.update(s.magField_B_T, dt, p.detumble.bdotFilterTimeConstant_s, p.detumble.rateFilterTimeConstant_s);
+  } else if (!s.magUsable) {
+    bdot_.reset();
+  }
+
+  // Sun and eclipse.
+  const bool sunVisible = s.sunUsable && s.sun.lit;
+  const bool modelEclipse = eph.orbitValid && eph.sunValid && p.ephemeris.useEclipseModel;
+  const bool eclipse = modelEclipse ? eph.shadow != astro::ShadowState::Sunlit : !sunVisible;
+  const bool sunForEstimator = sunVisible && !(modelEclipse && eph.shadow == astro::ShadowState::Umbra);
+
+  // Mode manager.
+  ModeInputs mi;
+  mi.dt = dt;
+  mi.batteryUsable = s.batteryUsable;
+  mi.stateOfCharge = in.battery.stateOfCharge;
+  mi.request = in.commands.modeRequest;
+  const bool gyroLaw = p.detumble.law == DetumbleLaw::GyroProjected;
+  mi.detumbleDiagnosticsOk = s.magUsable && (!gyroLaw || s.gyroUsable);
+  mi.nominalDiagnosticsOk = s.magUsable && s.gyroUsable && eph.orbitValid && eph.fieldValid && !s.nanInInputs;
+  mi.estimatorReady = mekf_.initialised();
+  const Vec3 biasNow = mekf_.initialised() ? mekf_.bias() : Vec3::Zero();
+  if (s.gyroUsable) {
+    mi.rateMagnitudeValid = true;
+    mi.rateMagnitude_radps = (s.omega_B_radps - biasNow).norm();
+  } else if (bdot_.ready()) {
+    mi.rateMagnitudeValid = true;
+    mi.rateMagnitude_radps = bdot_.omega_B().norm();
+  } else if (s.gyroSaturated) {
+    mi.rateMagnitudeValid = true;
+    mi.rateMagnitude_radps = in.gyro.range_radps;  // at least the full scale
+  }
+  mi.bdotRateValid = bdot_.ready();
+  mi.bdotRate_B_radps = bdot_.omega_B();
+  mi.nominalRateValid = s.gyroUsable || s.gyroSaturated;
+  mi.nominalRate_B_radps = s.gyroSaturated ? Vec3::Constant(in.gyro.range_radps) : Vec3(s.omega_B_radps - biasNow);
+  const Mode previous = modes_.mode();
+  const Mode mode = modes_.update(mi, p.mode);
+  out_.mode = mode;
+  out_.modeChanged = mode != previous;
+  if (out_.modeChanged) ++out_.faults.modeTransitions;
+
+  // Estimation: in Stand-by and Nominal, and in Detumbling once the rates are low (so that the
+  // initial state of the Nominal mode is ready when the trigger fires, JNANAM "Nominal mode").
+  const bool estimate = mode == Mode::Standby || mode == Mode::Nominal ||
+                        (mode == Mode::Detumbling && modes_.detumbleRateConditionMet());
+  if (estimate) {
+    runEstimator(s, eph, sunForEstimator, eclipse, dt);
+  } else {
+    mekf_.reset();
+    bias_.reset();
+    out_.estimatorState = EstimatorState::Off;
+  }
+  if (mekf_.initialised()) {
+    out_.q_BI = mekf_.attitude();
+    out_.gyroBias_B_radps = mekf_.bias();
+    out_.omega_BI_B_radps = s.gyroUsable ? mekf_.omegaEstimate(s.omega_B_radps) : out_.omega_BI_B_radps;
+    const Mat6& P = mekf_.covariance();
+    out_.attitudeSigma_rad = P.diagonal().head<3>().cwiseMax(0.0).cwiseSqrt();
+    if (P.diagonal().head<3>().maxCoeff() > 0.05 * 0.05) out_.diagnostics |= kDiagEstimatorNotConverged;
+  } else {
+    out_.q_BI = Quat::identity();
+    out_.gyroBias_B_radps.setZero();
+    out_.omega_BI_B_radps = s.gyroUsable ? s.omega_B_radps : (bdot_.ready() ? bdot_.omega_B() : Vec3::Zero());
+    out_.attitudeSigma_rad.setZero();
+    out_.diagnostics |= kDiagEstimatorNotConverged;
+  }
+
+  // Guidance (always computed when the orbit is known, for telemetry).
+  const TargetAttitude target = guidance_.update(profile_, eph, p.guidance, dt);
+  out_.profile = profile_.profile;
+  out_.q_TI = target.q_TI;
+  if (target.ok && mekf_.initialised()) {
+    out_.q_BT = conjugate(errorQuaternion(out_.q_BI, target.q_TI));
+    out_.attitudeError_rad = rotationAngle(out_.q_BT);
+    out_.omega_BT_B_radps = out_.omega_BI_B_radps - rotate(out_.q_BI, target.omega_TI_I);
+  } else {
+    out_.q_BT = Quat::identity();
+    out_.attitudeError_rad = 0.0;
+    out_.omega_BT_B_radps.setZero();
+  }
+
+  // Control and allocation.
+  Vec3 dipole = Vec3::Zero();
+  Vec3 torque = Vec3::Zero();
+  bool saturated = false;
+  if (mode == Mode::Detumbling && s.magUsable) {
+    Vec3 mRaw = Vec3::Zero();
+    if (!gyroLaw && bdot_.ready()) {
+      mRaw = bdotDipole(bdot_.bdot_B(), p.detumble.bdotGain_Am2PerTps);  // eq. 31
+    } else if (gyroLaw && s.gyroUsable) {
+      mRaw = gyroDetumbleDipole(s.omega_B_radps - biasNow, s.magField_B_T, effectiveDipoleLimit(p.actuator),
+                                p.detumble.gyroGain_Nms);  // eq. 3.4-3.6
+    }
+    const AllocationResult a = saturateDipole(mRaw, p.actuator);  // Algorithm 6 / eq. 83
+    dipole = a.dipole_B_Am2;
+    saturated = a.saturated;
+  } else if (mode == Mode::Nominal && s.magUsable && target.ok && mekf_.initialised()) {
+    const Quat dq = errorQuaternion(out_.q_BI, target.q_TI);  // eq. 34
+    torque = attitudeTorque(dq, out_.omega_BT_B_radps, p.control, eclipse);  // eq. 35 / 3.41
+    const AllocationResult a = allocateTorque(torque, s.magField_B_T, p.actuator);  // eq. 38, 82, 86, Alg. 6
+    dipole = a.dipole_B_Am2;
+    saturated = a.saturated;
+  }
+  out_.torqueCommand_B_Nm = torque;
+  out_.dipoleCommand_B_Am2 = dipole;
+  if (!finiteOutputs(out_)) {
+    ++out_.faults.nanDetected;
+    out_.diagnostics |= kDiagNanDetected;
+    out_.dipoleCommand_B_Am2.setZero();
+    out_.torqueCommand_B_Nm.setZero();
+    saturated = false;
+    if (!isFinite(out_.q_BI) || !out_.omega_BI_B_radps.allFinite()) {
+      mekf_.reset();
+      bias_.reset();
+      out_.q_BI = Quat::identity();
+      out_.omega_BI_B_radps.setZero();
+    }
+  }
+  if (saturated) {
+    ++out_.faults.dipoleSaturatedCycles;
+    out_.diagnostics |= kDiagDipoleSaturated;
+  }
+  const PwmCommand pwm = pwmFromDipole(out_.dipoleCommand_B_Am2, p.actuator);
+  out_.dutyFraction = pwm.dutyFraction;
+  out_.dutyPermille = pwm.dutyPermille;
+  out_.enableMask = pwm.enableMask;
+  out_.actuationWindow_ns = static_cast<std::int64_t>(std::llround(p.actuator.actuationWindow * p.actuator.controlPeriod_s * 1e9));
+  out_.torqueExpected_B_Nm = s.magUsable ? Vec3(out_.dipoleCommand_B_Am2.cross(s.magField_B_T)) : Vec3::Zero();  // eq. 33
+  const CoilTelemetry coils = coilTelemetry(out_.dipoleCommand_B_Am2, p.actuator);
+  out_.coilCurrent_A = coils.current_A;
+  out_.coilPower_W = coils.power_W;
+
+  // Telemetry.
+  out_.omegaBdot_B_radps = bdot_.omega_B();
+  out_.bdot_B_Tps = bdot_.bdot_B();
+  out_.eclipse = eclipse;
+  out_.sunVisible = sunVisible;
+  out_.sun_B = sunVisible ? s.sun.sun_B : Vec3::Zero();
+  out_.magField_B_T = s.magField_B_T;
+  out_.r_I_m = eph.r_I_m;
+  out_.magFieldRef_I_T = eph.magField_I_T;
+  out_.sunRef_I = eph.sun_I;
+  std::uint16_t v = 0;
+  if (s.magUsable) v |= kSensorMag;
+  if (s.gyroUsable) v |= kSensorGyro;
+  if (sunForEstimator) v |= kSensorSun;
+  if (s.gnssUsable) v |= kSensorGnss;
+  if (s.temperatureUsable) v |= kSensorTemperature;
+  if (s.batteryUsable) v |= kSensorBattery;
+  if (eph.orbitValid) v |= kSensorOrbit;
+  out_.sensorValidity = v;
+  return out_;
+}
+
+// ---- FlightCore ---------------------------------------------------------------------------------
+
+FlightCore::FlightCore(std::unique_ptr<FlightCoreImpl> impl) noexcept : impl_(std::move(impl)) {}
+FlightCore::FlightCore(FlightCore&&) noexcept = default;
+FlightCore& FlightCore::operator=(FlightCore&&) noexcept = default;
+FlightCore::~FlightCore() = default;
+
+tl::expected<FlightCore, ParamError> FlightCore::create(const FlightParameters& params, const astro::IgrfModel* igrf) {
+  if (auto ok = validate(params); !ok) return tl::unexpected<ParamError>(ok.error());
+  const astro::IgrfModel& model = igrf != nullptr ? *igrf : astro::IgrfModel::builtin();
+  auto impl = std::make_unique<FlightCoreImpl>(params, model);
+  impl->resetState();
+  return FlightCore(std::move(impl));
+}
+
+const CycleOutputs& FlightCore::step(const CycleInputs& inputs) noexcept { return impl_->step(inputs); }
+const CycleOutputs& FlightCore::outputs() const noexcept { return impl_->out_; }
+
+tl::expected<double, ParamError> FlightCore::getParameter(std::uint16_t id) const noexcept {
+  return adcs::flight::getParameter(impl_->params_, id);
+}
+
+tl::expected<void, ParamError> FlightCore::setParameter(std::uint16_t id, double value) noexcept {
+  FlightParameters candidate = impl_->params_;
+  if (auto r = adcs::flight::setParameter(candidate, id, value); !r) return r;
+  if (auto r = validate(candidate); !r) return r;
+  impl_->params_ = candidate;
+  return {};
+}
+
+tl::expected<void, ParamError> FlightCore::setParameters(const FlightParameters& params) noexcept {
+  if (auto r = validate(params); !r) return r;
+  impl_->params_ = params;
+  return {};
+}
+
+const FlightParameters& FlightCore::parameters() const noexcept { return impl_->params_; }
+
+tl::expected<void, TleError> FlightCore::uploadTle(std::string_view line1, std::string_view line2) {
+  const auto tle = astro::parseTle(line1, line2);
+  if (!tle) return tl::unexpected<TleError>(TleError{tle.error().field, tle.error().message});
+  const auto sgp4 = astro::Sgp4::create(*tle);
+  if (!sgp4) return tl::unexpected<TleError>(TleError{sgp4.error().field, sgp4.error().message});
+  impl_->ephemeris_.setPropagator(*sgp4);
+  return {};
+}
+
+bool FlightCore::hasTle() const noexcept { return impl_->ephemeris_.hasPropagator(); }
+
+void FlightCore::reset() noexcept { impl_->resetState(); }
+
+}  // namespace adcs::flight
