@@ -13,3 +13,15 @@ target_link_libraries(test_protocol_sdo PRIVATE adcs_protocol_codec GTest::gtest
 target_compile_definitions(test_protocol_sdo PRIVATE ADCS_TEST_DATA_DIR="${ADCS_TEST_DATA_DIR}")
 adcs_set_warnings(test_protocol_sdo)
 gtest_discover_tests(test_protocol_sdo PROPERTIES LABELS unit)
+
+# The DBC agrees with the C++ codec (canmatrix decodes frames written by the C++ encoder).
+add_test(NAME test_protocol_dbc_canmatrix
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/dbc_check.py
+                 --tool $<TARGET_FILE:adcs-icd> --dbc ${PROJECT_SOURCE_DIR}/protocol/icd/adcs.dbc)
+# The schedule stays under 10 % at 250 kbit/s with worst-case stuffing (sporadic allowance included).
+add_test(NAME test_protocol_busload_limit COMMAND $<TARGET_FILE:adcs-icd> busload --check --limit 0.10)
+# adcs-icd decode survives garbage input.
+add_test(NAME test_protocol_decode_robustness
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/decode_robustness.py $<TARGET_FILE:adcs-icd>)
+set_tests_properties(test_protocol_dbc_canmatrix test_protocol_busload_limit test_protocol_decode_robustness
+                     PROPERTIES LABELS unit)

@@ -7,9 +7,9 @@ namespace adcs::protocol {
 namespace {
 
 // 10 Hz: one control period (JNANAM "Sampling frequency": 10 Hz control cycle). 1 Hz: TIME, heartbeats,
-// GNSS, battery, MTQ status, fault counters. Sporadic allowances: EMCY and SDO (sized generously: one
-// EMCY per node per second, and an SDO TLE upload of 21 segments + initiate, request and response,
-// completed within one second = 44 frames/s).
+// GNSS, battery, MTQ status, fault counters. Sporadic allowances: EMCY and SDO (one EMCY per node per
+// second, which is far more than a healthy bus sees; SDO at 10 request + 10 response frames per second,
+// the pace the OBC tool keeps, so a 140-byte TLE upload of 21 segments takes ~2 s).
 constexpr ScheduledFrame kSchedule[] = {
     {cob::kSync, "sync", 1, 10.0, false},
     {cob::kMagnetometer, "magnetometer", 8, 10.0, false},
@@ -37,8 +37,8 @@ constexpr ScheduledFrame kSchedule[] = {
     {heartbeatCobId(NodeId::Mtq), "heartbeat_mtq", 1, 1.0, false},
     {heartbeatCobId(NodeId::Gnss), "heartbeat_gnss", 1, 1.0, false},
     {emcyCobId(NodeId::Adcs), "emcy (all 6 nodes, 1/s each)", 8, 6.0, true},
-    {cob::kAdcsSdoRequest, "sdo_request (TLE upload in 1 s)", 8, 22.0, true},
-    {cob::kAdcsSdoResponse, "sdo_response (TLE upload in 1 s)", 8, 22.0, true},
+    {cob::kAdcsSdoRequest, "sdo_request (paced 10/s)", 8, 10.0, true},
+    {cob::kAdcsSdoResponse, "sdo_response (10/s)", 8, 10.0, true},
 };
 
 }  // namespace
