@@ -38,6 +38,8 @@ add_subdirectory(plant)
 add_subdirectory(flight)
 add_subdirectory(daemon)
 add_subdirectory(bench)
+# The bench's analysis tools (issue 7) are a separate target that adcs-bench links as subcommands.
+add_subdirectory(bench/tools)
 if(ADCS_BUILD_TESTS OR ADCS_BUILD_FUZZERS OR ADCS_BUILD_BENCHMARKS)
   add_subdirectory(tests)
 endif()

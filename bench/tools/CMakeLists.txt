@@ -1,0 +1,1 @@
+# bench/tools: not built yet
