@@ -1,1 +1,16 @@
-# protocol/transport: not built yet
+# adcs_protocol_transport: the bus transports (SocketCAN, in-memory, UDP loopback), bus URIs and the
+# candump -L log. Linux + Boost.Asio + libsocketcan; uses the codec target only for CanFrame.
+add_library(adcs_protocol_transport STATIC
+  src/candump_log.cpp
+  src/common.cpp
+  src/kernel_frame.cpp
+  src/mem_bus.cpp
+  src/open_bus.cpp
+  src/socketcan_bus.cpp
+  src/udp_bus.cpp)
+target_include_directories(adcs_protocol_transport PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(adcs_protocol_transport
+  PUBLIC adcs_protocol_codec tl::expected Boost::boost Threads::Threads
+  PRIVATE PkgConfig::SOCKETCAN)
+target_compile_features(adcs_protocol_transport PUBLIC cxx_std_20)
+adcs_set_warnings(adcs_protocol_transport)
