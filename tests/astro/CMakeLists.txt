@@ -52,3 +52,8 @@ if(TARGET adcs-model)
     set_tests_properties(test_astro_model.rejects_${name} PROPERTIES LABELS unit WILL_FAIL TRUE)
   endforeach()
 endif()
+
+if(ADCS_BUILD_BENCHMARKS)
+  adcs_executable(bench_astro bench_astro.cpp)
+  target_link_libraries(bench_astro PRIVATE adcs_astro benchmark::benchmark)
+endif()
