@@ -41,7 +41,7 @@ class PlantImpl {
         tempSensor(c.spacecraft.sensors.temperature, c.seed, c.models.sensorNoise),
         sun(c.spacecraft.sensors.sunSensor, c.spacecraft.environment.solarFlux_W_m2, c.seed, c.models.sensorNoise),
         gnss(c.spacecraft.sensors.gnss, c.seed, c.models.sensorNoise), faultRng(c.seed, RngStream::Faults),
-        stuckDuty(c.actuatorFaults.size()) {
+        stuckDuty(c.actuatorFaults.size()), lastDuty(c.spacecraft.actuators.coils.size(), 0.0) {
     state.q_BI = quatNormalized(c.initial.q_BI);
     state.omega_BI_B = c.initial.omega_BI_B;
     env = ephemeris->at(0);
@@ -77,10 +77,13 @@ class PlantImpl {
         if (af.kind == ActuatorFaultKind::Open) {
           duty = 0.0;
         } else {
-          if (!stuckDuty[f]) stuckDuty[f] = af.stuckDuty.value_or(std::clamp(duty, -1.0, 1.0));
+          // The driver freezes the output it applied before the fault (or the scenario's duty).
+          if (!stuckDuty[f]) stuckDuty[f] = af.stuckDuty.value_or(lastDuty[k]);
           duty = *stuckDuty[f];
         }
       }
+      duty = std::clamp(duty, -1.0, 1.0);
+      lastDuty[k] = duty;
       const CoilOutput out = coilOutput(coil, duty, pwmPeriod);
       dipole_B[coil.axis] += out.dipole_Am2;
       truth.coilCurrent_A[k] = out.current_A;
@@ -293,6 +296,7 @@ class PlantImpl {
   GnssModel gnss;
   Rng faultRng;
   std::vector<std::optional<double>> stuckDuty;
+  std::vector<double> lastDuty;  // per coil, the duty applied in the previous substep
   RigidState state;
   EnvironmentSample env;
   Eigen::Vector3d dipole_B = Eigen::Vector3d::Zero();

@@ -93,8 +93,9 @@ struct MagnetometerConfig {
   double scaleErrorBound = 0.0;        // drawn uniform, diagonal of A in eq. 71
   double misalignmentBound_rad = 0.0;  // drawn uniform, small-angle off-diagonal part of A in eq. 71
   double sensitivityTempDrift_per_K = 0.0001;  // BMX160 table +-0.01 %/K, drawn sign per axis
-  // Field added at the sensor by the magnetorquers, per unit of coil dipole: b_S += C * m_B [T/(A m^2)].
-  Eigen::Matrix3d mtqCoupling_T_per_Am2 = Eigen::Matrix3d::Identity() * 1.0e-5;
+  // Field added at the sensor by the energised magnetorquers, per unit of coil dipole: b_S += C * m_B
+  // [T/(A m^2)]. Off by default (no geometry in the seeds); docs/plant.md gives the dipole-field scale.
+  Eigen::Matrix3d mtqCoupling_T_per_Am2 = Eigen::Matrix3d::Zero();
 };
 
 enum class GyroRange : std::uint8_t { Dps125 = 0, Dps250, Dps500, Dps1000, Dps2000 };
@@ -240,7 +241,7 @@ struct ActuatorFault {
   ActuatorFaultKind kind = ActuatorFaultKind::Open;
   double start_s = 0.0;
   double end_s = 1.0e300;
-  std::optional<double> stuckDuty;  // Stuck: duty held; empty = the duty at fault onset
+  std::optional<double> stuckDuty;  // Stuck: duty held; empty = the duty applied just before onset
 };
 
 // ---------------------------------------------------------------- the whole plant configuration
