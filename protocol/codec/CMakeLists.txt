@@ -13,3 +13,8 @@ target_include_directories(adcs_protocol_codec PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 target_link_libraries(adcs_protocol_codec PUBLIC tl::expected)
 target_compile_features(adcs_protocol_codec PUBLIC cxx_std_20)
 adcs_set_warnings(adcs_protocol_codec)
+# In the clang fuzz tree every decoder is coverage-instrumented and sanitised (tests/fuzz).
+if(ADCS_BUILD_FUZZERS AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  target_compile_options(adcs_protocol_codec PRIVATE -fsanitize=fuzzer-no-link,address,undefined
+                                                     -fno-sanitize-recover=all -fno-omit-frame-pointer)
+endif()

@@ -41,8 +41,12 @@ tl::expected<Initiate, SdoFrameError> decodeInitiate(const P& p) {
   const std::uint8_t n = static_cast<std::uint8_t>((b >> 2) & 0x03);
   Initiate r{e, s, 0, {p[4], p[5], p[6], p[7]}};
   if (e) {
-    if (s) r.size = 4u - n;
-    else if (n != 0) return err(SdoFrameErrc::ReservedBits);
+    if (s) {
+      r.size = 4u - n;
+      for (std::size_t i = r.size; i < 4; ++i) r.data[i] = 0;  // bytes without data carry no meaning
+    } else if (n != 0) {
+      return err(SdoFrameErrc::ReservedBits);
+    }
   } else {
     if (n != 0) return err(SdoFrameErrc::ReservedBits);
     r.size = s ? u32At4(p) : 0;
