@@ -88,9 +88,20 @@ tl::expected<std::unique_ptr<UdpBus>, BusError> UdpBus::open(std::uint16_t baseP
                     "; no arbitration, no error frames, no CAN timing)");
   }
   auto bus = std::unique_ptr<UdpBus>(new UdpBus(fd, basePort, bound, std::move(options)));
+  // Discovery: every other port of the bus that cannot be bound is taken by a node already there; they
+  // become peers at once and hear our HELLO (nodes that come later find us the same way).
   for (int slot = 0; slot < kUdpBusSlots; ++slot) {
     const auto port = static_cast<std::uint16_t>(basePort + slot);
-    if (port != bound) bus->sendControl(kHello, port);
+    if (port == bound) continue;
+    const int probe = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+    if (probe < 0) break;
+    const sockaddr_in a = loopback(port);
+    const bool taken = ::bind(probe, reinterpret_cast<const sockaddr*>(&a), sizeof(a)) != 0 && errno == EADDRINUSE;
+    ::close(probe);
+    if (taken) {
+      bus->peers_.push_back(port);
+      bus->sendControl(kHello, port);
+    }
   }
   return bus;
 }

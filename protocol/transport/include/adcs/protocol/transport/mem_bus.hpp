@@ -22,7 +22,7 @@ struct MemFaults {
   std::chrono::nanoseconds delay{0};  // every delivery becomes visible this long after send
   std::uint64_t seed = 1;
   // Which deliveries the faults apply to (sender name, receiver name, frame); empty: all.
-  std::function<bool(std::string_view from, std::string_view to, const CanFrame&)> applies;
+  std::function<bool(std::string_view from, std::string_view to, const CanFrame&)> applies{};
 };
 
 class MemBusHub : public std::enable_shared_from_this<MemBusHub> {

@@ -1,8 +1,8 @@
 #pragma once
 // UDP loopback fallback for hosts without CAN (docs/transports.md). `udp:PORT` is one bus made of the
-// 16 ports PORT..PORT+15 on 127.0.0.1 only: each node binds the first free one, announces itself to the
-// others (HELLO, answered by HELLO-ACK), and sends every frame as one datagram to each known peer; BYE on
-// close. No hub process, no multicast, no other address: datagrams from anywhere but 127.0.0.1 and the
+// 16 ports PORT..PORT+15 on 127.0.0.1 only: each node binds the first free one, takes every other port
+// of the range that is in use as a peer (a bind probe), announces itself to them (HELLO, answered by
+// HELLO-ACK), and sends every frame as one datagram to each known peer; BYE on close. No hub process, no multicast, no other address: datagrams from anywhere but 127.0.0.1 and the
 // bus's ports are ignored. Each datagram carries a struct can_frame (16 bytes) behind an 8-byte header.
 // Receive timestamps are the kernel's (SO_TIMESTAMPNS, CLOCK_REALTIME). Opening one logs a warning
 // through BusOptions::log (the fallback is always announced).
