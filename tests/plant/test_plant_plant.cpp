@@ -5,6 +5,10 @@
 #include <cmath>
 #include <cstring>
 
+#include "adcs/astro/frames.hpp"
+#include "adcs/astro/gmst.hpp"
+#include "adcs/astro/igrf.hpp"
+#include "adcs/astro/time.hpp"
 #include "adcs/plant/config_loader.hpp"
 #include "adcs/plant/disturbances.hpp"
 #include "adcs/plant/plant.hpp"
@@ -50,6 +54,21 @@ TEST(PlantPlant, JnanamDefaultEnvironmentIsPlausible) {
   EXPECT_NEAR(t.julianDateUtc, 2460127.5, 1e-9);            // 2023-07-02 00:00 UTC
   // TEME -> ECEF velocity: |v_E| differs from |v_I| by about omega_E r.
   EXPECT_LT(std::abs(t.v_E.norm() - t.v_I.norm()), 7.3e-5 * t.r_I.norm() + 1.0);
+}
+
+// ECEF truth against astro's own TEME -> ECEF conversions at the same instant.
+TEST(PlantPlant, EcefTruthMatchesAstroFrames) {
+  Plant p = make(config(""));
+  for (int k = 0; k < 37; ++k) p.advance(MtqCommand{});
+  const Truth& t = p.truth();
+  const double gmst = astro::gmstRad(t.julianDateUtc);
+  EXPECT_LT((t.r_E - astro::ecefFromTemePosition(t.r_I, gmst)).norm(), 1e-3);
+  EXPECT_LT((t.v_E - astro::ecefFromTemeVelocity(t.r_I, t.v_I, gmst)).norm(), 1e-6);
+  // And the field against IGRF evaluated directly in ECEF.
+  const auto year = astro::decimalYear(astro::JulianDate{2460127.5, 0.0});
+  const auto coeffs = astro::IgrfModel::builtin().coefficientsAt(*year);
+  const auto bE = coeffs->fieldEcef(t.r_E);
+  EXPECT_LT((astro::dcmEcefFromTeme(gmst).transpose() * *bE - t.magField_I).norm(), 1e-12 + 1e-6 * bE->norm());
 }
 
 TEST(PlantPlant, BitIdenticalRerunAndSeedMatters) {
@@ -129,6 +148,10 @@ TEST(PlantPlant, LoggedTorquesMatchModels) {
   EXPECT_NEAR(t.totalCoilPower_W, 5.0 * 0.1 * (0.5 + 2 * 0.5 + 2 * 0.25), 1e-12);  // eq. 89-90
   // The logged torque is m x b at the substep start; b_B changes little in 10 ms.
   EXPECT_LT((t.torques.magnetorquer_B - m.cross(t.magField_B)).norm(), 1e-3 * t.torques.magnetorquer_B.norm());
+  // Gravity gradient, J eq. 56 with table 4.1's tensor and table 4.3's mu on the logged state.
+  const Eigen::Vector3d nadir_B = -(dcmFromQuat(t.q_BI) * t.r_I).normalized();
+  const Eigen::Vector3d expectedGg = gravityGradientTorque(6.67384e-11 * 5.974e24, nadir_B, t.r_I.norm(), c.spacecraft.mass.inertia_B);
+  EXPECT_LT((t.torques.gravityGradient_B - expectedGg).norm(), 1e-3 * expectedGg.norm());
   // Gravity gradient magnitude scale: 3 w0^2 dJ ~ 3 * 1.2e-6 * 5.6e-3 = 2e-8 N m at most.
   EXPECT_LT(t.torques.gravityGradient_B.norm(), 2.1e-8);
   EXPECT_GT(t.torques.gravityGradient_B.norm(), 0.0);
