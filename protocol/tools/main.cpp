@@ -9,6 +9,7 @@
 
 #include "adcs/protocol/codec.hpp"
 #include "adcs/protocol/frame_text.hpp"
+#include "adcs/protocol/object_dictionary.hpp"
 #include "adcs/protocol/schedule.hpp"
 #include "examples.hpp"
 #include "signals_json.hpp"
@@ -43,6 +44,26 @@ int runBusload(bool perFrame, bool check, double limit) {
                    100 * limit);
       return 1;
     }
+  }
+  return 0;
+}
+
+int runOd() {
+  std::printf("| index | sub | name | type | access | raw range | scale | unit | description |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|\n");
+  for (const auto& e : adcsObjectDictionary()) {
+    std::string range;
+    if (e.type == OdType::VisibleString) {
+      range = "<= " + std::to_string(e.maxSize) + " bytes";
+    } else if (e.access == OdAccess::Const) {
+      range = "= " + std::to_string(e.minRaw);
+    } else {
+      range = std::to_string(e.minRaw) + " .. " + std::to_string(e.maxRaw);
+    }
+    std::printf("| 0x%04X | %u | %s | %s | %s | %s | %g | %s | %s |\n", e.index, e.subindex,
+                std::string(e.name).c_str(), std::string(toString(e.type)).c_str(),
+                std::string(toString(e.access)).c_str(), range.c_str(), e.scale, std::string(e.unit).c_str(),
+                std::string(e.description).c_str());
   }
   return 0;
 }
@@ -99,6 +120,7 @@ int main(int argc, char** argv) {
       "Examples:\n"
       "  adcs-icd busload                 bus load at 1 Mbit/s, 500 and 250 kbit/s (worst-case stuffing)\n"
       "  adcs-icd busload --frames        ... plus the per-frame schedule\n"
+      "  adcs-icd od                      the ADCS object dictionary as a markdown table\n"
       "  adcs-icd encode > cycle.log      one example cycle as candump -L lines\n"
       "  adcs-icd encode --random 1000 --seed 7\n"
       "  adcs-icd decode < bus.log        physical values as JSON lines, errors as lines\n"
@@ -129,7 +151,10 @@ int main(int argc, char** argv) {
   auto* dec = app.add_subcommand("decode", "read candump -L lines or ID#HEX from stdin, print JSON lines");
   dec->add_flag("--strict", strict, "exit 1 if any line was not a valid frame of the ICD");
 
+  auto* odCmd = app.add_subcommand("od", "print the ADCS object dictionary (markdown table)");
+
   CLI11_PARSE(app, argc, argv);
+  if (*odCmd) return runOd();
   if (*busload) return runBusload(perFrame, check, limit);
   if (*enc) return runEncode(randomCount, seed, iface, t0);
   if (*dec) return runDecode(strict);

@@ -23,5 +23,14 @@ add_test(NAME test_protocol_busload_limit COMMAND $<TARGET_FILE:adcs-icd> busloa
 # adcs-icd decode survives garbage input.
 add_test(NAME test_protocol_decode_robustness
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/decode_robustness.py $<TARGET_FILE:adcs-icd>)
+# docs/icd.md carries the code's bus-load and object-dictionary tables verbatim.
+add_test(NAME test_protocol_doc_tables
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/doc_tables_check.py $<TARGET_FILE:adcs-icd>
+                 ${PROJECT_SOURCE_DIR}/docs/icd.md)
 set_tests_properties(test_protocol_dbc_canmatrix test_protocol_busload_limit test_protocol_decode_robustness
-                     PROPERTIES LABELS unit)
+                     test_protocol_doc_tables PROPERTIES LABELS unit)
+
+if(ADCS_BUILD_BENCHMARKS)
+  adcs_executable(bench_protocol bench_protocol.cpp)
+  target_link_libraries(bench_protocol PRIVATE adcs_protocol_codec benchmark::benchmark)
+endif()

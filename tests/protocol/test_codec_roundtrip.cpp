@@ -23,7 +23,7 @@ T roundTrip(const T& m) {
   return std::get<T>(*d);
 }
 
-class RoundTrip : public ::testing::Test {
+class ProtocolRoundTrip : public ::testing::Test {
  protected:
   std::mt19937_64 rng{20261213};
   double uni(double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); }
@@ -31,7 +31,7 @@ class RoundTrip : public ::testing::Test {
   static constexpr int kN = 20'000;
 };
 
-TEST_F(RoundTrip, Magnetometer) {
+TEST_F(ProtocolRoundTrip, Magnetometer) {
   for (int i = 0; i < kN; ++i) {
     MagnetometerSample m{{uni(-9.8e-3, 9.8e-3), uni(-65e-6, 65e-6), uni(-1e-6, 1e-6)}, {true, false, true, false}, sync()};
     const auto d = roundTrip(m);
@@ -41,7 +41,7 @@ TEST_F(RoundTrip, Magnetometer) {
   }
 }
 
-TEST_F(RoundTrip, GyroEveryRange) {
+TEST_F(ProtocolRoundTrip, GyroEveryRange) {
   for (auto r : {GyroRange::Dps125, GyroRange::Dps250, GyroRange::Dps500, GyroRange::Dps1000, GyroRange::Dps2000}) {
     const double fs = gyroFullScale_radps(r);
     const double lsb = (std::numbers::pi / 180.0) / gyroSensitivity_LsbPerDps(r);
@@ -55,7 +55,7 @@ TEST_F(RoundTrip, GyroEveryRange) {
   }
 }
 
-TEST_F(RoundTrip, SunSensorSampleThroughAssembler) {
+TEST_F(ProtocolRoundTrip, SunSensorSampleThroughAssembler) {
   SunSensorAssembler asm_;
   for (int i = 0; i < kN / 10; ++i) {
     SunSensorSample s;
@@ -81,7 +81,7 @@ TEST_F(RoundTrip, SunSensorSampleThroughAssembler) {
   }
 }
 
-TEST_F(RoundTrip, SunAssemblerRestartsOnNewCycle) {
+TEST_F(ProtocolRoundTrip, SunAssemblerRestartsOnNewCycle) {
   SunSensorAssembler a;
   SunSensorSample s;
   s.syncCounter = 4;
@@ -94,7 +94,7 @@ TEST_F(RoundTrip, SunAssemblerRestartsOnNewCycle) {
   EXPECT_FALSE(a.add(g[0]));  // counter 4 again restarts
 }
 
-TEST_F(RoundTrip, GnssFix) {
+TEST_F(ProtocolRoundTrip, GnssFix) {
   GnssFixAssembler a;
   for (int i = 0; i < kN / 10; ++i) {
     GnssFix fix{{uni(-8e6, 8e6), uni(-8e6, 8e6), uni(-8e6, 8e6)},
@@ -113,7 +113,7 @@ TEST_F(RoundTrip, GnssFix) {
   }
 }
 
-TEST_F(RoundTrip, AdcsTelemetryAndQuaternionResolution) {
+TEST_F(ProtocolRoundTrip, AdcsTelemetryAndQuaternionResolution) {
   double worstAngle_rad = 0.0;
   for (int i = 0; i < kN; ++i) {
     std::array<double, 4> q{uni(-1, 1), uni(-1, 1), uni(-1, 1), uni(-1, 1)};
@@ -153,7 +153,7 @@ TEST_F(RoundTrip, AdcsTelemetryAndQuaternionResolution) {
   }
 }
 
-TEST_F(RoundTrip, MtqBatteryTemperature) {
+TEST_F(ProtocolRoundTrip, MtqBatteryTemperature) {
   for (int i = 0; i < kN; ++i) {
     MtqCommand c{{uni(-1, 1), uni(-1, 1), uni(-1, 1)}, {(rng() & 1) != 0, (rng() & 2) != 0, (rng() & 4) != 0}, sync()};
     const auto d = roundTrip(c);
@@ -174,7 +174,7 @@ TEST_F(RoundTrip, MtqBatteryTemperature) {
   }
 }
 
-TEST_F(RoundTrip, OutOfRangeSaturatesNeverWrapsNorHitsReserved) {
+TEST_F(ProtocolRoundTrip, OutOfRangeSaturatesNeverWrapsNorHitsReserved) {
   const double inf = std::numeric_limits<double>::infinity();
   const auto m = roundTrip(MagnetometerSample{{1.0, -1.0, inf}, {}, 1});
   EXPECT_NEAR(m.magField_S[0], 32767 * 0.3e-6, 1e-12);

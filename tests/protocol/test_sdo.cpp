@@ -46,7 +46,7 @@ class FakeStore : public OdHandler {
   }
 };
 
-class Sdo : public ::testing::Test {
+class ProtocolSdo : public ::testing::Test {
  protected:
   FakeStore store;
   SdoServer server{NodeId::Adcs, adcsObjectDictionary(), store};
@@ -137,7 +137,7 @@ TEST(ProtocolSdoFrames, ReservedAndUnsupportedCommands) {
   EXPECT_EQ(decodeSdoServerPdu(frameOf("590#6100200000000000").data).error().code, SdoFrameErrc::ReservedBits);
 }
 
-TEST_F(Sdo, ExpeditedWriteAndReadBack) {
+TEST_F(ProtocolSdo, ExpeditedWriteAndReadBack) {
   const std::uint8_t nominal = 2;
   auto s = download(od::kModeRequest, std::span(&nominal, 1));
   EXPECT_EQ(s.state, SdoTransferState::Completed);
@@ -150,14 +150,14 @@ TEST_F(Sdo, ExpeditedWriteAndReadBack) {
   EXPECT_EQ(server.counters().completedUploads, 1u);
 }
 
-TEST_F(Sdo, ConstEntriesAnsweredFromTheTable) {
+TEST_F(ProtocolSdo, ConstEntriesAnsweredFromTheTable) {
   auto s = upload({0x2100, 0});
   ASSERT_EQ(s.state, SdoTransferState::Completed);
   EXPECT_EQ(client.uploadedData()[0], 12);
   EXPECT_EQ(store.writes, 0);
 }
 
-TEST_F(Sdo, ScaledParameterThroughPhysicalHelpers) {
+TEST_F(ProtocolSdo, ScaledParameterThroughPhysicalHelpers) {
   const OdEntry* kp = findOdEntry(adcsObjectDictionary(), {od::kControllerParams, 2});
   ASSERT_NE(kp, nullptr);
   auto raw = odRawFromPhysical(*kp, 161e-5);  // JNANAM Kp_gain y
@@ -171,7 +171,7 @@ TEST_F(Sdo, ScaledParameterThroughPhysicalHelpers) {
   EXPECT_EQ(odRawFromPhysical(*kp, -1.0).error(), SdoAbortCode::ValueTooLow);
 }
 
-TEST_F(Sdo, SegmentedTleUploadReplacesTheActiveOneAndReadsBack) {
+TEST_F(ProtocolSdo, SegmentedTleUploadReplacesTheActiveOneAndReadsBack) {
   const std::string tle = kIss1 + "\n" + kIss2 + "\n";
   ASSERT_EQ(tle.size(), 140u);
   auto s = downloadText(od::kTleUpload, tle);
@@ -185,7 +185,7 @@ TEST_F(Sdo, SegmentedTleUploadReplacesTheActiveOneAndReadsBack) {
   EXPECT_EQ(std::string(got.begin(), got.end()), tle);
 }
 
-TEST_F(Sdo, TleWithBadChecksumIsRefusedAndTheActiveOneKept) {
+TEST_F(ProtocolSdo, TleWithBadChecksumIsRefusedAndTheActiveOneKept) {
   store.at(0x3100, 2) = {'o', 'l', 'd'};
   std::string bad = kIss1 + "\n" + kIss2;
   bad[68] = '0';  // wrong checksum on line 1
@@ -197,7 +197,7 @@ TEST_F(Sdo, TleWithBadChecksumIsRefusedAndTheActiveOneKept) {
   EXPECT_EQ(store.at(0x3100, 2), (std::vector<std::uint8_t>{'o', 'l', 'd'}));
 }
 
-TEST_F(Sdo, AccessSizeAndRangeAborts) {
+TEST_F(ProtocolSdo, AccessSizeAndRangeAborts) {
   const std::uint8_t five = 5;
   EXPECT_EQ(*download(od::kModeRequest, std::span(&five, 1)).abortCode, toRaw(SdoAbortCode::ValueTooHigh));
   const std::uint8_t one = 1;
@@ -214,7 +214,7 @@ TEST_F(Sdo, AccessSizeAndRangeAborts) {
   EXPECT_EQ(store.writes, 0);
 }
 
-TEST_F(Sdo, ToggleErrorAbortsTheDownload) {
+TEST_F(ProtocolSdo, ToggleErrorAbortsTheDownload) {
   auto first = reply(request(SdoInitiateDownload{od::kTleUpload, false, true, 14, {}}));
   ASSERT_TRUE(std::holds_alternative<SdoInitiateDownloadResponse>(first));
   auto ok = reply(request(SdoDownloadSegment{false, false, 7, {}}));
@@ -225,14 +225,14 @@ TEST_F(Sdo, ToggleErrorAbortsTheDownload) {
   EXPECT_EQ(store.writes, 0);
 }
 
-TEST_F(Sdo, ToggleErrorAbortsTheUpload) {
+TEST_F(ProtocolSdo, ToggleErrorAbortsTheUpload) {
   store.at(0x3100, 2) = std::vector<std::uint8_t>(kIss1.begin(), kIss1.end());
   ASSERT_TRUE(std::holds_alternative<SdoInitiateUploadResponse>(reply(request(SdoInitiateUpload{od::kTleActive}))));
   ASSERT_TRUE(std::holds_alternative<SdoUploadSegment>(reply(request(SdoUploadSegmentRequest{false}))));
   EXPECT_EQ(abortCodeOf(request(SdoUploadSegmentRequest{false})), toRaw(SdoAbortCode::ToggleBitNotAlternated));
 }
 
-TEST_F(Sdo, TruncatedSegmentedTransfer) {
+TEST_F(ProtocolSdo, TruncatedSegmentedTransfer) {
   // Declares 140 bytes, ends (c = 1) after 14.
   reply(request(SdoInitiateDownload{od::kTleUpload, false, true, 140, {}}));
   reply(request(SdoDownloadSegment{false, false, 7, {}}));
@@ -240,7 +240,7 @@ TEST_F(Sdo, TruncatedSegmentedTransfer) {
   EXPECT_EQ(store.writes, 0);
 }
 
-TEST_F(Sdo, OversizedSegmentedTransfers) {
+TEST_F(ProtocolSdo, OversizedSegmentedTransfers) {
   // Declared size beyond the entry (141 max).
   EXPECT_EQ(abortCodeOf(request(SdoInitiateDownload{od::kTleUpload, false, true, 300, {}})), toRaw(SdoAbortCode::LengthTooHigh));
   // Declared 10, sends 14.
@@ -261,7 +261,7 @@ TEST_F(Sdo, OversizedSegmentedTransfers) {
   EXPECT_EQ(store.writes, 0);
 }
 
-TEST_F(Sdo, AbortedByTheClientMidTransfer) {
+TEST_F(ProtocolSdo, AbortedByTheClientMidTransfer) {
   reply(request(SdoInitiateDownload{od::kTleUpload, false, true, 140, {}}));
   reply(request(SdoDownloadSegment{false, false, 7, {}}));
   EXPECT_FALSE(server.onFrame(request(SdoAbortTransfer{od::kTleUpload, toRaw(SdoAbortCode::GeneralError)}), now));
@@ -272,7 +272,7 @@ TEST_F(Sdo, AbortedByTheClientMidTransfer) {
   EXPECT_EQ(store.writes, 0);
 }
 
-TEST_F(Sdo, ServerTimesOutAnIdleTransfer) {
+TEST_F(ProtocolSdo, ServerTimesOutAnIdleTransfer) {
   reply(request(SdoInitiateDownload{od::kTleUpload, false, true, 140, {}}));
   EXPECT_FALSE(server.poll(now + kSdoDefaultTimeout_ns).has_value());  // exactly at the limit: still alive
   auto a = server.poll(now + kSdoDefaultTimeout_ns + 1);
@@ -282,7 +282,7 @@ TEST_F(Sdo, ServerTimesOutAnIdleTransfer) {
   EXPECT_FALSE(server.busy());
 }
 
-TEST_F(Sdo, ClientTimesOutASilentServer) {
+TEST_F(ProtocolSdo, ClientTimesOutASilentServer) {
   ASSERT_TRUE(client.startUpload(od::kCurrentMode, 0).has_value());
   EXPECT_EQ(client.poll(kSdoDefaultTimeout_ns).state, SdoTransferState::InProgress);
   auto s = client.poll(kSdoDefaultTimeout_ns + 1);
@@ -293,7 +293,7 @@ TEST_F(Sdo, ClientTimesOutASilentServer) {
   EXPECT_FALSE(s.abortedByServer);
 }
 
-TEST_F(Sdo, ClientRejectsAWrongToggleAndOversizedUpload) {
+TEST_F(ProtocolSdo, ClientRejectsAWrongToggleAndOversizedUpload) {
   ASSERT_TRUE(client.startUpload(od::kTleActive, 0).has_value());
   auto s = client.onFrame(makeSdoResponseFrame(NodeId::Adcs, SdoInitiateUploadResponse{od::kTleActive, false, true, 10, {}}), 1);
   ASSERT_TRUE(s.toSend.has_value());
@@ -312,7 +312,7 @@ TEST_F(Sdo, ClientRejectsAWrongToggleAndOversizedUpload) {
   EXPECT_EQ(*s.abortCode, toRaw(SdoAbortCode::LengthTooLow));
 }
 
-TEST_F(Sdo, ClientReportsAServerAbortAndIgnoresOtherNodes) {
+TEST_F(ProtocolSdo, ClientReportsAServerAbortAndIgnoresOtherNodes) {
   ASSERT_TRUE(client.startUpload({0x5555, 0}, 0).has_value());
   auto other = makeSdoResponseFrame(NodeId::Gnss, SdoAbortTransfer{{0x5555, 0}, 1});
   EXPECT_EQ(client.onFrame(other, 1).state, SdoTransferState::InProgress);
@@ -323,7 +323,7 @@ TEST_F(Sdo, ClientReportsAServerAbortAndIgnoresOtherNodes) {
   EXPECT_EQ(client.startDownload(od::kModeRequest, {}, 3).error(), SdoClientErrc::EmptyData);
 }
 
-TEST_F(Sdo, ServerAnswersGarbageWithAbortsAndIgnoresForeignFrames) {
+TEST_F(ProtocolSdo, ServerAnswersGarbageWithAbortsAndIgnoresForeignFrames) {
   EXPECT_EQ(abortCodeOf(frameOf("610#C000310100000000")), toRaw(SdoAbortCode::InvalidCommand));  // block transfer
   EXPECT_EQ(abortCodeOf(frameOf("610#6000000000000000")), toRaw(SdoAbortCode::InvalidCommand));  // segment, idle
   EXPECT_FALSE(server.onFrame(frameOf("611#4000200000000000"), now).has_value());                 // other node

@@ -134,7 +134,7 @@ struct GyroSample {  // COB 0x291, DLC 8
 };
 
 // BMX160 temperature: 0.002 K/LSB (JNANAM "Temperature sensor"), 0 counts = 23 degC (BMX160
-// datasheet register 0x20-0x21), range 257.6..361.7 K i.e. covers -40..85 degC; -32768 reserved (invalid).
+// datasheet register 0x20-0x21), range 230.6..361.7 K i.e. covers -40..85 degC; -32768 reserved (invalid).
 struct ImuTemperature {  // COB 0x391, DLC 4
   double temperature_K = 296.15;
   SensorStatus status;
