@@ -89,6 +89,9 @@ GyroscopeReading GyroscopeModel::sample(const Eigen::Vector3d& omega_B, double t
   m.diagonal() += sensDrift_ * dT;
   Eigen::Vector3d w = m * omega_B + offset_ + offsetDrift_ * dT + fault.offset + fault.spike;
   if (random_ && dt_s > 0.0) {
+    // White noise is band-limited by the sensor: the sample interval in eq. 74 is at least the 1 ms of the
+    // BMX160's 1 kHz-class output filter, so very short advance() calls do not blow the noise up.
+    dt_s = std::max(dt_s, 1e-3);
     const double su = cfg_.biasRandomWalk_rad_s2_sqrtHz, sv = cfg_.arwDensity_rad_s_sqrtHz;
     const Eigen::Vector3d betaOld = beta_;
     beta_ += su * std::sqrt(dt_s) * normal3(rng_);                                   // eq. 75
