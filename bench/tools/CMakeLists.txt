@@ -1,1 +1,20 @@
-# bench/tools: not built yet
+# bench/tools: the analysis subcommands of adcs-bench (issue 7): metrics, report, busload.
+# Depends on protocol (codec) and the bench's metric definitions (adcs_bench_support), never on plant/ or
+# flight/ (ARCHITECTURE.md). The report's plotting script runs under /usr/bin/python3 (matplotlib, Agg).
+add_library(adcs_bench_tools STATIC
+  src/error_metric.cpp
+  src/json_merge.cpp
+  src/run_data.cpp
+  src/metrics_tool.cpp
+  src/subcommands.cpp)
+target_include_directories(adcs_bench_tools PUBLIC include)
+target_link_libraries(adcs_bench_tools PUBLIC adcs_bench_support adcs_protocol_codec CLI11::CLI11 tl::expected
+                                       PRIVATE PkgConfig::TOMLPP spdlog::spdlog)
+target_compile_definitions(adcs_bench_tools PRIVATE
+  ADCS_REPORT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/report.py")
+adcs_set_warnings(adcs_bench_tools)
+
+# Stand-alone host of the same subcommands (the lead registers them in adcs-bench at integration).
+add_executable(adcs-bench-tools app/tools_main.cpp)
+target_link_libraries(adcs-bench-tools PRIVATE adcs_bench_tools)
+adcs_set_warnings(adcs-bench-tools)

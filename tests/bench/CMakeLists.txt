@@ -1,1 +1,9 @@
-# tests/bench: not built yet
+# tests/bench: the analysis tools of adcs-bench (bench/tools).
+add_executable(test_bench_tools
+  test_error_metric.cpp
+  test_json_merge.cpp
+  test_metrics_tool.cpp)
+target_link_libraries(test_bench_tools PRIVATE adcs_bench_tools GTest::gtest_main)
+target_compile_definitions(test_bench_tools PRIVATE ADCS_BENCH_TOOLS_EXE="$<TARGET_FILE:adcs-bench-tools>")
+adcs_set_warnings(test_bench_tools)
+gtest_discover_tests(test_bench_tools PROPERTIES LABELS unit)
