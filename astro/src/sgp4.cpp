@@ -754,6 +754,16 @@ const char* sgp4ErrorMessage(int sgp4Code) noexcept {
 
 Result<Sgp4> Sgp4::create(const Tle& tle, GravityModel gravity, OpsMode mode) {
   if (!allFinite(tle)) return makeError(ErrorCode::NotFinite, "tle", "TLE element is NaN or infinite");
+  // Elements that parseTle rejects, checked again for hand-built Tle values (no NaN/inf downstream).
+  if (tle.meanMotion_revPerDay <= 0.0) {
+    return makeError(ErrorCode::OutOfRange, "tle.meanMotion", "mean motion must be positive");
+  }
+  if (tle.eccentricity < 0.0 || tle.eccentricity >= 1.0) {
+    return makeError(ErrorCode::OutOfRange, "tle.eccentricity", "eccentricity outside [0, 1)");
+  }
+  if (tle.inclination_deg < 0.0 || tle.inclination_deg > 180.0) {
+    return makeError(ErrorCode::OutOfRange, "tle.inclination", "inclination outside [0, 180] deg");
+  }
 
   Sgp4 s;
   s.epochUtc_ = tle.epochUtc;
@@ -931,6 +941,11 @@ Result<TemeStateKm> Sgp4::propagateKm(double tsince_min) const {
   const int code = sgp4Core(el_, tsince_min, r, v);
   if (code != 0) {
     return makeError(ErrorCode::Sgp4Error, "tsince_min", sgp4ErrorMessage(code), code);
+  }
+  for (int k = 0; k < 3; ++k) {
+    if (!std::isfinite(r[k]) || !std::isfinite(v[k])) {
+      return makeError(ErrorCode::NotFinite, "tsince_min", "SGP4 produced a non-finite state");
+    }
   }
   TemeStateKm out;
   out.r_km = Eigen::Vector3d(r[0], r[1], r[2]);

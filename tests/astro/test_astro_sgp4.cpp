@@ -178,4 +178,43 @@ TEST(Sgp4Verification, EveryRowOfTcppverMatches) {
   EXPECT_EQ(stopCodes.size(), 7u);
 }
 
+TEST(Sgp4, BadInputsAreTypedErrors) {
+  auto tle = adcs::astro::parseTle("1 00005U 58002B   00179.78495062  .00000023  00000-0  28098-4 0  4753",
+                                   "2 00005  34.2682 348.7242 1859667 331.7664  19.3264 10.82419157413667");
+  ASSERT_TRUE(tle);
+  auto sat = Sgp4::create(*tle);
+  ASSERT_TRUE(sat);
+  EXPECT_EQ(sat->propagateKm(std::nan("")).error().code, ErrorCode::NotFinite);
+  EXPECT_EQ(sat->propagate(INFINITY).error().field, "tsince_min");
+  auto t = *tle;
+  t.meanMotion_revPerDay = 0.0;
+  EXPECT_EQ(Sgp4::create(t).error().field, "tle.meanMotion");
+  t = *tle;
+  t.eccentricity = 1.2;
+  EXPECT_EQ(Sgp4::create(t).error().field, "tle.eccentricity");
+  t = *tle;
+  t.bstar = std::nan("");
+  EXPECT_EQ(Sgp4::create(t).error().code, ErrorCode::NotFinite);
+}
+
+TEST(Sgp4, SiUnitsAndDatesAgreeWithKm) {
+  auto tle = adcs::astro::parseTle("1 00005U 58002B   00179.78495062  .00000023  00000-0  28098-4 0  4753",
+                                   "2 00005  34.2682 348.7242 1859667 331.7664  19.3264 10.82419157413667");
+  auto sat = Sgp4::create(*tle);
+  ASSERT_TRUE(sat);
+  auto km = sat->propagateKm(360.0);
+  auto si = sat->propagate(360.0);
+  auto byDate = sat->propagateTo(adcs::astro::addSeconds(sat->epochUtc(), 360.0 * 60.0));
+  ASSERT_TRUE(km && si && byDate);
+  EXPECT_LT((si->r_I - km->r_km * 1000.0).norm(), 1e-9);
+  EXPECT_LT((si->v_I - km->v_km_s * 1000.0).norm(), 1e-12);
+  EXPECT_LT((byDate->r_I - si->r_I).norm(), 1e-3);  // split-date minutes: < 1 mm
+  // Vallado's row of tcppver.out at 360 min
+  EXPECT_NEAR(km->r_km.x(), -7154.03120202, 2e-7);
+  // Deterministic and thread-safe: repeated calls give identical states
+  auto again = sat->propagateKm(360.0);
+  ASSERT_TRUE(again);
+  EXPECT_EQ(again->r_km, km->r_km);
+}
+
 }  // namespace
