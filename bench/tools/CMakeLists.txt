@@ -6,6 +6,7 @@ add_library(adcs_bench_tools STATIC
   src/json_merge.cpp
   src/run_data.cpp
   src/metrics_tool.cpp
+  src/report_tool.cpp
   src/subcommands.cpp)
 target_include_directories(adcs_bench_tools PUBLIC include)
 target_link_libraries(adcs_bench_tools PUBLIC adcs_bench_support adcs_protocol_codec CLI11::CLI11 tl::expected

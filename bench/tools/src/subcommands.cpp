@@ -16,7 +16,7 @@ std::map<const CLI::App*, ToolRegistry>& registries() {
 void registerToolSubcommands(CLI::App& app) {
   ToolRegistry& reg = registries()[&app];
   addMetricsCommand(app, reg);
-  // addReportCommand(app, reg);
+  addReportCommand(app, reg);
   // addBusloadCommand(app, reg);
 }
 
