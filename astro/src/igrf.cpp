@@ -291,6 +291,15 @@ Result<Eigen::Vector3d> IgrfCoefficients::fieldEcef(const Eigen::Vector3d& r_E) 
   return Eigen::Vector3d(dcmEcefFromNed(lat, lon) * *ned);
 }
 
+Result<Eigen::Vector3d> IgrfCoefficients::fieldTeme(const Eigen::Vector3d& r_I, double gmst_rad) const {
+  if (!std::isfinite(gmst_rad)) return makeError(ErrorCode::NotFinite, "gmst_rad", "GMST is NaN or infinite");
+  if (!r_I.allFinite()) return makeError(ErrorCode::NotFinite, "r_I", "position has NaN or infinite components");
+  const Eigen::Matrix3d dcm_EI = dcmEcefFromTeme(gmst_rad);
+  auto b_E = fieldEcef(dcm_EI * r_I);
+  if (!b_E) return b_E;
+  return Eigen::Vector3d(dcm_EI.transpose() * *b_E);
+}
+
 Result<Eigen::Vector3d> IgrfCoefficients::fieldGeodeticNed(const Geodetic& point) const {
   auto r_E = ecefFromGeodetic(point);
   if (!r_E) return tl::unexpected(r_E.error());

@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   cSgp4->add_option("--line2", sgp4.line2, "TLE line 2");
   cSgp4->add_option("--minutes", sgp4.minutes, "comma-separated minutes since epoch")->delimiter(',');
   cSgp4->add_option("--verify", sgp4.verifyFile, "run a Vallado-format verification file");
+  cSgp4->add_flag("--no-checksum", sgp4.noChecksum, "do not verify the TLE checksums");
 
   IgrfArgs igrf;
   auto* cIgrf = app.add_subcommand("igrf", "IGRF-14 field in nT (geocentric NED, or geodetic NED with --geodetic)");
@@ -45,6 +46,7 @@ int main(int argc, char** argv) {
   cOf->add_option("--line2", of.line2, "TLE line 2")->required();
   cOf->add_option("--minutes", of.minutes, "minutes since epoch")->required();
   cOf->add_option("--convention", of.convention, "jnanam | pegasus");
+  cOf->add_flag("--no-checksum", of.noChecksum, "do not verify the TLE checksums");
 
   try {
     app.parse(argc, argv);

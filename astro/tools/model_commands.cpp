@@ -91,8 +91,8 @@ std::string initErrorRow(const Error& e, const std::string& satnum) {
   return row + "\"tsince_min\":0.00000000,\"error\":" + std::to_string(e.sgp4Code) + ",\"message\":" + jsonString(e.message) + "}";
 }
 
-Result<Sgp4> satelliteFrom(const std::string& l1, const std::string& l2) {
-  auto tle = parseTle(l1, l2);
+Result<Sgp4> satelliteFrom(const std::string& l1, const std::string& l2, bool noChecksum) {
+  auto tle = parseTle(l1, l2, TleParseOptions{!noChecksum});
   if (!tle) return tl::unexpected(tle.error());
   return Sgp4::create(*tle);
 }
@@ -130,7 +130,7 @@ int runSgp4(const Sgp4Args& a, std::ostream& out, std::ostream& err) {
   if (a.line1.empty() || a.line2.empty()) {
     return fail(err, Error{ErrorCode::ParseError, "line1/line2", "--line1 and --line2 are required (or --verify FILE)", 0});
   }
-  auto tle = parseTle(a.line1, a.line2);
+  auto tle = parseTle(a.line1, a.line2, TleParseOptions{!a.noChecksum});
   if (!tle) return fail(err, tle.error());
   auto sat = Sgp4::create(*tle);
   if (!sat) {
@@ -215,7 +215,7 @@ int runOrbitFrame(const OrbitFrameArgs& a, std::ostream& out, std::ostream& err)
   } else {
     return fail(err, Error{ErrorCode::ParseError, "convention", "expected jnanam or pegasus", 0});
   }
-  auto sat = satelliteFrom(a.line1, a.line2);
+  auto sat = satelliteFrom(a.line1, a.line2, a.noChecksum);
   if (!sat) return fail(err, sat.error());
   auto st = sat->propagate(a.minutes);
   if (!st) return fail(err, st.error());

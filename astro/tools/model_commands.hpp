@@ -12,6 +12,7 @@ struct Sgp4Args {
   std::string line2;
   std::vector<double> minutes;
   std::string verifyFile;
+  bool noChecksum{false};
 };
 struct IgrfArgs {
   double year{0.0};
@@ -35,6 +36,7 @@ struct OrbitFrameArgs {
   std::string line2;
   double minutes{0.0};
   std::string convention{"jnanam"};
+  bool noChecksum{false};
 };
 
 int runSgp4(const Sgp4Args& a, std::ostream& out, std::ostream& err);

@@ -165,6 +165,24 @@ TEST(Igrf, EcefAndGeodeticOutputsAreConsistentRotations) {
   EXPECT_NEAR(b_geodNed->z(), -std::sin(dlat) * b_gcNed->x() + std::cos(dlat) * b_gcNed->z(), 1e-14);
 }
 
+TEST(Igrf, TemeFieldIsTheEcefFieldRotatedByGmst) {
+  auto c = IgrfModel::builtin().coefficientsAt(2026.5);
+  ASSERT_TRUE(c);
+  const Eigen::Vector3d r_I(-2000e3, 6000e3, 2500e3);
+  const double g = 2.2;
+  auto b_I = c->fieldTeme(r_I, g);
+  ASSERT_TRUE(b_I);
+  // rotating position and field together by GMST: |B| is invariant and B_E = R3(g) B_I
+  auto b_E = c->fieldEcef(dcmEcefFromTeme(g) * r_I);
+  ASSERT_TRUE(b_E);
+  EXPECT_LT((dcmEcefFromTeme(g) * *b_I - *b_E).norm(), 1e-15);
+  // Earth rotation matters: the same TEME position an hour of GMST later sees a different field
+  auto later = c->fieldTeme(r_I, g + 0.2625);
+  ASSERT_TRUE(later);
+  EXPECT_GT((*later - *b_I).norm(), 1e-7);
+  EXPECT_EQ(c->fieldTeme(r_I, std::nan("")).error().field, "gmst_rad");
+}
+
 TEST(Igrf, BadPositionsAreTypedErrors) {
   auto c = IgrfModel::builtin().coefficientsAt(2026.5);
   ASSERT_TRUE(c);
