@@ -46,10 +46,13 @@ if(TARGET adcs-model)
     "nan_position|eclipse|--utc|2026-12-13T12:00:00Z|--r-km|nan,0,0"
     "bad_convention|orbit-frame|--line1|${_l1}|--line2|${_l2}|--minutes|0|--convention|lvlh")
   foreach(entry IN LISTS _bad)
-    string(REPLACE "|" ";" args "${entry}")
-    list(POP_FRONT args name)
-    add_test(NAME test_astro_model.rejects_${name} COMMAND ${_m} ${args})
-    set_tests_properties(test_astro_model.rejects_${name} PROPERTIES LABELS unit WILL_FAIL TRUE)
+    string(FIND "${entry}" "|" bar)
+    string(SUBSTRING "${entry}" 0 ${bar} name)
+    math(EXPR start "${bar} + 1")
+    string(SUBSTRING "${entry}" ${start} -1 args)
+    add_test(NAME test_astro_model.rejects_${name}
+             COMMAND ${CMAKE_COMMAND} "-DCMD=${_m}" "-DARGS=${args}" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_cli_error.cmake)
+    set_tests_properties(test_astro_model.rejects_${name} PROPERTIES LABELS unit)
   endforeach()
 endif()
 
