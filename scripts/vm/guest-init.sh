@@ -27,7 +27,7 @@ done </modules.order
 p9opts="trans=virtio,version=9p2000.L,msize=262144"
 mkdir -p /ctl /host
 mount -t 9p -o "$p9opts" ctl /ctl || { say "cannot mount the control export"; finish 125; }
-mount -t 9p -o "$p9opts,ro" hostroot /host || { say "cannot mount the host root"; finish 125; }
+mount -t 9p -o "$p9opts,ro,cache=loose" hostroot /host || { say "cannot mount the host root"; finish 125; }
 mount -t proc proc /host/proc
 mount -t sysfs sysfs /host/sys
 mount -t devtmpfs devtmpfs /host/dev

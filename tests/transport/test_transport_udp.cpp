@@ -228,3 +228,43 @@ TEST(TransportUdp, ForeignDatagramsAreIgnored) {
 
 }  // namespace
 }  // namespace adcs::protocol::transport
+
+namespace adcs::protocol::transport {
+namespace {
+
+// The bounded ENOBUFS/EAGAIN retry (same logic as SocketCAN's), driven through the send seam.
+TEST(TransportUdp, SendRetriesAreBoundedAndCounted) {
+  const auto port = testPort(9);
+  int failuresLeft = 3;
+  BusOptions o = quietOptions();
+  o.sendRetries = 5;
+  o.sendBackoffInitial = std::chrono::microseconds(10);
+  o.sendSyscall = [&failuresLeft](int fd, const void* data, std::size_t size, const void* to, unsigned toSize) -> long {
+    if (failuresLeft > 0) {
+      --failuresLeft;
+      errno = ENOBUFS;
+      return -1;
+    }
+    return ::sendto(fd, data, size, 0, static_cast<const sockaddr*>(to), toSize);
+  };
+  auto b = UdpBus::open(port, quietOptions());
+  auto a = UdpBus::open(port, o);
+  ASSERT_TRUE(a && b);
+  ASSERT_TRUE((*a)->send(frame(0x181, 1)));
+  EXPECT_EQ((*a)->counters().retries, 3u);
+  EXPECT_EQ(recv(**b)->frame.id, 0x181u);
+
+  failuresLeft = 1000;  // persists: give up after sendRetries with BufferFull
+  const auto t0 = std::chrono::steady_clock::now();
+  auto r = (*a)->send(frame(0x181, 2));
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().code, BusErrc::BufferFull);
+  EXPECT_EQ((*a)->counters().retries, 3u + 5u);
+  EXPECT_EQ((*a)->counters().errors, 1u);
+  EXPECT_EQ(failuresLeft, 1000 - 6);  // first try + 5 retries
+  // back-off 10+20+40+80+160 us at least
+  EXPECT_GE(std::chrono::steady_clock::now() - t0, std::chrono::microseconds(310));
+}
+
+}  // namespace
+}  // namespace adcs::protocol::transport

@@ -1,1 +1,13 @@
-# tests/vcan: not built yet
+# tests/vcan: the SocketCAN transport against a real vcan0 and independent peers (can-utils, python3-can).
+# One ctest entry per guest boot: the whole GoogleTest binary runs inside scripts/vcan-run.sh (a QEMU
+# guest when the host kernel has no CAN, directly on a host with vcan0), plus the runner's self-test.
+add_executable(test_vcan_socketcan test_vcan_socketcan.cpp)
+target_link_libraries(test_vcan_socketcan PRIVATE adcs_protocol_transport GTest::gtest_main)
+target_compile_definitions(test_vcan_socketcan PRIVATE ADCS_VCAN_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+adcs_set_warnings(test_vcan_socketcan)
+
+add_test(NAME vcan_socketcan_suite
+  COMMAND ${PROJECT_SOURCE_DIR}/scripts/vcan-run.sh --timeout 600 -- $<TARGET_FILE:test_vcan_socketcan>)
+add_test(NAME vcan_runner_selftest
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/runner_selftest.sh ${PROJECT_SOURCE_DIR}/scripts/vcan-run.sh)
+set_tests_properties(vcan_socketcan_suite vcan_runner_selftest PROPERTIES LABELS vcan TIMEOUT 900)

@@ -145,8 +145,10 @@ class MemBusNode final : public Bus {
       return;
     }
     queue_.push_back(p);
-    const std::uint64_t one = 1;
-    [[maybe_unused]] const ssize_t n = ::write(eventFd_, &one, sizeof(one));
+    if (queue_.size() == 1) {  // the fd is readable while the queue is not empty
+      const std::uint64_t one = 1;
+      [[maybe_unused]] const ssize_t n = ::write(eventFd_, &one, sizeof(one));
+    }
   }
   void drainEvent() {
     std::uint64_t v = 0;

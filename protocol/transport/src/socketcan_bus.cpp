@@ -118,7 +118,8 @@ tl::expected<void, BusError> SocketCanBus::send(const CanFrame& frame) {
   std::int64_t backoff_ns = std::chrono::nanoseconds(options_.sendBackoffInitial).count();
   const std::int64_t backoffMax_ns = std::chrono::nanoseconds(options_.sendBackoffMax).count();
   for (int attempt = 0;; ++attempt) {
-    const ssize_t n = ::send(fd_, &*raw, sizeof(can_frame), MSG_DONTWAIT);
+    const ssize_t n = options_.sendSyscall ? options_.sendSyscall(fd_, &*raw, sizeof(can_frame), nullptr, 0)
+                                           : ::send(fd_, &*raw, sizeof(can_frame), MSG_DONTWAIT);
     if (n == static_cast<ssize_t>(sizeof(can_frame))) {
       ++counters_.sent;
       return {};

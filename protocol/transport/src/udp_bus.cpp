@@ -140,7 +140,9 @@ tl::expected<void, BusError> UdpBus::send(const CanFrame& frame) {
     const sockaddr_in to = loopback(peer);
     std::int64_t backoff_ns = std::chrono::nanoseconds(options_.sendBackoffInitial).count();
     for (int attempt = 0;; ++attempt) {
-      const ssize_t n = ::sendto(fd_, buf, sizeof(buf), MSG_DONTWAIT, reinterpret_cast<const sockaddr*>(&to), sizeof(to));
+      const ssize_t n =
+          options_.sendSyscall ? options_.sendSyscall(fd_, buf, sizeof(buf), &to, sizeof(to))
+                               : ::sendto(fd_, buf, sizeof(buf), MSG_DONTWAIT, reinterpret_cast<const sockaddr*>(&to), sizeof(to));
       if (n == static_cast<ssize_t>(sizeof(buf))) break;
       const int err = n < 0 ? errno : EIO;
       if (err == EINTR) continue;

@@ -1,8 +1,14 @@
 #pragma once
 // Boost.Asio integration for any Bus: waits asynchronously until the bus's pollFd() is readable, then
 // the handler calls bus.receive(0) until it returns nullopt. The descriptor stays owned by the bus.
+// GCC 12 reports -Wnull-dereference inside Boost 1.74's inlined scheduler code (a false positive that the
+// system-header rule does not silence once inlined); the diagnostic state is per location, so ignoring it
+// around these includes keeps the project's warning set (and -Werror) for our own code.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wnull-dereference"
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/posix/stream_descriptor.hpp>
+#pragma GCC diagnostic pop
 
 #include "adcs/protocol/transport/bus.hpp"
 
