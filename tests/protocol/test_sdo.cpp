@@ -127,6 +127,17 @@ TEST(ProtocolSdoFrames, GoldenCiA301Bytes) {
   EXPECT_EQ(std::get<SdoAbortTransfer>(*decodeSdoServerPdu(frameOf("590#8055550000000206").data)), a);
 }
 
+TEST(ProtocolSdoFrames, ExpeditedBytesBeyondTheSizeAreNotData) {
+  // Regression (found by fuzz_protocol_decode): n = 1 means byte 7 carries no data; decoding must not
+  // keep it, so that decode(encode(decode(x))) == decode(x).
+  const auto p = decodeSdoServerPdu(frameOf("590#4700F2FF81000111").data);
+  ASSERT_TRUE(p.has_value());
+  const auto& r = std::get<SdoInitiateUploadResponse>(*p);
+  EXPECT_EQ(r.size, 3u);
+  EXPECT_EQ(r.data, (std::array<std::uint8_t, 4>{0x81, 0x00, 0x01, 0x00}));
+  EXPECT_EQ(decodeSdoServerPdu(encodeSdoServerPdu(*p)), p);
+}
+
 TEST(ProtocolSdoFrames, ReservedAndUnsupportedCommands) {
   EXPECT_EQ(decodeSdoClientPdu(frameOf("610#C000000000000000").data).error().code, SdoFrameErrc::UnsupportedCommand);  // block upload
   EXPECT_EQ(decodeSdoClientPdu(frameOf("610#A000000000000000").data).error().code, SdoFrameErrc::UnsupportedCommand);
