@@ -7,10 +7,12 @@ add_library(adcs_bench_tools STATIC
   src/run_data.cpp
   src/metrics_tool.cpp
   src/report_tool.cpp
+  src/busload.cpp
+  src/busload_tool.cpp
   src/subcommands.cpp)
 target_include_directories(adcs_bench_tools PUBLIC include)
 target_link_libraries(adcs_bench_tools PUBLIC adcs_bench_support adcs_protocol_codec CLI11::CLI11 tl::expected
-                                       PRIVATE PkgConfig::TOMLPP spdlog::spdlog)
+                                       PRIVATE adcs_protocol_transport PkgConfig::TOMLPP spdlog::spdlog)
 target_compile_definitions(adcs_bench_tools PRIVATE
   ADCS_REPORT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/report.py")
 adcs_set_warnings(adcs_bench_tools)

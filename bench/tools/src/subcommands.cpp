@@ -17,7 +17,7 @@ void registerToolSubcommands(CLI::App& app) {
   ToolRegistry& reg = registries()[&app];
   addMetricsCommand(app, reg);
   addReportCommand(app, reg);
-  // addBusloadCommand(app, reg);
+  addBusloadCommand(app, reg);
 }
 
 std::optional<int> runToolSubcommands(const CLI::App& app) {
