@@ -1,8 +1,24 @@
-# bench/: black-box tools over the bus: adcs-bench (run harness, metrics), adcs-obc.
+# bench/: black-box tools over the bus: adcs-bench (run harness, metrics, report), adcs-obc.
 
+# No dependency on other modules: child processes of the harness, metric definitions.
 add_library(adcs_bench_support STATIC
   src/child_process.cpp
   src/metrics.cpp)
 target_include_directories(adcs_bench_support PUBLIC include)
 target_link_libraries(adcs_bench_support PUBLIC tl::expected spdlog::spdlog)
 adcs_set_warnings(adcs_bench_support)
+
+# Reading a run directory (codec) and the run harness (transport URIs, scenario tables).
+if(TARGET adcs_protocol_transport)
+  add_library(adcs_bench_run STATIC
+    src/run_files.cpp
+    src/run_metrics.cpp
+    src/run_harness.cpp)
+  target_include_directories(adcs_bench_run PUBLIC include)
+  target_link_libraries(adcs_bench_run PUBLIC adcs_bench_support adcs_run_config adcs_protocol_codec adcs_protocol_transport)
+  adcs_set_warnings(adcs_bench_run)
+
+  add_executable(adcs-bench app/bench_main.cpp app/report.cpp)
+  target_link_libraries(adcs-bench PRIVATE adcs_bench_run CLI11::CLI11)
+  adcs_set_warnings(adcs-bench)
+endif()

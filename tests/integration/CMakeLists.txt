@@ -6,7 +6,7 @@ adcs_set_warnings(test_daemon_pacing)
 gtest_discover_tests(test_daemon_pacing PROPERTIES LABELS unit)
 
 add_executable(test_fsw_executive test_fsw_executive.cpp)
-target_link_libraries(test_fsw_executive PRIVATE adcs_fsw_executive GTest::gtest_main)
+target_link_libraries(test_fsw_executive PRIVATE adcs_fsw_cycle GTest::gtest_main)
 adcs_set_warnings(test_fsw_executive)
 gtest_discover_tests(test_fsw_executive PROPERTIES LABELS unit)
 
@@ -14,3 +14,30 @@ add_executable(test_bench_units test_bench_metrics.cpp test_bench_child_process.
 target_link_libraries(test_bench_units PRIVATE adcs_bench_support GTest::gtest_main)
 adcs_set_warnings(test_bench_units)
 gtest_discover_tests(test_bench_units PROPERTIES LABELS unit)
+
+add_executable(test_daemon_scenarios test_scenarios.cpp)
+target_link_libraries(test_daemon_scenarios PRIVATE adcs_run_config adcs_plant_config adcs_plant adcs_bench_support GTest::gtest_main)
+target_compile_definitions(test_daemon_scenarios PRIVATE ADCS_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/config/scenarios")
+adcs_set_warnings(test_daemon_scenarios)
+gtest_discover_tests(test_daemon_scenarios PROPERTIES LABELS unit)
+
+# The closed loop in one process over the in-memory bus.
+if(TARGET adcs_protocol_transport AND TARGET adcs_fsw_executive)
+  add_executable(test_integration_closed_loop_mem test_integration_closed_loop_mem.cpp ${PROJECT_SOURCE_DIR}/flight/app/src/param_file.cpp)
+  target_link_libraries(test_integration_closed_loop_mem PRIVATE adcs_daemon_session adcs_plant_config adcs_fsw_executive
+                        adcs_protocol_transport PkgConfig::TOMLPP GTest::gtest_main)
+  target_compile_definitions(test_integration_closed_loop_mem PRIVATE ADCS_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/config/scenarios")
+  adcs_set_warnings(test_integration_closed_loop_mem)
+  gtest_discover_tests(test_integration_closed_loop_mem PROPERTIES LABELS integration DISCOVERY_TIMEOUT 30)
+endif()
+
+# The processes: adcs-bench run, adcs-plantd and adcs-fsw over the UDP fallback.
+if(TARGET adcs-bench AND TARGET adcs-plantd AND TARGET adcs-fsw)
+  add_executable(test_integration_processes test_integration_processes.cpp)
+  target_link_libraries(test_integration_processes PRIVATE adcs_bench_run GTest::gtest_main)
+  target_compile_definitions(test_integration_processes PRIVATE ADCS_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/config/scenarios"
+                             ADCS_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+  add_dependencies(test_integration_processes adcs-bench adcs-plantd adcs-fsw)
+  adcs_set_warnings(test_integration_processes)
+  gtest_discover_tests(test_integration_processes PROPERTIES LABELS integration DISCOVERY_TIMEOUT 30)
+endif()

@@ -1,0 +1,131 @@
+#include "adcs/bench/run_metrics.hpp"
+
+#include <filesystem>
+#include <fmt/format.h>
+#include <fstream>
+#include <sstream>
+
+#include "adcs/bench/json_writer.hpp"
+#include "adcs/bench/run_files.hpp"
+#include "adcs/protocol/messages.hpp"
+
+namespace adcs::bench {
+namespace fs = std::filesystem;
+
+namespace {
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  if (!in) return {};
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string s = ss.str();
+  while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
+  return s;
+}
+
+void writePointing(JsonWriter& j, std::string_view key, const PointingStats& s, double w0, double w1) {
+  j.beginObject(key);
+  j.value("samples", static_cast<std::uint64_t>(s.samples));
+  j.value("ape_mean_deg", s.samples ? std::optional<double>(s.apeMean_deg) : std::nullopt);
+  j.value("ape_p95_deg", s.samples ? std::optional<double>(s.apeP95_deg) : std::nullopt);
+  j.value("ape_angle_mean_deg", s.samples ? std::optional<double>(s.apeAngleMean_deg) : std::nullopt);
+  j.beginObject("ape_axis_mean_deg");
+  j.value("x", s.apeAxisMean_deg[0]).value("y", s.apeAxisMean_deg[1]).value("z", s.apeAxisMean_deg[2]);
+  j.endObject();
+  j.value("ake_samples", static_cast<std::uint64_t>(s.akeSamples));
+  j.value("ake_mean_deg", s.akeSamples ? std::optional<double>(s.akeMean_deg) : std::nullopt);
+  j.value("ake_p95_deg", s.akeSamples ? std::optional<double>(s.akeP95_deg) : std::nullopt);
+  j.beginObject("ake_axis_mean_deg");
+  j.value("x", s.akeAxisMean_deg[0]).value("y", s.akeAxisMean_deg[1]).value("z", s.akeAxisMean_deg[2]);
+  j.endObject();
+  j.beginObject("window");
+  j.value("start_s", w0).value("end_s", w1);
+  j.endObject();
+  j.endObject();
+}
+}  // namespace
+
+tl::expected<RunMetricsResult, std::string> computeRunMetrics(const std::string& runDir,
+                                                              const daemon::ScenarioTables& tables,
+                                                              const RunInfo& info) {
+  const fs::path dir(runDir);
+  auto truth = readTruthCsv((dir / "truth.csv").string());
+  if (!truth) return tl::make_unexpected(truth.error());
+  constexpr double kPeriod_s = 0.1;  // the ICD's control period (protocol::kControlPeriod_ns)
+  auto bus = readBusLog((dir / "bus.log").string(), kPeriod_s, false);
+  if (!bus) return tl::make_unexpected(bus.error());
+
+  MetricsInput in;
+  in.truth = std::move(*truth);
+  in.estimates = bus->estimates;
+  in.modes = bus->modes;
+  in.frame = tables.flight.orbitFrame == daemon::OrbitFrameConvention::Jnanam ? OrbitFrame::Jnanam : OrbitFrame::Pegasus;
+  in.nominalModeCode = static_cast<int>(protocol::AdcsMode::Nominal);
+  in.windowStart_s = tables.run.metricsStart_s;
+  in.windowEnd_s = tables.run.metricsEnd_s.value_or(1e300);
+  std::optional<double> nominalEntry;
+  for (const auto& m : in.modes) {
+    if (m.mode == in.nominalModeCode) {
+      nominalEntry = m.t_s;
+      break;
+    }
+  }
+  if (tables.run.metricsFromNominal) {
+    // No Nominal on the bus: an empty window (reported as zero samples), never a silent fallback.
+    in.windowStart_s = nominalEntry ? *nominalEntry + tables.run.metricsStart_s : 1e300;
+  }
+  RunMetricsResult r;
+  r.metrics = computeMetrics(in);
+  r.simDuration_s = info.simDuration_s.value_or(in.truth.empty() ? 0.0 : in.truth.back().t_s);
+  r.realtimeFactor = info.wallDuration_s > 0.0 ? r.simDuration_s / info.wallDuration_s : 0.0;
+
+  JsonWriter j;
+  j.beginObject();
+  j.value("scenario", info.scenario);
+  j.value("bus", info.bus);
+  j.value("clock", info.clock);
+  j.value("completed", info.completed);
+  if (!info.failure.empty()) j.value("failure", info.failure);
+  j.value("sim_duration_s", r.simDuration_s);
+  j.value("wall_duration_s", info.wallDuration_s);
+  j.value("realtime_factor", r.realtimeFactor);
+  j.value("detumble_threshold_rad_s", in.detumbleThreshold_rad_s);
+  j.value("detumble_end_s", r.metrics.detumbleEnd_s);
+  j.value("nominal_entry_s", r.metrics.nominalEntry_s);
+  j.value("pointing_within_10deg_s", r.metrics.settle_s);
+  j.beginObject("pointing");
+  const double w0 = std::min(in.windowStart_s, 1e30);
+  writePointing(j, "sunlit", r.metrics.sunlit, w0, r.metrics.windowEnd_s);
+  writePointing(j, "eclipse", r.metrics.eclipse, w0, r.metrics.windowEnd_s);
+  j.value("orbit_frame", daemon::toString(tables.flight.orbitFrame));
+  j.value("definition", "per-axis |rotation-vector| of q_true*conj(q_ref); ape_mean = mean of axis means (JNANAM table (e))");
+  j.endObject();
+  j.beginObject("bus");
+  j.value("frames", bus->frames);
+  j.value("syncs", bus->syncs);
+  j.value("decode_errors", bus->decodeErrors);
+  j.value("emcy", bus->emcy);
+  j.beginObject("per_message");
+  for (const auto& [name, n] : bus->perMessage) j.value(name, n);
+  j.endObject();
+  j.endObject();
+  j.raw("plantd", slurp(dir / "plantd.json"));
+  j.raw("fsw", slurp(dir / "fsw.json"));
+  j.endObject();
+  r.json = j.str() + "\n";
+  return r;
+}
+
+tl::expected<RunMetricsResult, std::string> writeRunMetrics(const std::string& runDir,
+                                                            const daemon::ScenarioTables& tables,
+                                                            const RunInfo& info) {
+  auto r = computeRunMetrics(runDir, tables, info);
+  if (!r) return r;
+  const fs::path out = fs::path(runDir) / "metrics.json";
+  std::ofstream f(out);
+  if (!f) return tl::make_unexpected(fmt::format("cannot write {}", out.string()));
+  f << r->json;
+  return r;
+}
+
+}  // namespace adcs::bench

@@ -1,0 +1,428 @@
+// adcs-plantd: the plant daemon (issue 6). Loads a scenario, plays the OBC time master and the sensor
+// and actuator nodes on the bus, paces the plant (real time, scaled, lock-step), writes truth.csv,
+// bus.log and a stats file. docs/running.md describes every option and file.
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fmt/format.h>
+#include <fstream>
+#include <optional>
+#include <spdlog/spdlog.h>
+#include <string>
+#include <unistd.h>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "adcs/daemon/bus_log.hpp"
+#include "adcs/daemon/clock_spec.hpp"
+#include "adcs/daemon/deadline_pacer.hpp"
+#include "adcs/daemon/plant_session.hpp"
+#include "adcs/daemon/run_config.hpp"
+#include "adcs/daemon/truth_csv.hpp"
+#include "adcs/plant/config_loader.hpp"
+#include "adcs/protocol/codec.hpp"
+#include "plantd_bus.hpp"
+
+namespace {
+namespace d = adcs::daemon;
+namespace p = adcs::protocol;
+
+std::atomic<bool> gStop{false};
+void onSignal(int) { gStop.store(true); }
+
+// Exit codes (docs/running.md): 0 run complete, 2 bad command line or scenario, 3 bus error,
+// 4 run failed (ADCS absent, lock-step timeout with policy abort), 5 stopped by a signal before the end.
+constexpr int kExitUsage = 2;
+constexpr int kExitBus = 3;
+constexpr int kExitFailed = 4;
+constexpr int kExitStopped = 5;
+
+struct Options {
+  std::string scenario;
+  std::string bus = "auto";
+  std::string clock = "lockstep";
+  std::string truthPath;
+  std::string busLogPath;
+  std::string statsPath;
+  std::string progressPath;
+  double duration_s = 0.0;  // 0: the scenario's
+  double waitAdcs_s = 15.0;
+  bool fifo = false;
+  bool mlock = false;
+  std::string logLevel = "info";
+};
+
+class Daemon {
+ public:
+  Daemon(Options o, d::ClockSpec clock, d::ScenarioTables tables, PlantdBus bus, d::PlantSession session,
+         std::int64_t epochUnix_ns, d::TruthCsvWriter& truthWriter)
+      : o_(std::move(o)), clock_(clock), tables_(std::move(tables)), bus_(std::move(bus)), session_(std::move(session)),
+        epochUnix_ns_(epochUnix_ns), truth(truthWriter) {}
+
+  int run();
+
+ private:
+  std::int64_t logTime_ns() const;
+  void sendAll(std::vector<p::CanFrame>& frames);
+  void handle(const p::CanFrame& f, std::int64_t offset_ns);
+  bool waitForAdcs();
+  int runLockstep();
+  int runPaced();
+  void progress(bool force);
+  void writeStats(bool completed, const std::string& failure);
+
+  Options o_;
+  d::ClockSpec clock_;
+  d::ScenarioTables tables_;
+  PlantdBus bus_;
+  d::PlantSession session_;
+  std::int64_t epochUnix_ns_;
+  d::BusLogWriter log_;
+  std::vector<p::CanFrame> out_;
+  std::int64_t wallStart_ns_ = 0;
+  std::int64_t lastProgress_ns_ = 0;
+  std::uint64_t lockstepTimeouts_ = 0;
+  std::uint64_t sendErrors_ = 0;
+  std::uint64_t framesSent_ = 0;
+  std::optional<d::DeadlinePacer> pacer_;
+  d::RealtimeSetupResult rt_{};
+  d::TruthCsvWriter& truth;
+};
+
+std::int64_t Daemon::logTime_ns() const {
+  if (clock_.kind == d::PacingKind::Realtime) {
+    timespec ts{};
+    clock_gettime(CLOCK_REALTIME, &ts);
+    return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+  }
+  return epochUnix_ns_ + session_.t_ns();
+}
+
+void Daemon::sendAll(std::vector<p::CanFrame>& frames) {
+  for (const auto& f : frames) {
+    if (auto r = bus_.send(f); !r) {
+      ++sendErrors_;
+      spdlog::error("send {}: {}", p::messageName(f.id), r.error());
+    } else {
+      ++framesSent_;
+    }
+    log_.write(f, logTime_ns());
+  }
+  frames.clear();
+}
+
+void Daemon::handle(const p::CanFrame& f, std::int64_t offset_ns) {
+  log_.write(f, logTime_ns());
+  const d::FrameEvent ev = session_.onFrame(f, offset_ns, out_);
+  if (ev.decodeError) spdlog::warn("undecodable frame 0x{:03X}: {}", f.id, ev.decodeText);
+  if (ev.modeChanged && session_.adcs().mode) {
+    spdlog::info("t = {:.1f} s: ADCS reports mode {}", static_cast<double>(session_.t_ns()) * 1e-9,
+                 static_cast<int>(*session_.adcs().mode));
+  }
+  if (ev.emcy) {
+    spdlog::warn("t = {:.1f} s: EMCY from node 0x{:02X}: code 0x{:04X} register 0x{:02X} fault {}",
+                 static_cast<double>(session_.t_ns()) * 1e-9, p::toRaw(ev.emcy->node), ev.emcy->errorCode,
+                 ev.emcy->errorRegister, ev.emcy->manufacturer[0]);
+  }
+  if (!out_.empty()) sendAll(out_);
+}
+
+bool Daemon::waitForAdcs() {
+  // The ADCS announces itself with its heartbeat (boot-up, then every 100 ms until the first SYNC).
+  const std::int64_t end = d::monotonicNow_ns() + static_cast<std::int64_t>(o_.waitAdcs_s * 1e9);
+  while (!gStop.load()) {
+    const std::int64_t now = d::monotonicNow_ns();
+    if (now >= end) return false;
+    auto rx = bus_.receive(std::min<std::int64_t>(end - now, 100'000'000));
+    if (!rx) {
+      spdlog::error("receive: {}", rx.error());
+      return false;
+    }
+    if (*rx && (*rx)->id == p::heartbeatCobId(p::NodeId::Adcs)) {
+      log_.write(**rx, logTime_ns());
+      return true;
+    }
+  }
+  return false;
+}
+
+void Daemon::progress(bool force) {
+  if (o_.progressPath.empty()) return;
+  const std::int64_t now = d::monotonicNow_ns();
+  if (!force && now - lastProgress_ns_ < 250'000'000) return;
+  lastProgress_ns_ = now;
+  const std::string tmp = o_.progressPath + ".tmp";
+  if (std::FILE* f = std::fopen(tmp.c_str(), "w")) {
+    const auto& a = session_.adcs();
+    fmt::print(f, "{:.1f} {:.1f} {:.3f} {}\n", static_cast<double>(session_.t_ns()) * 1e-9,
+               static_cast<double>(session_.totalCycles()) * static_cast<double>(session_.period_ns()) * 1e-9,
+               static_cast<double>(now - wallStart_ns_) * 1e-9, a.mode ? static_cast<int>(*a.mode) : -1);
+    std::fclose(f);
+    std::rename(tmp.c_str(), o_.progressPath.c_str());
+  }
+}
+
+int Daemon::runLockstep() {
+  const auto timeout_ns = static_cast<std::int64_t>(tables_.bus.lockstepTimeout_s * 1e9);
+  while (!session_.finished() && !gStop.load()) {
+    session_.openCycle(out_);
+    sendAll(out_);
+    const std::int64_t end = d::monotonicNow_ns() + timeout_ns;
+    while (!session_.commandReceived() && !gStop.load()) {
+      const std::int64_t now = d::monotonicNow_ns();
+      if (now >= end) break;
+      auto rx = bus_.receive(end - now);
+      if (!rx) {
+        spdlog::error("receive: {}", rx.error());
+        return kExitBus;
+      }
+      if (*rx) handle(**rx, 0);
+    }
+    if (gStop.load()) break;
+    if (!session_.commandReceived()) {
+      ++lockstepTimeouts_;
+      const std::string what = fmt::format(
+          "lock-step: no magnetorquer command echoing SYNC {} within {:.1f} s of wall time at t = {:.1f} s "
+          "(the flight software is dead or stalled)",
+          session_.currentSync(), tables_.bus.lockstepTimeout_s,
+          static_cast<double>(session_.t_ns()) * 1e-9);
+      if (tables_.bus.lockstepPolicy == d::LockstepTimeoutPolicy::Abort) {
+        spdlog::error("{}; policy abort: stopping the run", what);
+        session_.closeCycle(out_);
+        sendAll(out_);
+        writeStats(false, what);
+        return kExitFailed;
+      }
+      spdlog::warn("{}; policy skip: coils off for this period", what);
+    }
+    session_.closeCycle(out_);
+    sendAll(out_);
+    progress(false);
+  }
+  return gStop.load() && !session_.finished() ? kExitStopped : 0;
+}
+
+int Daemon::runPaced() {
+  const double scale = clock_.kind == d::PacingKind::Scaled ? clock_.scale : 1.0;
+  const auto wallPeriod = static_cast<std::int64_t>(static_cast<double>(session_.period_ns()) / scale);
+  pacer_.emplace(wallPeriod, static_cast<std::int64_t>(tables_.bus.missThreshold_s * 1e9 / scale));
+  if (clock_.kind == d::PacingKind::Realtime) {
+    rt_ = d::trySetupRealtime(o_.fifo, 50, o_.mlock);
+    if (o_.fifo) spdlog::info("SCHED_FIFO: {}", rt_.fifo ? "on" : fmt::format("not permitted (errno {})", rt_.fifoErrno));
+    if (o_.mlock) spdlog::info("mlockall: {}", rt_.locked ? "on" : fmt::format("not permitted (errno {})", rt_.lockErrno));
+  }
+  pacer_->start();
+  bool closed = true;
+  while (!session_.finished() && !gStop.load()) {
+    const std::int64_t deadline = pacer_->nextDeadline_ns();
+    const std::int64_t lateness = pacer_->waitNext();
+    if (!closed) {  // the previous period ended without a command (or it came too late)
+      session_.closeCycle(out_);
+      sendAll(out_);
+      if (session_.finished()) break;
+    }
+    if (lateness > static_cast<std::int64_t>(tables_.bus.missThreshold_s * 1e9 / scale)) {
+      spdlog::warn("cycle at t = {:.1f} s started {:.3f} ms late", static_cast<double>(session_.t_ns()) * 1e-9,
+                   static_cast<double>(lateness) * 1e-6);
+    }
+    session_.openCycle(out_);
+    sendAll(out_);
+    closed = false;
+    const std::int64_t next = pacer_->nextDeadline_ns();
+    while (!gStop.load()) {
+      const std::int64_t now = d::monotonicNow_ns();
+      if (now >= next) break;
+      auto rx = bus_.receive(next - now);
+      if (!rx) {
+        spdlog::error("receive: {}", rx.error());
+        return kExitBus;
+      }
+      if (!*rx) continue;
+      const auto offset = static_cast<std::int64_t>(static_cast<double>(d::monotonicNow_ns() - deadline) * scale);
+      handle(**rx, offset);
+      if (!closed && session_.commandReceived()) {
+        // Everything of this period is known: integrate now so the next SYNC goes out on time.
+        session_.closeCycle(out_);
+        sendAll(out_);
+        closed = true;
+      }
+    }
+    progress(false);
+  }
+  if (!closed && !gStop.load()) {
+    session_.closeCycle(out_);
+    sendAll(out_);
+  }
+  return gStop.load() && !session_.finished() ? kExitStopped : 0;
+}
+
+void Daemon::writeStats(bool completed, const std::string& failure) {
+  session_.finish();
+  truth.flush();
+  log_.flush();
+  if (o_.statsPath.empty()) return;
+  std::ofstream f(o_.statsPath);
+  const auto& nc = session_.nodeCounters();
+  const auto& sc = session_.counters();
+  const auto& pc = session_.plant().counters();
+  const double wall = static_cast<double>(d::monotonicNow_ns() - wallStart_ns_) * 1e-9;
+  const double sim = static_cast<double>(session_.t_ns()) * 1e-9;
+  f << "{\n";
+  f << fmt::format("  \"completed\": {},\n", completed ? "true" : "false");
+  f << fmt::format("  \"failure\": \"{}\",\n", failure);
+  f << fmt::format("  \"clock\": \"{}\",\n", d::toString(clock_));
+  f << fmt::format("  \"bus\": \"{}\",\n", bus_.description());
+  f << fmt::format("  \"cycles\": {},\n", nc.cycles);
+  f << fmt::format("  \"sim_time_s\": {:.3f},\n", sim);
+  f << fmt::format("  \"wall_time_s\": {:.3f},\n", wall);
+  f << fmt::format("  \"frames_sent\": {},\n", framesSent_);
+  f << fmt::format("  \"frames_received\": {},\n", sc.framesReceived);
+  f << fmt::format("  \"send_errors\": {},\n", sendErrors_);
+  f << fmt::format("  \"decode_errors\": {},\n", sc.decodeErrors);
+  f << fmt::format("  \"commands_applied\": {},\n", nc.commandsApplied);
+  f << fmt::format("  \"commands_stale\": {},\n", nc.commandsStale);
+  f << fmt::format("  \"command_timeouts\": {},\n", nc.commandTimeouts);
+  f << fmt::format("  \"late_commands\": {},\n", sc.lateCommands);
+  f << fmt::format("  \"lockstep_timeouts\": {},\n", lockstepTimeouts_);
+  f << fmt::format("  \"adcs_emcy\": {},\n", sc.adcsEmcy);
+  f << fmt::format("  \"adcs_heartbeat_losses\": {},\n", sc.adcsHeartbeatLosses);
+  f << fmt::format("  \"plant_duty_clipped\": {},\n", pc.dutyClipped);
+  f << fmt::format("  \"plant_coil_saturated\": {},\n", pc.coilSaturated);
+  if (pacer_) {
+    const auto& ls = pacer_->stats();
+    f << fmt::format("  \"deadline_misses\": {},\n", ls.misses);
+    f << fmt::format("  \"lateness_mean_ms\": {:.4f},\n", ls.meanLateness_ns() * 1e-6);
+    f << fmt::format("  \"lateness_max_ms\": {:.4f},\n", static_cast<double>(ls.maxLateness_ns) * 1e-6);
+    f << fmt::format("  \"sched_fifo\": {},\n", rt_.fifo ? "true" : "false");
+    f << fmt::format("  \"mlockall\": {},\n", rt_.locked ? "true" : "false");
+  } else {
+    f << "  \"deadline_misses\": 0,\n";
+  }
+  f << "  \"obc_commands\": [";
+  bool first = true;
+  for (const auto& oc : session_.obc().outcomes()) {
+    f << (first ? "\n" : ",\n");
+    first = false;
+    f << fmt::format("    {{\"t_s\": {:.1f}, \"command\": \"{}\", \"ok\": {}, \"error\": \"{}\"}}", oc.t_s, oc.what,
+                     oc.ok ? "true" : "false", oc.error);
+  }
+  f << (first ? "]\n" : "\n  ]\n");
+  f << "}\n";
+}
+
+int Daemon::run() {
+  if (!o_.busLogPath.empty()) {
+    if (auto r = log_.open(o_.busLogPath, bus_.interfaceName()); !r) {
+      spdlog::error("{}", r.error());
+      return kExitUsage;
+    }
+  }
+  wallStart_ns_ = d::monotonicNow_ns();
+  spdlog::info("bus {}; clock {}; {} cycles of {:.0f} ms", bus_.description(), d::toString(clock_),
+               session_.totalCycles(), static_cast<double>(session_.period_ns()) * 1e-6);
+  spdlog::info("waiting up to {:.0f} s for the ADCS heartbeat", o_.waitAdcs_s);
+  if (!waitForAdcs()) {
+    const std::string what = gStop.load() ? "stopped before the ADCS appeared"
+                                          : fmt::format("no ADCS heartbeat (0x{:03X}) on the bus within {:.0f} s",
+                                                        p::heartbeatCobId(p::NodeId::Adcs), o_.waitAdcs_s);
+    spdlog::error("{}", what);
+    writeStats(false, what);
+    return gStop.load() ? kExitStopped : kExitFailed;
+  }
+  session_.boot(out_);
+  sendAll(out_);
+  wallStart_ns_ = d::monotonicNow_ns();
+  const int rc = clock_.kind == d::PacingKind::Lockstep ? runLockstep() : runPaced();
+  if (rc == kExitFailed) return rc;  // stats already written
+  session_.finish();
+  progress(true);
+  const double wall = static_cast<double>(d::monotonicNow_ns() - wallStart_ns_) * 1e-9;
+  const double sim = static_cast<double>(session_.t_ns()) * 1e-9;
+  writeStats(rc == 0, rc == kExitStopped ? "stopped by a signal" : "");
+  spdlog::info("{} at t = {:.1f} s after {:.2f} s of wall time ({:.0f}x real time); {} lock-step timeouts",
+               rc == 0 ? "run complete" : "stopped", sim, wall, wall > 0 ? sim / wall : 0.0, lockstepTimeouts_);
+  return rc;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  CLI::App app{"adcs-plantd: the plant daemon of adcs-hil. Simulates the spacecraft of a scenario and plays the "
+               "OBC time master, BMX160, sun-sensor/EPS, magnetorquer-driver and GNSS nodes on the CAN bus."};
+  app.add_option("scenario", o.scenario, "scenario file (TOML, config/scenarios/)")->required();
+  app.add_option("--bus", o.bus, "bus URI: socketcan:IFACE, udp:PORT, mem:NAME or auto")->capture_default_str();
+  app.add_option("--clock", o.clock, "pacing: realtime, scaled:K or lockstep")->capture_default_str();
+  app.add_option("--truth", o.truthPath, "write truth.csv here");
+  app.add_option("--bus-log", o.busLogPath, "write every frame here (candump -L)");
+  app.add_option("--stats", o.statsPath, "write the run's counters here (JSON)");
+  app.add_option("--progress", o.progressPath, "keep a one-line progress file here (sim time, wall time, mode)");
+  app.add_option("--duration", o.duration_s, "override [run] duration_s (seconds of sim time)");
+  app.add_option("--wait-adcs", o.waitAdcs_s, "wall seconds to wait for the ADCS heartbeat")->capture_default_str();
+  app.add_flag("--fifo", o.fifo, "realtime: try SCHED_FIFO (needs CAP_SYS_NICE)");
+  app.add_flag("--mlock", o.mlock, "realtime: try mlockall");
+  app.add_option("--log-level", o.logLevel, "trace, debug, info, warn, error")->capture_default_str();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp&) {
+    std::fputs(app.help().c_str(), stdout);
+    return 0;
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "adcs-plantd: %s (see --help)\n", e.what());
+    return kExitUsage;
+  }
+  spdlog::set_pattern("%H:%M:%S.%e plantd %l: %v");
+  spdlog::set_level(spdlog::level::from_str(o.logLevel));
+
+  const auto clock = d::parseClockSpec(o.clock);
+  if (!clock) {
+    std::fprintf(stderr, "adcs-plantd: %s\n", clock.error().c_str());
+    return kExitUsage;
+  }
+  auto tables = d::loadScenarioTables(o.scenario);
+  if (!tables) {
+    std::fprintf(stderr, "adcs-plantd: %s\n", tables.error().message.c_str());
+    return kExitUsage;
+  }
+  if (o.duration_s > 0.0) tables->run.duration_s = o.duration_s;
+  auto config = adcs::plant::loadPlantScenarioFile(o.scenario);
+  if (!config) {
+    std::fprintf(stderr, "adcs-plantd: %s: %s\n", o.scenario.c_str(), config.error().message().c_str());
+    return kExitUsage;
+  }
+  if (config->integration.controlPeriod_ns != p::kControlPeriod_ns) {
+    std::fprintf(stderr, "adcs-plantd: %s: integration.control_period_ms: the ICD's schedule is 100 ms\n",
+                 o.scenario.c_str());
+    return kExitUsage;
+  }
+  auto plant = adcs::plant::Plant::create(*config);
+  if (!plant) {
+    std::fprintf(stderr, "adcs-plantd: %s: %s\n", o.scenario.c_str(), plant.error().message().c_str());
+    return kExitUsage;
+  }
+  auto bus = PlantdBus::open(o.bus);
+  if (!bus) {
+    std::fprintf(stderr, "adcs-plantd: %s\n", bus.error().c_str());
+    return kExitBus;
+  }
+  const std::int64_t epochUnix = d::unixNsFromEpoch(config->epoch);
+  d::TruthCsvWriter truth;
+  if (!o.truthPath.empty()) {
+    if (auto r = truth.open(o.truthPath); !r) {
+      std::fprintf(stderr, "adcs-plantd: %s\n", r.error().c_str());
+      return kExitUsage;
+    }
+  }
+  Daemon daemon(o, *clock, *tables, std::move(*bus),
+                d::PlantSession(std::move(*plant), *tables, &truth, clock->kind == d::PacingKind::Lockstep), epochUnix,
+                truth);
+  struct sigaction sa {};
+  sa.sa_handler = onSignal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  std::signal(SIGPIPE, SIG_IGN);
+  return daemon.run();
+}

@@ -1,0 +1,73 @@
+#pragma once
+// The bus side of the nodes adcs-plantd plays (issue 6): the OBC's time distribution (SYNC every control
+// period, TIME every second, NMT master), the BMX160 node, the sun-sensor/EPS node, the magnetorquer
+// driver and the GNSS receiver, each with its node ID, heartbeat (1 Hz of bus time), NMT state and EMCY.
+// This file only turns plant readings into ICD messages and ICD commands into plant commands (no
+// physics): protocol/ does the bytes, plant/ the values.
+//
+// Order of the frames of cycle k (what the flight software sees, docs/running.md):
+//   SYNC k, [TIME, GNSS x/y/z, battery: at whole seconds], magnetometer, gyroscope, temperature,
+//   sun groups 0..2, [heartbeats, MTQ status: at whole seconds], [EMCY when something happened].
+// The 1 Hz data go before the 10 Hz sensor set so the executive, which steps as soon as the 10 Hz set is
+// complete, always has the fix of the same instant.
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "adcs/plant/plant.hpp"
+#include "adcs/protocol/can_frame.hpp"
+#include "adcs/protocol/messages.hpp"
+
+namespace adcs::daemon {
+
+struct NodeCounters {
+  std::uint64_t cycles = 0;
+  std::uint64_t commandsApplied = 0;     // MTQ RPDOs echoing the current SYNC
+  std::uint64_t commandsStale = 0;       // MTQ RPDOs with another counter (ignored)
+  std::uint64_t commandTimeouts = 0;     // cycles that ended without a command (coils forced off)
+  std::uint64_t emcySent = 0;
+};
+
+class EmulatedNodes {
+ public:
+  // epochUnix_ns: UTC of t = 0 (for TIME). periodsPerSecond: control periods in one second (10).
+  EmulatedNodes(std::int64_t epochUnix_ns, std::int64_t period_ns);
+
+  // Frames opening cycle k at sim time t_ns, with readings sampled at t_ns. Appends to out.
+  // Returns the SYNC counter of the cycle.
+  std::uint8_t openCycle(std::uint64_t k, std::int64_t t_ns, const plant::Plant& plant,
+                         std::vector<protocol::CanFrame>& out);
+
+  // The NMT start the OBC sends once the ADCS is on the bus, and the boot-up heartbeats of our nodes.
+  void bootFrames(std::vector<protocol::CanFrame>& out);
+
+  // A decoded MTQ command from the bus. Returns the plant command if it answers the open cycle.
+  std::optional<plant::MtqCommand> onMtqCommand(const protocol::MtqCommand& cmd);
+
+  // End of the cycle without a command: coils forced off (the driver's command-timeout behaviour,
+  // MTQ status bit 3), counted; the first timeout of a run of them raises EMCY 0x8250 (RPDO timeout).
+  void onCommandTimeout(std::vector<protocol::CanFrame>& out);
+
+  // NMT from the bus addressed to one of our nodes (or all): state changes; PDOs only in Operational.
+  void onNmt(const protocol::NmtCommand& nmt);
+
+  std::uint8_t currentSync() const { return sync_; }
+  const NodeCounters& counters() const { return counters_; }
+  bool operational() const { return state_ == protocol::NmtState::Operational; }
+
+ private:
+  std::int64_t epochUnix_ns_;
+  std::int64_t period_ns_;
+  std::uint8_t sync_ = 0;
+  bool commandThisCycle_ = false;
+  bool inTimeout_ = false;
+  std::uint8_t lastAppliedSync_ = 0;
+  std::uint8_t gnssSequence_ = 0;
+  protocol::NmtState state_ = protocol::NmtState::PreOperational;
+  NodeCounters counters_{};
+};
+
+// UTC calendar epoch -> ns since 1970-01-01 (POSIX, no leap seconds).
+std::int64_t unixNsFromEpoch(const plant::UtcEpoch& e);
+
+}  // namespace adcs::daemon

@@ -1,0 +1,104 @@
+#pragma once
+// One run of the plant on the bus, independent of the pacing and of the transport (both belong to the
+// adcs-plantd main loop): cycle k opens with the truth row (when due), SYNC and the sensor frames
+// sampled at t_k, and the OBC script's frames; the frames received during the cycle are handled
+// (magnetorquer command, SDO responses, ADCS telemetry and heartbeat); closing the cycle integrates the
+// plant over the period with the magnetorquer command in effect.
+//
+// When a command takes effect (docs/running.md "Command timing"):
+//  - real time / scaled: at the sim time it was received (offset since SYNC passed in by the loop);
+//  - lock-step: computeLatency after SYNC ([bus] compute_latency_s, default 10 ms, one RK4 step).
+// Until then the previous command stays applied (the driver holds its outputs). A cycle that ends
+// without a command forces the coils off from then on (MTQ status command-timeout bit, EMCY 0x8250).
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "adcs/daemon/emulated_nodes.hpp"
+#include "adcs/daemon/obc_script.hpp"
+#include "adcs/daemon/run_config.hpp"
+#include "adcs/daemon/truth_csv.hpp"
+#include "adcs/plant/plant.hpp"
+#include "adcs/protocol/can_frame.hpp"
+#include "adcs/protocol/messages.hpp"
+
+namespace adcs::daemon {
+
+struct SessionCounters {
+  std::uint64_t framesReceived = 0;
+  std::uint64_t decodeErrors = 0;     // frames that are not valid ICD frames
+  std::uint64_t adcsEmcy = 0;         // EMCY frames from the ADCS
+  std::uint64_t adcsHeartbeatLosses = 0;
+  std::uint64_t lateCommands = 0;     // real time: received after the end of the period (applied next)
+};
+
+struct AdcsView {  // what the ADCS last said on the bus (for progress and logs)
+  std::optional<protocol::AdcsMode> mode;
+  std::optional<double> nominalEntry_s;
+  bool heartbeatSeen = false;
+  protocol::NmtState nmtState = protocol::NmtState::BootUp;
+};
+
+// Events of onFrame the loop cares about.
+struct FrameEvent {
+  bool commandForThisCycle = false;
+  bool modeChanged = false;
+  std::optional<protocol::Emergency> emcy;
+  bool decodeError = false;
+  std::string decodeText;
+};
+
+class PlantSession {
+ public:
+  PlantSession(plant::Plant plant, const ScenarioTables& tables, TruthCsvWriter* truth, bool lockstep);
+
+  std::uint64_t cycle() const { return k_; }
+  std::int64_t t_ns() const { return static_cast<std::int64_t>(k_) * period_ns_; }
+  std::int64_t period_ns() const { return period_ns_; }
+  std::uint64_t totalCycles() const { return totalCycles_; }
+  bool finished() const { return k_ >= totalCycles_; }
+
+  void boot(std::vector<protocol::CanFrame>& out) { nodes_.bootFrames(out); }
+  void openCycle(std::vector<protocol::CanFrame>& out);
+  // offset_ns: sim time since this cycle's SYNC when the frame was received (ignored in lock-step).
+  FrameEvent onFrame(const protocol::CanFrame& frame, std::int64_t offset_ns, std::vector<protocol::CanFrame>& out);
+  // Integrates the period and advances k. Appends frames (EMCY on a command timeout).
+  void closeCycle(std::vector<protocol::CanFrame>& out);
+  // Final truth row at the end time.
+  void finish();
+
+  std::uint8_t currentSync() const { return nodes_.currentSync(); }
+  bool commandReceived() const { return pendingCommand_.has_value(); }
+  const plant::Plant& plant() const { return plant_; }
+  const NodeCounters& nodeCounters() const { return nodes_.counters(); }
+  const SessionCounters& counters() const { return counters_; }
+  const AdcsView& adcs() const { return adcs_; }
+  const ObcScript& obc() const { return obc_; }
+  bool adcsHeartbeatLost() const { return adcsLost_; }
+
+ private:
+  void writeTruth();
+
+  plant::Plant plant_;
+  TruthCsvWriter* truth_;
+  bool lockstep_;
+  std::int64_t period_ns_;
+  std::int64_t computeLatency_ns_;
+  std::uint64_t truthEvery_;
+  std::uint64_t totalCycles_;
+  std::int64_t heartbeatTimeout_ns_;
+  EmulatedNodes nodes_;
+  ObcScript obc_;
+  std::uint64_t k_ = 0;
+  plant::MtqCommand applied_{};                 // in effect at the start of the period
+  std::optional<plant::MtqCommand> pendingCommand_;
+  std::int64_t pendingOffset_ns_ = 0;
+  std::optional<plant::MtqCommand> carryOver_;  // real time: arrived after the period's end
+  std::int64_t lastAdcsHeartbeat_ns_ = 0;
+  bool adcsLost_ = false;
+  AdcsView adcs_{};
+  SessionCounters counters_{};
+};
+
+}  // namespace adcs::daemon

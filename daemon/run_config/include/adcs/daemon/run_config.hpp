@@ -1,0 +1,87 @@
+#pragma once
+// The process tables of a scenario file (issue 6): [run], [flight], [obc] and [bus], plus the top-level
+// dispatch that rejects unknown tables. The plant's tables ([spacecraft], [orbit], [epoch], [initial],
+// [integration], [models], [faults], [seed], and the spacecraft overrides) are parsed by
+// adcs_plant_config; this library only knows their names so a typo in a table name is an error.
+//
+// Depends on toml++ only, so the harness (bench/) can read [run] and [flight] without linking the plant.
+// docs/running.md documents every key.
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <tl/expected.hpp>
+#include <toml++/toml.h>
+
+namespace adcs::daemon {
+
+struct RunTable {
+  std::string name;                 // default: the file's stem
+  std::string description;
+  double duration_s = 0.0;          // required, > 0
+  double truthRate_hz = 1.0;        // >= 1 Hz; 1/rate a whole number of control periods
+  double metricsStart_s = 0.0;      // evaluation window of the pointing metrics
+  std::optional<double> metricsEnd_s;  // default: the end of the run
+  bool metricsFromNominal = false;  // window starts at the first Nominal on the bus + metricsStart_s
+};
+
+enum class OrbitFrameConvention { Jnanam, Pegasus };
+
+struct FlightTable {
+  OrbitFrameConvention orbitFrame = OrbitFrameConvention::Jnanam;  // the commanded nadir profile
+  std::string parametersFile;                 // config/flight/*.toml, relative to the scenario file
+  std::map<std::string, double> parameters;  // flight parameter name -> value, given to adcs-fsw
+};
+
+enum class ObcAction { Mode, UploadTle, Set, Nmt };
+struct ObcCommand {
+  double t_s = 0.0;
+  ObcAction action = ObcAction::Mode;
+  std::string value;        // Mode: standby|detumbling|nominal|safe; Nmt: start|stop|preop|reset; Set: param name
+  double number = 0.0;      // Set: the value
+  std::string tleLine1;     // UploadTle: empty = the scenario's [orbit] TLE
+  std::string tleLine2;
+};
+
+struct ObcTable {
+  std::vector<ObcCommand> commands;  // sorted by t_s (stable)
+};
+
+enum class LockstepTimeoutPolicy { Abort, Skip };
+struct BusTable {
+  double lockstepTimeout_s = 2.0;           // wall time to wait for the RPDO echoing SYNC k
+  LockstepTimeoutPolicy lockstepPolicy = LockstepTimeoutPolicy::Abort;
+  double computeLatency_s = 0.01;           // lock-step: command takes effect this long after SYNC
+  double sensorDeadline_s = 0.05;           // fsw: step at the latest this long after SYNC (real time)
+  int syncLossPeriods = 5;                  // fsw: SYNC watchdog, in control periods
+  double lockstepSyncLoss_s = 10.0;         // fsw: relaxed SYNC watchdog in lock-step (wall time)
+  double heartbeatTimeout_s = 3.0;          // heartbeat consumer time (bus time)
+  double missThreshold_s = 0.01;            // real time: lateness counted as a deadline miss
+};
+
+struct ScenarioTables {
+  std::filesystem::path file;
+  RunTable run;
+  FlightTable flight;
+  ObcTable obc;
+  BusTable bus;
+};
+
+// One line: "<file>: <key>: <reason>".
+struct ScenarioError {
+  std::string message;
+};
+
+// Top-level keys the plant loader owns (adcs_plant_config, docs/plant.md).
+const std::vector<std::string>& plantTopLevelKeys();
+
+tl::expected<ScenarioTables, ScenarioError> parseScenarioTables(const toml::table& root,
+                                                                const std::filesystem::path& file);
+tl::expected<ScenarioTables, ScenarioError> loadScenarioTables(const std::filesystem::path& file);
+
+std::string toString(OrbitFrameConvention f);
+
+}  // namespace adcs::daemon

@@ -1,0 +1,140 @@
+#include "adcs/daemon/plant_session.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "adcs/protocol/codec.hpp"
+
+namespace adcs::daemon {
+namespace p = adcs::protocol;
+
+PlantSession::PlantSession(plant::Plant plant, const ScenarioTables& tables, TruthCsvWriter* truth, bool lockstep)
+    : plant_(std::move(plant)),
+      truth_(truth),
+      lockstep_(lockstep),
+      period_ns_(plant_.config().integration.controlPeriod_ns),
+      computeLatency_ns_(static_cast<std::int64_t>(std::llround(tables.bus.computeLatency_s * 1e9))),
+      truthEvery_(static_cast<std::uint64_t>(std::llround(1e9 / (tables.run.truthRate_hz * static_cast<double>(period_ns_))))),
+      totalCycles_(static_cast<std::uint64_t>(std::llround(tables.run.duration_s * 1e9 / static_cast<double>(period_ns_)))),
+      heartbeatTimeout_ns_(static_cast<std::int64_t>(std::llround(tables.bus.heartbeatTimeout_s * 1e9))),
+      nodes_(unixNsFromEpoch(plant_.config().epoch), period_ns_),
+      obc_(tables.obc.commands,
+           plant_.config().orbit.kind == plant::OrbitConfig::Kind::Tle ? plant_.config().orbit.tle.line1 : "",
+           plant_.config().orbit.kind == plant::OrbitConfig::Kind::Tle ? plant_.config().orbit.tle.line2 : "") {
+  if (truthEvery_ == 0) truthEvery_ = 1;
+  computeLatency_ns_ = std::clamp<std::int64_t>(computeLatency_ns_, 0, period_ns_);
+}
+
+void PlantSession::writeTruth() {
+  if (truth_ == nullptr) return;
+  const plant::Truth& t = plant_.truth();
+  TruthRow r;
+  r.t_s = static_cast<double>(t.t_ns) * 1e-9;
+  r.q_BI = {t.q_BI[0], t.q_BI[1], t.q_BI[2], t.q_BI[3]};
+  for (int i = 0; i < 3; ++i) {
+    const auto u = static_cast<std::size_t>(i);
+    r.omega_BI_B[u] = t.omega_BI_B[i];
+    r.r_I_km[u] = t.r_I[i] * 1e-3;
+    r.v_I_km_s[u] = t.v_I[i] * 1e-3;
+    r.dipole_B[u] = t.dipole_B[i];
+    r.torqueGravityGradient_B[u] = t.torques.gravityGradient_B[i];
+    r.torqueAero_B[u] = t.torques.aerodynamic_B[i];
+    r.torqueSrp_B[u] = t.torques.solarPressure_B[i];
+    r.torqueResidual_B[u] = t.torques.residualDipole_B[i];
+    r.torqueMagnetorquer_B[u] = t.torques.magnetorquer_B[i];
+  }
+  r.sunFraction = t.sunFraction;
+  r.coilPower_W = t.totalCoilPower_W;
+  truth_->write(r);
+}
+
+void PlantSession::openCycle(std::vector<p::CanFrame>& out) {
+  if (k_ % truthEvery_ == 0) writeTruth();
+  pendingCommand_.reset();
+  pendingOffset_ns_ = 0;
+  if (carryOver_) {
+    applied_ = *carryOver_;  // a late real-time command applies from the start of this period
+    carryOver_.reset();
+  }
+  nodes_.openCycle(k_, t_ns(), plant_, out);
+  obc_.poll(t_ns(), out);
+  // ADCS heartbeat consumer on bus time (docs/running.md): reported once per loss.
+  if (adcs_.heartbeatSeen && !adcsLost_ && t_ns() - lastAdcsHeartbeat_ns_ > heartbeatTimeout_ns_) {
+    adcsLost_ = true;
+    ++counters_.adcsHeartbeatLosses;
+  }
+}
+
+FrameEvent PlantSession::onFrame(const p::CanFrame& frame, std::int64_t offset_ns, std::vector<p::CanFrame>& out) {
+  FrameEvent ev;
+  ++counters_.framesReceived;
+  const auto msg = p::decode(frame);
+  if (!msg) {
+    ++counters_.decodeErrors;
+    ev.decodeError = true;
+    ev.decodeText = std::string(p::toString(msg.error().code));
+    return ev;
+  }
+  if (const auto* cmd = std::get_if<p::MtqCommand>(&*msg)) {
+    if (auto c = nodes_.onMtqCommand(*cmd)) {
+      if (lockstep_) {
+        pendingCommand_ = *c;
+        pendingOffset_ns_ = computeLatency_ns_;
+      } else if (offset_ns >= period_ns_) {
+        ++counters_.lateCommands;
+        carryOver_ = *c;
+        pendingCommand_ = *c;  // counts as answered; takes effect next period
+        pendingOffset_ns_ = period_ns_;
+      } else {
+        pendingCommand_ = *c;
+        pendingOffset_ns_ = std::max<std::int64_t>(offset_ns, 0);
+      }
+      ev.commandForThisCycle = true;
+    }
+  } else if (const auto* rate = std::get_if<p::AdcsRateEstimate>(&*msg)) {
+    if (!adcs_.mode || *adcs_.mode != rate->mode) {
+      ev.modeChanged = true;
+      adcs_.mode = rate->mode;
+      if (rate->mode == p::AdcsMode::Nominal && !adcs_.nominalEntry_s) {
+        adcs_.nominalEntry_s = static_cast<double>(t_ns()) * 1e-9;
+      }
+    }
+  } else if (const auto* hb = std::get_if<p::Heartbeat>(&*msg)) {
+    if (hb->node == p::NodeId::Adcs) {
+      adcs_.heartbeatSeen = true;
+      adcs_.nmtState = hb->state;
+      lastAdcsHeartbeat_ns_ = t_ns();
+      adcsLost_ = false;
+    }
+  } else if (const auto* em = std::get_if<p::Emergency>(&*msg)) {
+    if (em->node == p::NodeId::Adcs) ++counters_.adcsEmcy;
+    ev.emcy = *em;
+  } else if (std::holds_alternative<p::SdoResponse>(*msg)) {
+    obc_.onSdoResponse(frame, t_ns(), out);
+  } else if (const auto* nmt = std::get_if<p::NmtCommand>(&*msg)) {
+    nodes_.onNmt(*nmt);  // an external OBC tool may command our nodes
+  }
+  return ev;
+}
+
+void PlantSession::closeCycle(std::vector<p::CanFrame>& out) {
+  if (pendingCommand_ && !carryOver_) {
+    if (pendingOffset_ns_ > 0) plant_.advance(pendingOffset_ns_, applied_);
+    applied_ = *pendingCommand_;
+    if (period_ns_ - pendingOffset_ns_ > 0) plant_.advance(period_ns_ - pendingOffset_ns_, applied_);
+  } else if (pendingCommand_) {
+    plant_.advance(period_ns_, applied_);  // late command: applies from the next period
+  } else {
+    plant_.advance(period_ns_, applied_);
+    nodes_.onCommandTimeout(out);
+    applied_ = plant::MtqCommand{};  // the driver forces the coils off
+  }
+  ++k_;
+}
+
+void PlantSession::finish() {
+  if (k_ % truthEvery_ == 0) writeTruth();
+  if (truth_ != nullptr) truth_->flush();
+}
+
+}  // namespace adcs::daemon

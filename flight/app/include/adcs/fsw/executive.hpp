@@ -1,0 +1,147 @@
+#pragma once
+// The SYNC-driven executive of adcs-fsw (issue 6, ARCHITECTURE.md "Time"). Transport- and clock-free:
+// the main loop feeds received frames and wall times in and sends what comes out, so the same object
+// runs over SocketCAN, UDP or the in-memory bus, in real time or lock-step.
+//
+//  - SYNC k opens cycle k; the cycle's sensor PDOs are collected; step() runs when they are all in or at
+//    the deadline after SYNC (missing data marked stale, never reused); then telemetry, heartbeat (every
+//    second of bus time) and, last, the magnetorquer RPDO echoing k.
+//  - SDO server for the ADCS object dictionary (mode request, profile, TLE upload, parameters, time).
+//  - NMT: start/stop/pre-operational/reset node/reset communication.
+//  - Watchdogs: SYNC lost for N periods (relaxed to a fixed wall time in lock-step) -> magnetorquers
+//    off, EMCY, Stand-by requested; a sensor node's heartbeat lost -> its sensors invalid. Counted, logged.
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "adcs/flight/flight_core.hpp"
+#include "adcs/fsw/bus_inputs.hpp"
+#include "adcs/fsw/cycle_collector.hpp"
+#include "adcs/fsw/watchdogs.hpp"
+#include "adcs/protocol/can_frame.hpp"
+#include "adcs/protocol/sdo_server.hpp"
+#include "adcs/protocol/sync_tracker.hpp"
+
+namespace adcs::fsw {
+
+struct ExecutiveOptions {
+  bool lockstep = false;
+  std::int64_t period_ns = 100'000'000;
+  std::int64_t sensorDeadline_ns = 50'000'000;   // real time; lock-step uses lockstepDeadline_ns
+  std::int64_t lockstepDeadline_ns = 2'000'000'000;
+  int syncLossPeriods = 5;
+  double scale = 1.0;                            // scaled:K -> periods are period/K of wall time
+  std::int64_t lockstepSyncLoss_ns = 10'000'000'000;
+  std::int64_t heartbeatTimeout_ns = 3'000'000'000;  // bus time
+};
+
+struct ExecutiveCounters {
+  std::uint64_t framesReceived = 0;
+  std::uint64_t decodeErrors = 0;
+  std::uint64_t syncErrors = 0;
+  std::uint64_t syncLosses = 0;
+  std::uint64_t sensorHeartbeatLosses = 0;
+  std::uint64_t emcySent = 0;
+  std::uint64_t sdoAborts = 0;
+  std::uint64_t notOperationalSyncs = 0;  // SYNCs ignored because NMT state is not Operational
+  std::uint64_t modeChanges = 0;
+};
+
+// Log hook: level 0 info, 1 warn, 2 error (the app binds it to spdlog; tests may capture).
+using ExecutiveLog = std::function<void(int level, const std::string& text)>;
+
+class AdcsOdHandler;
+
+class Executive {
+ public:
+  Executive(flight::FlightCore core, ExecutiveOptions options, ExecutiveLog log);
+  ~Executive();
+  Executive(const Executive&) = delete;
+  Executive& operator=(const Executive&) = delete;
+
+  // Boot-up heartbeat; then the node is Pre-operational until NMT start.
+  void boot(std::int64_t now_ns, std::vector<protocol::CanFrame>& out);
+  void onFrame(const protocol::CanFrame& frame, std::int64_t now_ns, std::vector<protocol::CanFrame>& out);
+  // Deadlines, watchdogs, SDO timeouts, boot announcement. Call at least every wakeup().
+  void poll(std::int64_t now_ns, std::vector<protocol::CanFrame>& out);
+  // Wall time of the next thing poll() must do.
+  std::int64_t wakeup(std::int64_t now_ns) const;
+
+  const CycleCounters& cycleCounters() const { return collector_.counters(); }
+  const ExecutiveCounters& counters() const { return counters_; }
+  const flight::FlightCore& core() const { return core_; }
+  flight::FlightCore& core() { return core_; }
+  protocol::NmtState nmtState() const { return nmt_; }
+  bool syncLost() const { return syncWatchdog_.lost(); }
+  std::uint8_t lastSync() const { return lastSync_; }
+  std::uint64_t cyclesStepped() const { return stepped_; }
+
+  // Used by the OD handler.
+  void requestMode(flight::ModeRequest r) { pendingModeRequest_ = r; }
+  void requestProfile(const flight::ProfileCommand& p) { pendingProfile_ = p; }
+  void setTime(std::int64_t utc_ns);
+  std::int64_t sensorDeadline_ns() const { return options_.sensorDeadline_ns; }
+  void setSensorDeadline_ns(std::int64_t d);
+  std::uint16_t heartbeatPeriod_ms() const { return heartbeatPeriod_ms_; }
+  void setHeartbeatPeriod_ms(std::uint16_t ms) { heartbeatPeriod_ms_ = ms; }
+  TelemetryCounters telemetryCounters() const;
+  std::uint8_t errorRegister() const { return errorRegister_; }
+  std::int64_t uptime_s(std::int64_t now_ns) const { return (now_ns - boot_ns_) / 1'000'000'000; }
+
+ private:
+  void onSync(std::uint8_t counter, std::int64_t now_ns, std::vector<protocol::CanFrame>& out);
+  void stepCycle(const ClosedCycle& c, std::vector<protocol::CanFrame>& out);
+  void emcy(std::uint16_t code, std::uint8_t reg, std::uint8_t fault, std::vector<protocol::CanFrame>& out);
+  flight::MissionTime missionTime(std::uint64_t cycleIndex) const;
+  void log(int level, const std::string& text) const {
+    if (log_) log_(level, text);
+  }
+
+  flight::FlightCore core_;
+  ExecutiveOptions options_;
+  ExecutiveLog log_;
+  CycleCollector collector_;
+  BusInputs inputs_;
+  SyncWatchdog syncWatchdog_;
+  HeartbeatMonitor heartbeats_;
+  protocol::SyncTracker syncTracker_;
+  AdcsOdHandler* od_ = nullptr;  // owned (defined in the .cpp)
+  std::optional<protocol::SdoServer> sdo_;
+  protocol::NmtState nmt_ = protocol::NmtState::BootUp;
+  std::uint8_t lastSync_ = 0;
+  std::uint64_t cycleIndex_ = 0;     // index of the open cycle (SYNCs seen, skipped ones included)
+  std::uint64_t stepped_ = 0;
+  bool anySync_ = false;
+  std::int64_t boot_ns_ = 0;
+  std::int64_t lastAnnounce_ns_ = 0;
+  std::uint16_t heartbeatPeriod_ms_ = 1000;
+  std::uint8_t errorRegister_ = 0;
+  bool coilsInhibited_ = false;      // after a SYNC loss until the next step
+  flight::ModeRequest pendingModeRequest_ = flight::ModeRequest::None;
+  std::optional<flight::ProfileCommand> pendingProfile_;
+  bool timeSetPending_ = false;
+  // Time base: UTC of the cycle that carried the last TIME (or time set), and the mission epoch.
+  std::optional<std::int64_t> epochUtc_ns_;
+  std::int64_t timeUtc_ns_ = 0;
+  std::uint64_t timeCycle_ = 0;
+  std::optional<flight::Mode> lastMode_;
+  ExecutiveCounters counters_{};
+  std::vector<protocol::CanFrame> scratch_;
+};
+
+// Heartbeat-monitor slots of the nodes the ADCS consumes.
+inline constexpr std::size_t kSlotBmx160 = 0;
+inline constexpr std::size_t kSlotSunEps = 1;
+inline constexpr std::size_t kSlotMtq = 2;
+inline constexpr std::size_t kSlotGnss = 3;
+inline constexpr std::size_t kSlotObc = 4;
+
+// ADCS fault codes in EMCY byte 3 (manufacturer-specific field, docs/running.md).
+inline constexpr std::uint8_t kFaultSyncLost = 0x01;
+inline constexpr std::uint8_t kFaultSensorHeartbeat = 0x02;
+inline constexpr std::uint8_t kFaultDeadline = 0x03;
+inline constexpr std::uint8_t kFaultModeChange = 0x04;
+
+}  // namespace adcs::fsw

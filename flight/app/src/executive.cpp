@@ -1,0 +1,513 @@
+#include "adcs/fsw/executive.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <fmt/format.h>
+
+#include "adcs/flight/parameter_table.hpp"
+#include "adcs/protocol/codec.hpp"
+#include "adcs/protocol/object_dictionary.hpp"
+
+namespace adcs::fsw {
+namespace p = adcs::protocol;
+namespace f = adcs::flight;
+
+namespace {
+constexpr std::int64_t kNsPerS = 1'000'000'000;
+
+// OD parameter entries bound to flight parameters: physical OD value * factor = flight value
+// (docs/running.md "Object dictionary binding"). bdotGain: the ICD carries the seed's gain (field in nT),
+// flight/core works in tesla, hence 1e9 (JNANAM "B-dot gain 1" = 1e9 A m^2 s/T).
+struct OdBinding {
+  std::string_view odName;
+  std::string_view flightName;
+  double factor;
+};
+constexpr OdBinding kBindings[] = {
+    {"kpGain_X", "control.kp.x", 1.0},          {"kpGain_Y", "control.kp.y", 1.0},
+    {"kpGain_Z", "control.kp.z", 1.0},          {"kdGain_X", "control.kd.x", 1.0},
+    {"kdGain_Y", "control.kd.y", 1.0},          {"kdGain_Z", "control.kd.z", 1.0},
+    {"eclipseKpFactor", "control.eclipseKpScale", 1.0}, {"eclipseKdFactor", "control.eclipseKdScale", 1.0},
+    {"bdotGain", "detumble.bdotGain", 1e9},     {"maxDipole_X", "actuator.maxDipole.x", 1.0},
+    {"maxDipole_Y", "actuator.maxDipole.y", 1.0}, {"maxDipole_Z", "actuator.maxDipole.z", 1.0},
+    {"detumbleToNominalRate", "mode.detumbleToNominalRate", 1.0},
+    {"nominalToDetumbleRate", "mode.nominalToDetumbleRate", 1.0},
+    {"standbyToDetumbleRate", "mode.standbyToDetumbleRate", 1.0},
+    {"safeModeStateOfCharge", "mode.safeBatteryEnter", 1.0},
+};
+
+const OdBinding* bindingFor(std::string_view odName) {
+  for (const auto& b : kBindings) {
+    if (b.odName == odName) return &b;
+  }
+  return nullptr;
+}
+
+int modeCode(f::Mode m) { return static_cast<int>(toWireMode(m)); }
+
+std::string modeName(f::Mode m) {
+  switch (m) {
+    case f::Mode::Safe: return "Safe";
+    case f::Mode::Standby: return "Stand-by";
+    case f::Mode::Detumbling: return "Detumbling";
+    case f::Mode::Nominal: return "Nominal";
+  }
+  return "?";
+}
+}  // namespace
+
+// ------------------------------------------------------------------------------------------ OD handler
+class AdcsOdHandler final : public p::OdHandler {
+ public:
+  explicit AdcsOdHandler(Executive& exec) : exec_(exec) {}
+
+  tl::expected<std::size_t, p::SdoAbortCode> read(const p::OdEntry& e, std::span<std::uint8_t> out) override {
+    const p::SdoAddress a{e.index, e.subindex};
+    if (e.type == p::OdType::VisibleString) {
+      if (a == p::od::kTleActive) {
+        const std::size_t n = std::min(activeTle_.size(), out.size());
+        std::memcpy(out.data(), activeTle_.data(), n);
+        return n;
+      }
+      return tl::make_unexpected(p::SdoAbortCode::UnsupportedAccess);
+    }
+    auto raw = rawValue(e);
+    if (!raw) return tl::make_unexpected(raw.error());
+    return p::odBytesFromRaw(e, *raw, out);
+  }
+
+  tl::expected<void, p::SdoAbortCode> write(const p::OdEntry& e, std::span<const std::uint8_t> value) override {
+    const p::SdoAddress a{e.index, e.subindex};
+    if (a == p::od::kTleUpload) {
+      std::string text(value.begin(), value.end());
+      const auto nl = text.find('\n');
+      if (nl == std::string::npos) return tl::make_unexpected(p::SdoAbortCode::CannotStore);
+      std::string l1 = text.substr(0, nl);
+      std::string l2 = text.substr(nl + 1);
+      while (!l2.empty() && (l2.back() == '\n' || l2.back() == '\r')) l2.pop_back();
+      while (!l1.empty() && l1.back() == '\r') l1.pop_back();
+      auto r = exec_.core().uploadTle(l1, l2);
+      if (!r) return tl::make_unexpected(p::SdoAbortCode::CannotStore);
+      activeTle_ = l1 + "\n" + l2 + "\n";
+      return {};
+    }
+    auto raw = p::odRawFromBytes(e, value);
+    if (!raw) return tl::make_unexpected(raw.error());
+    const double phys = p::odPhysicalFromRaw(e, *raw);
+    if (a == p::od::kModeRequest) {
+      switch (static_cast<p::AdcsMode>(*raw)) {
+        case p::AdcsMode::Standby: exec_.requestMode(f::ModeRequest::Standby); return {};
+        case p::AdcsMode::Detumbling: exec_.requestMode(f::ModeRequest::Detumbling); return {};
+        case p::AdcsMode::Nominal: exec_.requestMode(f::ModeRequest::Nominal); return {};
+        case p::AdcsMode::Safe: return tl::make_unexpected(p::SdoAbortCode::CannotStoreDeviceState);  // battery-driven only
+      }
+      return tl::make_unexpected(p::SdoAbortCode::InvalidValue);
+    }
+    if (e.index == p::od::kAttitudeProfile) {
+      if (e.subindex == 1) {
+        profileId_ = static_cast<int>(*raw);
+      } else if (e.subindex >= 2 && e.subindex <= 5) {
+        q_RO_[static_cast<std::size_t>(e.subindex - 2)] = phys;
+      } else if (e.subindex == 6) {
+        return applyProfile();
+      }
+      return {};
+    }
+    if (a == p::od::kTimeSet) {
+      exec_.setTime(*raw);
+      return {};
+    }
+    if (a == p::od::kProducerHeartbeatTime) {
+      exec_.setHeartbeatPeriod_ms(static_cast<std::uint16_t>(*raw));
+      return {};
+    }
+    if (e.name == "sensorTimeout") {
+      exec_.setSensorDeadline_ns(static_cast<std::int64_t>(std::llround(phys * 1e9)));
+      return {};
+    }
+    if (const OdBinding* b = bindingFor(e.name)) {
+      const f::ParamInfo* info = f::findParameter(b->flightName);
+      if (info == nullptr) return tl::make_unexpected(p::SdoAbortCode::GeneralError);
+      auto r = exec_.core().setParameter(info->id, phys * b->factor);
+      if (!r) {
+        return tl::make_unexpected(r.error().code == f::ParamErrorCode::OutOfRange
+                                       ? (phys * b->factor > r.error().max ? p::SdoAbortCode::ValueTooHigh
+                                                                           : p::SdoAbortCode::ValueTooLow)
+                                       : p::SdoAbortCode::InvalidValue);
+      }
+      return {};
+    }
+    return tl::make_unexpected(p::SdoAbortCode::UnsupportedAccess);
+  }
+
+  int activeProfileCode() const { return profileApplied_; }
+
+ private:
+  tl::expected<std::int64_t, p::SdoAbortCode> rawValue(const p::OdEntry& e) {
+    const p::SdoAddress a{e.index, e.subindex};
+    const auto fromPhys = [&](double v) { return p::odRawFromPhysical(e, v); };
+    const f::CycleOutputs& out = exec_.core().outputs();
+    if (a == p::od::kErrorRegister) return exec_.errorRegister();
+    if (a == p::od::kProducerHeartbeatTime) return exec_.heartbeatPeriod_ms();
+    if (a == p::od::kModeRequest || a == p::od::kCurrentMode) return modeCode(out.mode);
+    if (e.index == p::od::kAttitudeProfile) {
+      if (e.subindex == 1) return profileId_;
+      if (e.subindex >= 2 && e.subindex <= 5) return fromPhys(q_RO_[static_cast<std::size_t>(e.subindex - 2)]);
+    }
+    if (e.index == p::od::kStatus) {
+      switch (e.subindex) {
+        case 1: return static_cast<std::int64_t>(std::max<std::int64_t>(0, uptime_s_));
+        case 2: return static_cast<std::int64_t>(exec_.cyclesStepped() & 0xFFFF'FFFFu);
+        case 3: return exec_.lastSync();
+        case 4: return out.mode == f::Mode::Nominal ? 2 : (out.mode == f::Mode::Detumbling ? 1 : 0);
+        default: break;
+      }
+    }
+    if (e.index == p::od::kFaultCounters) {
+      const TelemetryCounters c = exec_.telemetryCounters();
+      const std::uint32_t v[] = {c.missedDeadlines, c.staleSensorFrames, c.syncErrors, c.invalidMeasurements,
+                                 c.estimatorResets, c.canErrors, c.sdoAborts};
+      if (e.subindex >= 1 && e.subindex <= 7) return v[e.subindex - 1];
+    }
+    if (e.name == "sensorTimeout") return fromPhys(static_cast<double>(exec_.sensorDeadline_ns()) * 1e-9);
+    if (const OdBinding* b = bindingFor(e.name)) {
+      const f::ParamInfo* info = f::findParameter(b->flightName);
+      if (info == nullptr) return tl::make_unexpected(p::SdoAbortCode::GeneralError);
+      auto v = exec_.core().getParameter(info->id);
+      if (!v) return tl::make_unexpected(p::SdoAbortCode::GeneralError);
+      return fromPhys(*v / b->factor);
+    }
+    return tl::make_unexpected(p::SdoAbortCode::UnsupportedAccess);
+  }
+
+  tl::expected<void, p::SdoAbortCode> applyProfile() {
+    // Profiles of the ICD (0x2010 sub 1): 0 S-01, 1 D-01 carry no pointing; 2 N-01 nadir with the desired
+    // attitude q_RO relative to the orbit frame: identity = Nadir; a rotation about orbit Y/Z only = the
+    // off-nadir profile (ADC-6: roll about Z, pitch about Y); anything else is refused.
+    if (profileId_ != 2) {
+      profileApplied_ = profileId_;
+      return {};
+    }
+    f::Quat q = f::normalized(f::Quat{q_RO_[0], q_RO_[1], q_RO_[2], q_RO_[3]});
+    const f::Vec3 phi = f::toRotationVector(q);
+    f::ProfileCommand cmd;
+    if (phi.norm() < 1e-6) {
+      cmd.profile = f::Profile::Nadir;
+    } else {
+      if (std::abs(phi.x()) > 1e-3) return tl::make_unexpected(p::SdoAbortCode::InvalidValue);
+      cmd.profile = f::Profile::OffNadir;
+      cmd.offNadirRoll_rad = phi.z();
+      cmd.offNadirPitch_rad = phi.y();
+    }
+    exec_.requestProfile(cmd);
+    profileApplied_ = 2;
+    return {};
+  }
+
+  Executive& exec_;
+  std::string activeTle_;
+  int profileId_ = 2;
+  int profileApplied_ = 2;
+  std::array<double, 4> q_RO_{1.0, 0.0, 0.0, 0.0};
+
+ public:
+  std::int64_t uptime_s_ = 0;
+};
+
+// ------------------------------------------------------------------------------------------ executive
+Executive::Executive(f::FlightCore core, ExecutiveOptions options, ExecutiveLog log)
+    : core_(std::move(core)),
+      options_(options),
+      log_(std::move(log)),
+      collector_(kAllSensorPdos, options.lockstep ? options.lockstepDeadline_ns
+                                                  : static_cast<std::int64_t>(static_cast<double>(options.sensorDeadline_ns) / options.scale)),
+      syncWatchdog_(options.lockstep ? options.lockstepSyncLoss_ns
+                                     : static_cast<std::int64_t>(static_cast<double>(options.syncLossPeriods * options.period_ns) / options.scale)),
+      heartbeats_(options.heartbeatTimeout_ns) {
+  od_ = new AdcsOdHandler(*this);
+  sdo_.emplace(p::NodeId::Adcs, p::adcsObjectDictionary(), *od_);
+  scratch_.reserve(32);
+}
+
+Executive::~Executive() {
+  sdo_.reset();
+  delete od_;
+}
+
+void Executive::setSensorDeadline_ns(std::int64_t d) {
+  options_.sensorDeadline_ns = d;
+  if (!options_.lockstep) {
+    collector_ = CycleCollector(collector_.expectedMask(),
+                                static_cast<std::int64_t>(static_cast<double>(d) / options_.scale));
+  }
+}
+
+void Executive::boot(std::int64_t now_ns, std::vector<p::CanFrame>& out) {
+  boot_ns_ = now_ns;
+  lastAnnounce_ns_ = now_ns;
+  nmt_ = p::NmtState::BootUp;
+  out.push_back(p::encode(p::Heartbeat{p::NodeId::Adcs, p::NmtState::BootUp}));
+  nmt_ = p::NmtState::PreOperational;
+  if (options_.lockstep) {
+    log(0, fmt::format("lock-step: SYNC watchdog relaxed to {:.1f} s of wall time (the plant may pause), "
+                       "sensor deadline {:.1f} s",
+                       static_cast<double>(options_.lockstepSyncLoss_ns) * 1e-9,
+                       static_cast<double>(options_.lockstepDeadline_ns) * 1e-9));
+  }
+}
+
+TelemetryCounters Executive::telemetryCounters() const {
+  TelemetryCounters t;
+  const auto& cc = collector_.counters();
+  const auto& fc = core_.outputs().faults;
+  const auto u32 = [](std::uint64_t v) { return static_cast<std::uint32_t>(v & 0xFFFF'FFFFu); };
+  t.missedDeadlines = u32(cc.deadlineClosed + cc.overrun);
+  t.staleSensorFrames = u32(cc.stalePdos);
+  t.syncErrors = u32(counters_.syncErrors);
+  t.invalidMeasurements = fc.magUnusable + fc.gyroUnusable + fc.sunUnusable + fc.gnssUnusable;
+  t.estimatorResets = fc.estimatorResets;
+  t.canErrors = u32(counters_.decodeErrors);
+  t.sdoAborts = sdo_ ? sdo_->counters().abortsSent + sdo_->counters().abortsReceived : 0;
+  return t;
+}
+
+void Executive::setTime(std::int64_t utc_ns) {
+  timeUtc_ns_ = utc_ns;
+  timeCycle_ = cycleIndex_;
+  if (!epochUtc_ns_) epochUtc_ns_ = utc_ns;
+  timeSetPending_ = true;
+}
+
+f::MissionTime Executive::missionTime(std::uint64_t cycleIndex) const {
+  f::MissionTime t;
+  if (!epochUtc_ns_) return t;  // no TIME yet: the core's default epoch, ephemeris marked by flight/core
+  const std::int64_t utc = timeUtc_ns_ + (static_cast<std::int64_t>(cycleIndex) - static_cast<std::int64_t>(timeCycle_)) * options_.period_ns;
+  t.sinceEpoch_ns = utc - *epochUtc_ns_;
+  // Julian date of the epoch: JD 2440587.5 is 1970-01-01T00:00Z; split as astro::JulianDate (day ends in .5).
+  const std::int64_t days = *epochUtc_ns_ / (86400 * kNsPerS);
+  const std::int64_t rem = *epochUtc_ns_ - days * 86400 * kNsPerS;
+  t.epochJdUtcDay = 2440587.5 + static_cast<double>(days);
+  t.epochJdUtcFraction = static_cast<double>(rem) / (86400.0 * 1e9);
+  return t;
+}
+
+void Executive::emcy(std::uint16_t code, std::uint8_t reg, std::uint8_t fault, std::vector<p::CanFrame>& out) {
+  errorRegister_ = static_cast<std::uint8_t>(errorRegister_ | reg | p::emcy::kRegGeneric);
+  p::Emergency e;
+  e.node = p::NodeId::Adcs;
+  e.errorCode = code;
+  e.errorRegister = errorRegister_;
+  e.manufacturer[0] = fault;
+  out.push_back(p::encode(e));
+  ++counters_.emcySent;
+}
+
+void Executive::onSync(std::uint8_t counter, std::int64_t now_ns, std::vector<p::CanFrame>& out) {
+  const p::SyncCheck check = syncTracker_.onSync(counter);
+  switch (check.event) {
+    case p::SyncEvent::First: break;
+    case p::SyncEvent::InSequence: ++cycleIndex_; break;
+    case p::SyncEvent::Skipped:
+      ++counters_.syncErrors;
+      cycleIndex_ += static_cast<std::uint64_t>(check.missed) + 1u;
+      log(1, fmt::format("SYNC {} skipped {} counter(s)", counter, check.missed));
+      break;
+    case p::SyncEvent::Repeated:
+    case p::SyncEvent::Stale:
+    case p::SyncEvent::Invalid:
+      ++counters_.syncErrors;
+      log(1, fmt::format("SYNC {} ignored ({})", counter, p::toString(check.event)));
+      return;
+  }
+  if (syncWatchdog_.lost()) {
+    log(0, fmt::format("SYNC back (counter {}) after a loss", counter));
+  }
+  syncWatchdog_.onSync(now_ns);
+  lastSync_ = counter;
+  if (!anySync_) {
+    anySync_ = true;
+    for (std::size_t slot : {kSlotBmx160, kSlotSunEps, kSlotMtq, kSlotGnss, kSlotObc}) {
+      heartbeats_.arm(slot, static_cast<std::int64_t>(cycleIndex_) * options_.period_ns);
+    }
+  }
+  // Heartbeat consumers on bus time (cycles x period).
+  const std::int64_t busNow = static_cast<std::int64_t>(cycleIndex_) * options_.period_ns;
+  static constexpr struct { std::size_t slot; const char* name; std::uint32_t mask; } kNodes[] = {
+      {kSlotBmx160, "BMX160", kBmx160PdoMask}, {kSlotSunEps, "sun-sensor/EPS", kSunEpsPdoMask},
+      {kSlotMtq, "magnetorquer driver", 0u},   {kSlotGnss, "GNSS", 0u}, {kSlotObc, "OBC", 0u}};
+  std::uint32_t expected = kAllSensorPdos;
+  for (const auto& n : kNodes) {
+    if (heartbeats_.check(n.slot, busNow).lost) {
+      ++counters_.sensorHeartbeatLosses;
+      log(2, fmt::format("heartbeat of the {} node lost: its data are invalid until it returns", n.name));
+      emcy(p::emcy::kHeartbeatError, p::emcy::kRegCommunication, kFaultSensorHeartbeat, out);
+    }
+    if (!heartbeats_.alive(n.slot)) expected &= ~n.mask;
+  }
+  collector_.setExpectedMask(expected);
+  if (nmt_ != p::NmtState::Operational) {
+    ++counters_.notOperationalSyncs;
+    return;
+  }
+  if (auto previous = collector_.onSync(counter, now_ns)) {
+    // The previous cycle never completed: step it now with what it had (counted as an overrun).
+    stepCycle(*previous, out);
+  }
+  inputs_.newCycle();
+  if (collector_.due(now_ns)) {  // nothing expected (all sensor nodes lost): step at once
+    if (auto c = collector_.close(now_ns)) stepCycle(*c, out);
+  }
+}
+
+void Executive::stepCycle(const ClosedCycle& c, std::vector<p::CanFrame>& out) {
+  f::CycleInputs in = inputs_.build(c, missionTime(cycleIndex_), heartbeats_.alive(kSlotBmx160),
+                                    heartbeats_.alive(kSlotSunEps), heartbeats_.alive(kSlotGnss));
+  in.commands.modeRequest = pendingModeRequest_;
+  pendingModeRequest_ = f::ModeRequest::None;
+  if (pendingProfile_) {
+    in.commands.profileValid = true;
+    in.commands.profile = *pendingProfile_;
+    pendingProfile_.reset();
+  }
+  in.commands.timeSet = timeSetPending_;
+  timeSetPending_ = false;
+  if (c.atDeadline) {
+    log(1, fmt::format("cycle {} stepped at the deadline, missing PDO mask 0x{:02X}", c.syncCounter, c.missingMask));
+  }
+  const f::CycleOutputs& o = core_.step(in);
+  ++stepped_;
+  if (!lastMode_ || *lastMode_ != o.mode) {
+    if (lastMode_) {
+      ++counters_.modeChanges;
+      log(0, fmt::format("mode {} -> {} at bus time {:.1f} s", modeName(*lastMode_), modeName(o.mode),
+                         static_cast<double>(cycleIndex_) * static_cast<double>(options_.period_ns) * 1e-9));
+    }
+    lastMode_ = o.mode;
+  }
+  const std::int64_t perSecond = kNsPerS / options_.period_ns;
+  const bool slow = perSecond > 0 && static_cast<std::int64_t>(cycleIndex_) % perSecond == 0;
+  const std::int64_t hbCycles =
+      heartbeatPeriod_ms_ == 0 ? 0 : std::max<std::int64_t>(1, heartbeatPeriod_ms_ * 1'000'000LL / options_.period_ns);
+  if (hbCycles > 0 && static_cast<std::int64_t>(cycleIndex_) % hbCycles == 0) {
+    out.push_back(p::encode(p::Heartbeat{p::NodeId::Adcs, nmt_}));
+  }
+  const bool coilsAllowed = !coilsInhibited_;
+  coilsInhibited_ = false;
+  encodeCycleOutputs(o, c.syncCounter, coilsAllowed, slow, telemetryCounters(), out);
+}
+
+void Executive::onFrame(const p::CanFrame& frame, std::int64_t now_ns, std::vector<p::CanFrame>& out) {
+  ++counters_.framesReceived;
+  const auto msg = p::decode(frame);
+  if (!msg) {
+    ++counters_.decodeErrors;
+    return;
+  }
+  if (const auto* s = std::get_if<p::Sync>(&*msg)) {
+    onSync(s->counter, now_ns, out);
+    return;
+  }
+  if (auto bit = BusInputs::pdoBit(*msg)) {
+    const std::uint8_t counter = BusInputs::pdoCounter(*msg).value_or(0);
+    if (collector_.onPdo(*bit, counter)) inputs_.storePdo(*msg);
+    if (collector_.due(now_ns)) {
+      if (auto c = collector_.close(now_ns)) stepCycle(*c, out);
+    }
+    return;
+  }
+  if (std::holds_alternative<p::GnssAxisState>(*msg) || std::holds_alternative<p::BatteryState>(*msg)) {
+    inputs_.storeSlow(*msg);
+    return;
+  }
+  if (const auto* t = std::get_if<p::TimeOfDay>(&*msg)) {
+    const std::int64_t utc = p::unixNsFromTimeOfDay(*t);
+    if (epochUtc_ns_) {
+      const std::int64_t predicted =
+          timeUtc_ns_ + (static_cast<std::int64_t>(cycleIndex_) - static_cast<std::int64_t>(timeCycle_)) * options_.period_ns;
+      if (std::abs(utc - predicted) > 5'000'000) timeSetPending_ = true;  // the OBC's clock jumped
+    } else {
+      epochUtc_ns_ = utc;
+    }
+    timeUtc_ns_ = utc;
+    timeCycle_ = cycleIndex_;
+    return;
+  }
+  if (const auto* hb = std::get_if<p::Heartbeat>(&*msg)) {
+    const std::int64_t busNow = static_cast<std::int64_t>(cycleIndex_) * options_.period_ns;
+    std::optional<std::size_t> slot;
+    switch (hb->node) {
+      case p::NodeId::Bmx160: slot = kSlotBmx160; break;
+      case p::NodeId::SunEps: slot = kSlotSunEps; break;
+      case p::NodeId::Mtq: slot = kSlotMtq; break;
+      case p::NodeId::Gnss: slot = kSlotGnss; break;
+      case p::NodeId::Obc: slot = kSlotObc; break;
+      case p::NodeId::Adcs: break;
+    }
+    if (slot && heartbeats_.onHeartbeat(*slot, busNow).regained) {
+      log(0, fmt::format("heartbeat of node 0x{:02X} is back", p::toRaw(hb->node)));
+    }
+    return;
+  }
+  if (const auto* nmt = std::get_if<p::NmtCommand>(&*msg)) {
+    if (nmt->targetNode != 0 && nmt->targetNode != p::toRaw(p::NodeId::Adcs)) return;
+    switch (nmt->command) {
+      case p::NmtCommandSpecifier::Start: nmt_ = p::NmtState::Operational; break;
+      case p::NmtCommandSpecifier::Stop: nmt_ = p::NmtState::Stopped; break;
+      case p::NmtCommandSpecifier::EnterPreOperational: nmt_ = p::NmtState::PreOperational; break;
+      case p::NmtCommandSpecifier::ResetNode:
+        core_.reset();
+        [[fallthrough]];
+      case p::NmtCommandSpecifier::ResetCommunication:
+        out.push_back(p::encode(p::Heartbeat{p::NodeId::Adcs, p::NmtState::BootUp}));
+        nmt_ = p::NmtState::PreOperational;
+        break;
+    }
+    log(0, fmt::format("NMT: state now 0x{:02X}", static_cast<unsigned>(nmt_)));
+    return;
+  }
+  if (std::holds_alternative<p::SdoRequest>(*msg)) {
+    if (nmt_ == p::NmtState::Stopped) return;  // CiA 301: no SDO in Stopped
+    od_->uptime_s_ = uptime_s(now_ns);
+    if (auto resp = sdo_->onFrame(frame, now_ns)) out.push_back(*resp);
+    return;
+  }
+}
+
+void Executive::poll(std::int64_t now_ns, std::vector<p::CanFrame>& out) {
+  if (collector_.due(now_ns)) {
+    if (auto c = collector_.close(now_ns)) stepCycle(*c, out);
+  }
+  if (auto r = sdo_->poll(now_ns)) out.push_back(*r);
+  if (syncWatchdog_.check(now_ns)) {
+    ++counters_.syncLosses;
+    coilsInhibited_ = true;
+    pendingModeRequest_ = f::ModeRequest::Standby;
+    log(2, fmt::format("SYNC lost for {:.2f} s of wall time: magnetorquers off, EMCY, Stand-by requested",
+                       static_cast<double>(syncWatchdog_.timeout_ns()) * 1e-9));
+    // Magnetorquers off now: an all-disabled command for the last SYNC (the driver also times out).
+    p::MtqCommand off;
+    off.syncCounter = lastSync_ == 0 ? std::uint8_t{1} : lastSync_;
+    out.push_back(p::encode(off));
+    emcy(p::emcy::kMonitoring, p::emcy::kRegCommunication, kFaultSyncLost, out);
+  }
+  // Before the first SYNC (and while SYNC is lost) the heartbeat runs on wall time; before the first
+  // SYNC it repeats every 100 ms so a plant started after us finds the node.
+  // Once started (NMT Operational) it waits for SYNC silently, so the frames of a lock-step run do not
+  // depend on process start-up timing.
+  const std::int64_t every = !anySync_ ? 100'000'000 : 1'000'000'000;
+  const bool announce = !anySync_ ? nmt_ != p::NmtState::Operational : syncWatchdog_.lost();
+  if (announce && now_ns - lastAnnounce_ns_ >= every) {
+    lastAnnounce_ns_ = now_ns;
+    out.push_back(p::encode(p::Heartbeat{p::NodeId::Adcs, nmt_}));
+  }
+}
+
+std::int64_t Executive::wakeup(std::int64_t now_ns) const {
+  std::int64_t next = now_ns + (anySync_ ? 50'000'000 : 20'000'000);
+  if (auto d = collector_.deadline_ns()) next = std::min(next, *d);
+  if (anySync_ && !syncWatchdog_.lost()) next = std::min(next, syncWatchdog_.lastSync_ns() + syncWatchdog_.timeout_ns() + 1);
+  return std::max(next, now_ns);
+}
+
+}  // namespace adcs::fsw

@@ -1,0 +1,58 @@
+#pragma once
+// adcs-fsw's narrow view of the bus transport (protocol/transport): open by URI, send, receive with a
+// timeout, and names for logs. Transport announcements (the UDP fallback, `auto`) go to spdlog.
+#include <chrono>
+#include <memory>
+#include <optional>
+#include <spdlog/spdlog.h>
+#include <string>
+
+#include <tl/expected.hpp>
+
+#include "adcs/protocol/transport/open_bus.hpp"
+
+class FswBus {
+ public:
+  static tl::expected<FswBus, std::string> open(const std::string& uri) {
+    namespace t = adcs::protocol::transport;
+    t::BusOptions opts;
+    opts.log = [](t::LogLevel level, std::string_view line) {
+      switch (level) {
+        case t::LogLevel::Info: spdlog::info("bus: {}", line); break;
+        case t::LogLevel::Warning: spdlog::warn("bus: {}", line); break;
+        case t::LogLevel::Error: spdlog::error("bus: {}", line); break;
+      }
+    };
+    auto bus = t::openBus(uri, opts);
+    if (!bus) return tl::make_unexpected(bus.error().message);
+    FswBus b;
+    b.bus_ = std::move(*bus);
+    return b;
+  }
+
+  tl::expected<void, std::string> send(const adcs::protocol::CanFrame& f) {
+    auto r = bus_->send(f);
+    if (!r) return tl::make_unexpected(r.error().message);
+    return {};
+  }
+
+  tl::expected<std::optional<adcs::protocol::CanFrame>, std::string> receive(std::int64_t timeout_ns) {
+    auto r = bus_->receive(std::chrono::nanoseconds(timeout_ns));
+    if (!r) return tl::make_unexpected(r.error().message);
+    if (!*r) return std::optional<adcs::protocol::CanFrame>{};
+    return std::optional<adcs::protocol::CanFrame>{(*r)->frame};
+  }
+
+  std::string description() const { return bus_->uri(); }
+  // The interface name for bus.log lines: "vcan0" for socketcan:vcan0, else the scheme ("udp", "mem").
+  std::string interfaceName() const {
+    const std::string u = bus_->uri();
+    const auto colon = u.find(':');
+    if (u.rfind("socketcan:", 0) == 0) return u.substr(colon + 1);
+    return colon == std::string::npos ? u : u.substr(0, colon);
+  }
+  adcs::protocol::transport::BusCounters counters() const { return bus_->counters(); }
+
+ private:
+  std::unique_ptr<adcs::protocol::transport::Bus> bus_;
+};

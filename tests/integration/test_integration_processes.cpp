@@ -1,0 +1,220 @@
+// The closed loop between two processes over the UDP loopback fallback (issue 6, "Done when"):
+//  - `adcs-bench run` runs a scenario end to end and leaves truth.csv, bus.log, metrics.json;
+//  - two lock-step runs with the same seed give identical frame payload sequences;
+//  - killing the flight software is detected and reported by the plant (lock-step timeout), killing
+//    the plant by the flight software (SYNC lost), and a dead child fails the harness's run.
+#include <gtest/gtest.h>
+
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "adcs/bench/child_process.hpp"
+#include "adcs/bench/run_files.hpp"
+#include "adcs/bench/run_harness.hpp"
+
+namespace {
+namespace fs = std::filesystem;
+namespace b = adcs::bench;
+using namespace std::chrono_literals;
+
+const std::string kBin = ADCS_BIN_DIR;
+const std::string kScenarios = ADCS_SCENARIO_DIR;
+
+fs::path freshDir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("adcs_it_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+int runBench(const std::vector<std::string>& args, const fs::path& log) {
+  std::vector<std::string> argv{kBin + "/adcs-bench"};
+  argv.insert(argv.end(), args.begin(), args.end());
+  auto c = b::ChildProcess::spawn("adcs-bench", argv, log.string());
+  EXPECT_TRUE(c.has_value());
+  auto st = c->waitFor(600s);
+  EXPECT_TRUE(st.has_value());
+  return st && st->exited ? st->code : -1;
+}
+
+// Frame payloads from the first SYNC on, without the ADCS's pre-operational announcements.
+std::vector<std::string> payloads(const fs::path& busLog) {
+  auto s = b::readBusLog(busLog.string(), 0.1, true);
+  EXPECT_TRUE(s.has_value());
+  std::vector<std::string> out;
+  bool started = false;
+  for (const auto& pl : s->payloads) {
+    if (pl.rfind("080#", 0) == 0) started = true;
+    if (!started) continue;
+    if (pl.rfind("710#", 0) == 0 && pl != "710#05") continue;
+    out.push_back(pl);
+  }
+  return out;
+}
+}  // namespace
+
+TEST(IntegrationProcesses, BenchRunLeavesTheRunDirectory) {
+  const fs::path dir = freshDir("run");
+  const int rc = runBench({"run", kScenarios + "/jnanam-commissioning.toml", "--bus", "udp", "--clock", "lockstep",
+                           "--duration", "200", "--out", (dir / "r").string()},
+                          dir / "bench.log");
+  ASSERT_EQ(rc, 0) << slurp(dir / "bench.log") << slurp(dir / "r" / "plantd.log");
+  for (const char* f : {"scenario.toml", "truth.csv", "bus.log", "metrics.json", "plantd.log", "fsw.log"}) {
+    EXPECT_TRUE(fs::exists(dir / "r" / f)) << f;
+  }
+  auto truth = b::readTruthCsv((dir / "r" / "truth.csv").string());
+  ASSERT_TRUE(truth.has_value()) << truth.error();
+  EXPECT_EQ(truth->size(), 201u);  // 1 Hz, t = 0 .. 200 s
+  EXPECT_DOUBLE_EQ(truth->back().t_s, 200.0);
+  auto bus = b::readBusLog((dir / "r" / "bus.log").string(), 0.1, false);
+  ASSERT_TRUE(bus.has_value()) << bus.error();
+  EXPECT_EQ(bus->syncs, 2000u);
+  EXPECT_EQ(bus->decodeErrors, 0u);
+  EXPECT_EQ(bus->perMessage["mtq_command"], 2000u) << "every SYNC answered";
+  const std::string metrics = slurp(dir / "r" / "metrics.json");
+  for (const char* key : {"\"scenario\"", "\"sim_duration_s\"", "\"wall_duration_s\"", "\"realtime_factor\"",
+                          "\"detumble_end_s\"", "\"nominal_entry_s\"", "\"sunlit\"", "\"eclipse\"", "\"ape_mean_deg\"",
+                          "\"ape_p95_deg\"", "\"ake_mean_deg\"", "\"lockstep_timeouts\": 0", "\"deadline_misses\""}) {
+    EXPECT_NE(metrics.find(key), std::string::npos) << key << "\n" << metrics;
+  }
+  EXPECT_NE(slurp(dir / "bench.log").find("UDP loopback fallback"), std::string::npos) << "the fallback is announced";
+}
+
+TEST(IntegrationProcesses, TwoLockstepRunsGiveIdenticalPayloads) {
+  const fs::path dir = freshDir("det");
+  for (const char* r : {"a", "b"}) {
+    const int rc = runBench({"run", kScenarios + "/jnanam-commissioning.toml", "--bus", "udp", "--duration", "90",
+                             "--out", (dir / r).string(), "--quiet"},
+                            dir / (std::string(r) + ".log"));
+    ASSERT_EQ(rc, 0) << slurp(dir / (std::string(r) + ".log"));
+  }
+  const auto a = payloads(dir / "a" / "bus.log");
+  const auto bb = payloads(dir / "b" / "bus.log");
+  ASSERT_GT(a.size(), 900u * 8u);
+  ASSERT_EQ(a.size(), bb.size());
+  for (std::size_t i = 0; i < a.size(); ++i) ASSERT_EQ(a[i], bb[i]) << "first difference at frame " << i;
+  EXPECT_EQ(slurp(dir / "a" / "truth.csv"), slurp(dir / "b" / "truth.csv"));
+}
+
+TEST(IntegrationProcesses, KillingTheFlightSoftwareIsReportedByThePlant) {
+  const fs::path dir = freshDir("killfsw");
+  std::string note;
+  const std::string bus = b::resolveRunBus("udp", note);
+  auto plant = b::ChildProcess::spawn("plantd",
+                                      {kBin + "/adcs-plantd", kScenarios + "/jnanam-commissioning.toml", "--bus", bus,
+                                       "--clock", "lockstep", "--stats", (dir / "plantd.json").string()},
+                                      (dir / "plantd.log").string());
+  ASSERT_TRUE(plant.has_value());
+  auto fsw = b::ChildProcess::spawn("fsw", {kBin + "/adcs-fsw", "--bus", bus, "--clock", "lockstep"},
+                                    (dir / "fsw.log").string());
+  ASSERT_TRUE(fsw.has_value());
+  std::this_thread::sleep_for(1500ms);
+  ASSERT_TRUE(plant->running()) << slurp(dir / "plantd.log");
+  fsw->signal(SIGKILL);
+  const auto st = plant->waitFor(20s);
+  ASSERT_TRUE(st.has_value()) << "the plant did not notice";
+  EXPECT_EQ(st->code, 4);
+  const std::string log = slurp(dir / "plantd.log");
+  EXPECT_NE(log.find("no magnetorquer command echoing SYNC"), std::string::npos) << log;
+  EXPECT_NE(slurp(dir / "plantd.json").find("\"lockstep_timeouts\": 1"), std::string::npos);
+}
+
+TEST(IntegrationProcesses, KillingThePlantIsReportedByTheFlightSoftware) {
+  const fs::path dir = freshDir("killplant");
+  std::string note;
+  const std::string bus = b::resolveRunBus("udp", note);
+  auto plant = b::ChildProcess::spawn("plantd",
+                                      {kBin + "/adcs-plantd", kScenarios + "/jnanam-commissioning.toml", "--bus", bus,
+                                       "--clock", "lockstep"},
+                                      (dir / "plantd.log").string());
+  ASSERT_TRUE(plant.has_value());
+  auto fsw = b::ChildProcess::spawn("fsw",
+                                    {kBin + "/adcs-fsw", "--bus", bus, "--clock", "lockstep", "--lockstep-sync-loss",
+                                     "1.0", "--stats", (dir / "fsw.json").string()},
+                                    (dir / "fsw.log").string());
+  ASSERT_TRUE(fsw.has_value());
+  std::this_thread::sleep_for(1500ms);
+  plant->signal(SIGKILL);
+  std::string log;
+  for (int i = 0; i < 100 && log.find("SYNC lost") == std::string::npos; ++i) {
+    std::this_thread::sleep_for(100ms);
+    log = slurp(dir / "fsw.log");
+  }
+  EXPECT_NE(log.find("SYNC lost"), std::string::npos) << log;
+  EXPECT_NE(log.find("magnetorquers off, EMCY, Stand-by requested"), std::string::npos) << log;
+  EXPECT_TRUE(fsw->running()) << "the flight software keeps running without the plant";
+  const auto st = fsw->stop(5000ms);
+  EXPECT_TRUE(st.exited) << st.describe();
+  EXPECT_NE(slurp(dir / "fsw.json").find("\"sync_losses\": 1"), std::string::npos);
+}
+
+TEST(IntegrationProcesses, ADeadChildFailsTheHarnessRunWithItsStatus) {
+  const fs::path dir = freshDir("dead");
+  // A fake flight software that exits with status 7 after printing a line.
+  const fs::path fake = dir / "fake-fsw";
+  {
+    std::ofstream f(fake);
+    f << "#!/bin/sh\necho 'fake flight software giving up'\nsleep 0.5\nexit 7\n";
+  }
+  fs::permissions(fake, fs::perms::owner_all);
+  const int rc = runBench({"run", kScenarios + "/jnanam-commissioning.toml", "--bus", "udp", "--duration", "50",
+                           "--out", (dir / "r").string(), "--fsw", fake.string()},
+                          dir / "bench.log");
+  EXPECT_EQ(rc, 1);
+  const std::string log = slurp(dir / "bench.log");
+  EXPECT_NE(log.find("adcs-fsw died during the run (exit status 7)"), std::string::npos) << log;
+  EXPECT_NE(log.find("fake flight software giving up"), std::string::npos) << log;
+  EXPECT_NE(slurp(dir / "r" / "metrics.json").find("\"completed\": false"), std::string::npos);
+}
+
+TEST(IntegrationProcesses, BadCommandLinesAndScenariosEndWithOneClearLine) {
+  const fs::path dir = freshDir("bad");
+  {
+    std::ofstream f(dir / "typo.toml");
+    f << "[run]\nduration_s = 10\n[fligth]\norbit_frame = \"jnanam\"\n";
+  }
+  struct Case {
+    std::vector<std::string> argv;
+    std::string expect;
+  } cases[] = {
+      {{kBin + "/adcs-bench", "run", (dir / "typo.toml").string()}, "fligth: unknown top-level table"},
+      {{kBin + "/adcs-bench", "run", (dir / "missing.toml").string()}, "no such scenario file"},
+      {{kBin + "/adcs-bench", "run", kScenarios + "/jnanam-nominal.toml", "--clock", "warp"}, "bad clock 'warp'"},
+      {{kBin + "/adcs-bench", "frobnicate"}, "adcs-bench:"},
+      {{kBin + "/adcs-plantd", (dir / "typo.toml").string()}, "fligth: unknown top-level table"},
+      {{kBin + "/adcs-plantd", kScenarios + "/jnanam-nominal.toml", "--clock", "scaled:0"}, "bad clock"},
+      {{kBin + "/adcs-plantd", kScenarios + "/jnanam-nominal.toml", "--bus", "carrier-pigeon:1"}, "adcs-plantd:"},
+      {{kBin + "/adcs-fsw", "--param", "control.kp.q=1"}, "unknown flight parameter 'control.kp.q'"},
+      {{kBin + "/adcs-fsw", "--clock", "fast"}, "bad clock 'fast'"},
+  };
+  int i = 0;
+  for (const auto& c : cases) {
+    const fs::path log = dir / ("case" + std::to_string(i++) + ".log");
+    auto p = b::ChildProcess::spawn("case", c.argv, log.string());
+    ASSERT_TRUE(p.has_value());
+    const auto st = p->waitFor(20s);
+    ASSERT_TRUE(st.has_value()) << c.argv[1];
+    EXPECT_TRUE(st->exited && st->code != 0) << c.argv[1] << " " << st->describe();
+    const std::string text = slurp(log);
+    EXPECT_NE(text.find(c.expect), std::string::npos) << text;
+    EXPECT_LE(std::count(text.begin(), text.end(), '\n'), 1) << "one line: " << text;
+  }
+  for (const char* exe : {"/adcs-bench", "/adcs-plantd", "/adcs-fsw"}) {
+    auto p = b::ChildProcess::spawn("help", {kBin + exe, "--help"}, (dir / "help.log").string());
+    ASSERT_TRUE(p.has_value());
+    const auto st = p->waitFor(10s);
+    ASSERT_TRUE(st.has_value());
+    EXPECT_EQ(st->code, 0) << exe;
+    EXPECT_NE(slurp(dir / "help.log").find("Usage"), std::string::npos) << exe;
+  }
+}

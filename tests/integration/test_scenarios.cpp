@@ -1,0 +1,109 @@
+// The scenario files of config/scenarios (issue 6): each loads through the scenario dispatcher and the
+// plant loader, and carries the case the issue and the seeds describe.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "adcs/bench/metrics.hpp"
+#include "adcs/daemon/run_config.hpp"
+#include "adcs/plant/config_loader.hpp"
+#include "adcs/plant/plant.hpp"
+
+namespace {
+namespace d = adcs::daemon;
+namespace b = adcs::bench;
+const std::string kDir = ADCS_SCENARIO_DIR;
+constexpr double kPi = std::numbers::pi;
+
+struct Loaded {
+  d::ScenarioTables tables;
+  adcs::plant::PlantConfig plant;
+};
+Loaded load(const std::string& name) {
+  auto t = d::loadScenarioTables(kDir + "/" + name);
+  EXPECT_TRUE(t.has_value()) << (t ? "" : t.error().message);
+  auto p = adcs::plant::loadPlantScenarioFile(kDir + "/" + name);
+  EXPECT_TRUE(p.has_value()) << (p ? "" : p.error().message());
+  return {*t, *p};
+}
+}  // namespace
+
+TEST(Scenarios, JnanamDetumbleIsTheDocumentCase) {
+  const Loaded s = load("jnanam-detumble.toml");
+  EXPECT_DOUBLE_EQ(s.tables.run.duration_s, 22180.0);  // the document's 4 orbits
+  EXPECT_NEAR(s.plant.initial.omega_BI_B.x(), kPi / 6, 1e-15);
+  EXPECT_NEAR(s.plant.initial.omega_BI_B.y(), -kPi / 6, 1e-15);
+  EXPECT_NEAR(s.plant.initial.omega_BI_B.z(), kPi / 6, 1e-15);
+  EXPECT_EQ(s.plant.orbit.kind, adcs::plant::OrbitConfig::Kind::Tle);
+  EXPECT_EQ(s.tables.flight.parameters.at("mode.startInDetumbling"), 1.0);
+}
+
+TEST(Scenarios, JnanamCommissioningStartsInStandbyAndTheObcCommandsDetumbling) {
+  const Loaded s = load("jnanam-commissioning.toml");
+  // 6 orbits of the TLE's mean motion (15.24261762 rev/day).
+  EXPECT_NEAR(s.tables.run.duration_s, 6 * 86400.0 / 15.24261762, 5.0);
+  EXPECT_EQ(s.tables.flight.parameters.count("mode.startInDetumbling"), 0u);
+  ASSERT_EQ(s.tables.obc.commands.size(), 2u);
+  EXPECT_EQ(s.tables.obc.commands[1].action, d::ObcAction::Mode);
+  EXPECT_EQ(s.tables.obc.commands[1].value, "detumbling");
+  // Below the automatic 2.72 rad/s trigger: the OBC's command is what starts detumbling.
+  EXPECT_LT(s.plant.initial.omega_BI_B.norm(), 2.72);
+}
+
+TEST(Scenarios, JnanamNominalStartsTwentyDegreesFromTheOrbitFrame) {
+  const Loaded s = load("jnanam-nominal.toml");
+  auto plant = adcs::plant::Plant::create(s.plant);
+  ASSERT_TRUE(plant.has_value());
+  const auto& t = plant->truth();
+  const b::Quat q_OI = b::referenceAttitude(b::OrbitFrame::Jnanam, {t.r_I.x(), t.r_I.y(), t.r_I.z()},
+                                            {t.v_I.x(), t.v_I.y(), t.v_I.z()});
+  const b::Quat q_BI{t.q_BI[0], t.q_BI[1], t.q_BI[2], t.q_BI[3]};
+  const b::Vec3 e = b::rotationVector(b::quatMultiply(q_BI, b::quatConjugate(q_OI)));
+  const double angle = std::sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
+  EXPECT_NEAR(angle * 180.0 / kPi, 20.0, 1e-6);
+  EXPECT_NEAR(s.plant.initial.omega_BI_B.norm(), 0.01, 1e-12);
+  EXPECT_DOUBLE_EQ(s.tables.run.duration_s, 2 * 5668.0);
+  EXPECT_DOUBLE_EQ(s.tables.run.metricsStart_s, 5668.0);  // metrics over the second orbit
+}
+
+TEST(Scenarios, PegasusTipoffIsOneHundredDegreesPerSecondOnTheQb50Orbit) {
+  const Loaded s = load("pegasus-tipoff.toml");
+  EXPECT_NEAR(s.plant.initial.omega_BI_B.norm() * 180.0 / kPi, 100.0, 1e-9);
+  EXPECT_EQ(s.plant.orbit.kind, adcs::plant::OrbitConfig::Kind::Circular);
+  EXPECT_NEAR(s.plant.orbit.circular.altitude_m, 450e3, 1e-6);
+  // 20 orbits of the 450 km circular orbit (Pegasus eq. 2.16, mu of the JNANAM/Pegasus constants).
+  const double a = s.plant.spacecraft.environment.earthRadius_m + 450e3;
+  const double period = 2 * kPi * std::sqrt(a * a * a / s.plant.spacecraft.environment.mu());
+  EXPECT_NEAR(s.tables.run.duration_s, 20 * period, 200.0);
+}
+
+TEST(ScenarioDispatch, RejectsUnknownTablesAndBadValuesWithTheKey) {
+  const auto parse = [](const std::string& text) {
+    return d::parseScenarioTables(toml::parse(text), "x.toml");
+  };
+  EXPECT_TRUE(parse("[run]\nduration_s = 10\n").has_value());
+  const struct {
+    const char* text;
+    const char* key;
+  } bad[] = {
+      {"[run]\nduration_s = 10\n[fligth]\n", "x.toml: fligth: unknown top-level"},
+      {"[flight]\n", "x.toml: run: missing table"},
+      {"[run]\n", "run.duration_s: missing"},
+      {"[run]\nduration_s = -1\n", "run.duration_s: must be > 0"},
+      {"[run]\nduration_s = 10\ntruth_rate_hz = 0.5\n", "run.truth_rate_hz: must be >= 1 Hz"},
+      {"[run]\nduration_s = 10\ntruth_rate_hz = 3\n", "run.truth_rate_hz: 1/rate must be a whole number"},
+      {"[run]\nduration_s = 10\nspeed = 3\n", "run.speed: unknown key"},
+      {"[run]\nduration_s = 10\n[flight]\norbit_frame = \"lvlh\"\n", "flight.orbit_frame"},
+      {"[run]\nduration_s = 10\n[[obc.command]]\nt_s = 1\naction = \"fly\"\n", "obc.command[0].action"},
+      {"[run]\nduration_s = 10\n[[obc.command]]\nt_s = 1\naction = \"mode\"\nvalue = \"warp\"\n", "obc.command[0].value"},
+      {"[run]\nduration_s = 10\n[[obc.command]]\nt_s = 11\naction = \"nmt\"\nvalue = \"start\"\n", "after the end"},
+      {"[run]\nduration_s = 10\n[bus]\nlockstep_timeout_policy = \"retry\"\n", "bus.lockstep_timeout_policy"},
+      {"[run]\nduration_s = 10\n[bus]\ncompute_latency_s = 0.2\n", "bus.compute_latency_s"},
+  };
+  for (const auto& c : bad) {
+    const auto r = parse(c.text);
+    ASSERT_FALSE(r.has_value()) << c.text;
+    EXPECT_NE(r.error().message.find(c.key), std::string::npos) << r.error().message;
+  }
+}
