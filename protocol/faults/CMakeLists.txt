@@ -1,0 +1,1 @@
+# protocol/faults: not built yet

@@ -1,0 +1,1 @@
+# tests/faults: not built yet
