@@ -47,8 +47,11 @@ kernel=$(ls "$kdir"/boot/vmlinuz-* | head -n1)
 moddir=$(ls -d "$kdir"/lib/modules/* | head -n1)
 
 # 2. The initramfs, keyed by its inputs.
-busybox=$(command -v busybox || echo /bin/busybox)
-[[ -x "$busybox" ]] && file -L "$busybox" 2>/dev/null | grep -q static || busybox=/bin/busybox
+busybox=/bin/busybox
+if [[ ! -x "$busybox" ]] || ldd "$busybox" >/dev/null 2>&1; then
+  log "$busybox is missing or not static (install busybox-static: scripts/install-deps.sh)"
+  exit 1
+fi
 key=$( { echo "$pkg"; echo "${wanted[*]}"; cat "$here/prepare.sh" "$here/guest-init.sh"; sha256sum "$busybox"; } | sha256sum | cut -c1-16)
 initrd="$cache/initrd-$key.cpio.gz"
 if [[ ! -f "$initrd" ]]; then

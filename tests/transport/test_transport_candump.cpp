@@ -171,3 +171,51 @@ TEST(TransportCandump, PythonCanReadsWhatWeWrite) {
 
 }  // namespace
 }  // namespace adcs::protocol::transport
+
+namespace adcs::protocol::transport {
+namespace {
+
+// can-utils' own log reader (log2long parses each line with lib.c's parse_canframe) reads what we
+// write: the long form it prints names each frame's id, DLC, data, RTR and error nature.
+TEST(TransportCandump, CanUtilsLog2longReadsWhatWeWrite) {
+  const std::string path = ::testing::TempDir() + "adcs_transport_log2long.log";
+  {
+    std::ofstream out(path);
+    CandumpLogWriter w(out);
+    w.write(1'700'000'000'123'456'000, "vcan0", make(0x123, {0xDE, 0xAD, 0xBE, 0xEF}));
+    w.write(1'700'000'000'223'456'000, "vcan0", make(0x1ABCDEF0, {0x01, 0x02}, true));
+    CanFrame rtr = make(0x701, {});
+    rtr.rtr = true;
+    w.write(1'700'000'000'323'456'000, "vcan0", rtr);
+    CanFrame err = make(0x080, {0, 0, 0, 0, 0, 0, 0, 0});
+    err.error = true;
+    w.write(1'700'000'000'423'456'000, "vcan0", err);
+    w.write(1'700'000'000'523'456'000, "vcan0", make(0x080, {}));
+  }
+  const std::string cmd = "log2long < " + path + " 2>&1";
+  FILE* p = ::popen(cmd.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  std::vector<std::string> lines;
+  std::array<char, 512> buf{};
+  while (std::fgets(buf.data(), buf.size(), p)) lines.emplace_back(buf.data());
+  ASSERT_EQ(::pclose(p), 0);
+  ASSERT_EQ(lines.size(), 5u);
+  auto squash = [](std::string s) {  // compare without log2long's column padding
+    std::string out;
+    for (char c : s) {
+      if (c == '\n') continue;
+      if (c == ' ' && (out.empty() || out.back() == ' ')) continue;
+      out.push_back(c);
+    }
+    while (!out.empty() && out.back() == ' ') out.pop_back();
+    return out;
+  };
+  EXPECT_EQ(squash(lines[0]), "(1700000000.123456) vcan0 123 [4] DE AD BE EF '....'");
+  EXPECT_EQ(squash(lines[1]), "(1700000000.223456) vcan0 1ABCDEF0 [2] 01 02 '..'");
+  EXPECT_EQ(squash(lines[2]), "(1700000000.323456) vcan0 701 [0] remote request");
+  EXPECT_EQ(squash(lines[3]), "(1700000000.423456) vcan0 20000080 [8] 00 00 00 00 00 00 00 00 ERRORFRAME");
+  EXPECT_EQ(squash(lines[4]), "(1700000000.523456) vcan0 080 [0] ''");
+}
+
+}  // namespace
+}  // namespace adcs::protocol::transport

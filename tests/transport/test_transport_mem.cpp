@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "adcs/protocol/transport/asio_wait.hpp"
 #include "adcs/protocol/transport/mem_bus.hpp"
 
 namespace adcs::protocol::transport {
@@ -222,6 +223,27 @@ TEST(TransportMem, NamedHubsAreSharedWithinTheProcess) {
   auto a = MemBusHub::named("t-named")->attach("a");
   auto b = MemBusHub::named("t-named")->attach("b");
   ASSERT_TRUE(a->send(frame(0x700)));
+  EXPECT_TRUE(recv(*b));
+}
+
+}  // namespace
+}  // namespace adcs::protocol::transport
+
+namespace adcs::protocol::transport {
+namespace {
+
+TEST(TransportMem, AsioWaiterWakesOnAFrame) {
+  auto hub = MemBusHub::create();
+  auto a = hub->attach("a"), b = hub->attach("b");
+  boost::asio::io_context io;
+  AsioBusWaiter waiter(io, *b);
+  int wakes = 0;
+  waiter.asyncWaitReadable([&](const boost::system::error_code& ec) { wakes += ec ? 0 : 1; });
+  io.poll();
+  EXPECT_EQ(wakes, 0);  // nothing to read yet
+  ASSERT_TRUE(a->send(frame(0x181)));
+  io.run_for(std::chrono::seconds(2));
+  EXPECT_EQ(wakes, 1);
   EXPECT_TRUE(recv(*b));
 }
 

@@ -8,6 +8,7 @@
 
 #include <chrono>
 #include <cstdlib>
+#include <fstream>
 #include <ctime>
 #include <string>
 #include <vector>
@@ -82,6 +83,9 @@ TEST_F(VcanSocketCan, OpensAndReportsLinkFactsWithoutFailing) {
   bool bitrateNote = false;
   for (const auto& n : info.notes) bitrateNote = bitrateNote || n.find("bitrate: not reported by vcan0") != std::string::npos;
   EXPECT_TRUE(bitrateNote);
+  // Interface statistics (rtnetlink) exist for vcan too.
+  ASSERT_TRUE(info.rxPackets.has_value());
+  ASSERT_TRUE(info.txPackets.has_value());
   auto viaAuto = openBus("auto");
   ASSERT_TRUE(viaAuto);
   EXPECT_EQ((*viaAuto)->uri(), "socketcan:vcan0");
@@ -170,6 +174,33 @@ TEST_F(VcanSocketCan, CandumpLogsWhatWeSendAndWeReadItsLog) {
     EXPECT_GE(rec->timestamp_ns, last);
     last = rec->timestamp_ns;
   }
+}
+
+// canplayer (can-utils) parses a log we wrote and puts its frames on vcan0; we receive them all.
+TEST_F(VcanSocketCan, CanplayerReplaysALogWeWrote) {
+  const std::string path = ::testing::TempDir() + "adcs_vcan_canplayer.log";
+  CanFrame rtr = make(0x701, {});
+  rtr.rtr = true;
+  CanFrame err = make(CAN_ERR_BUSOFF, {0, 0, 0, 0, 0, 0, 0, 0});
+  err.error = true;
+  const std::vector<CanFrame> frames = {make(0x181, {1, 2, 3, 4, 5, 6, 7, 8}), make(0x1ABCDEF0, {0xAB}, true), rtr,
+                                        err, make(0x080, {})};
+  {
+    std::ofstream out(path);
+    CandumpLogWriter w(out);
+    std::int64_t t = realtimeNs();
+    for (const auto& f : frames) w.write(t += 1'000'000, kIface, f);
+  }
+  auto bus = openVcan();
+  ASSERT_TRUE(bus);
+  const std::string cmd = "canplayer -t -I " + path;  // -t: ignore the log's timing
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  for (const auto& want : frames) {
+    auto got = recv(*bus);
+    ASSERT_TRUE(got);
+    EXPECT_EQ(got->frame, want);
+  }
+  EXPECT_FALSE(recv(*bus, 100ms));
 }
 
 // One python3-can peer process for both directions (python starts slowly in a TCG guest): it echoes

@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
 #include <vector>
 
 #include "adcs/protocol/transport/kernel_frame.hpp"
@@ -227,25 +228,36 @@ LinkInfo SocketCanBus::linkInfo() const {
   LinkInfo info;
   info.interface = interface_;
   const char* name = interface_.c_str();
-  can_bittiming bt{};
-  if (can_get_bittiming(name, &bt) == 0 && bt.bitrate != 0) {
-    info.bitrate_bps = bt.bitrate;
-  } else {
+  // A virtual interface (vcan, vxcan) has no parent device in sysfs and no IFLA_CAN data: libsocketcan
+  // would only print "no link data found" for bit timing, state and error counters, so do not ask.
+  std::error_code ec;
+  const bool hasDevice = std::filesystem::exists("/sys/class/net/" + interface_ + "/device", ec);
+  if (!hasDevice) {
     info.notes.push_back("bitrate: not reported by " + interface_ + " (virtual CAN such as vcan has no bit timing)");
-  }
-  int state = 0;
-  if (can_get_state(name, &state) == 0) {
-    static constexpr const char* kNames[] = {"ERROR-ACTIVE", "ERROR-WARNING", "ERROR-PASSIVE", "BUS-OFF", "STOPPED", "SLEEPING"};
-    info.state = (state >= 0 && state < 6) ? kNames[state] : "UNKNOWN(" + std::to_string(state) + ")";
-  } else {
     info.notes.push_back("state: not reported by " + interface_ + " (virtual CAN such as vcan has no controller state)");
-  }
-  can_berr_counter bc{};
-  if (can_get_berr_counter(name, &bc) == 0) {
-    info.txErrorCounter = bc.txerr;
-    info.rxErrorCounter = bc.rxerr;
+    info.notes.push_back("error counters: not reported by " + interface_ + " (virtual CAN)");
   } else {
-    info.notes.push_back("error counters: not reported by " + interface_);
+    can_bittiming bt{};
+    if (can_get_bittiming(name, &bt) == 0 && bt.bitrate != 0) {
+      info.bitrate_bps = bt.bitrate;
+    } else {
+      info.notes.push_back("bitrate: not reported by " + interface_);
+    }
+    int state = 0;
+    if (can_get_state(name, &state) == 0) {
+      static constexpr const char* kNames[] = {"ERROR-ACTIVE", "ERROR-WARNING", "ERROR-PASSIVE",
+                                               "BUS-OFF",      "STOPPED",       "SLEEPING"};
+      info.state = (state >= 0 && state < 6) ? kNames[state] : "UNKNOWN(" + std::to_string(state) + ")";
+    } else {
+      info.notes.push_back("state: not reported by " + interface_);
+    }
+    can_berr_counter bc{};
+    if (can_get_berr_counter(name, &bc) == 0) {
+      info.txErrorCounter = bc.txerr;
+      info.rxErrorCounter = bc.rxerr;
+    } else {
+      info.notes.push_back("error counters: not reported by " + interface_);
+    }
   }
   rtnl_link_stats64 st{};
   if (can_get_link_stats(name, &st) == 0) {
