@@ -10,3 +10,9 @@ target_compile_definitions(test_bench_tools PRIVATE ADCS_BENCH_TOOLS_EXE="$<TARG
                                                    ADCS_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 adcs_set_warnings(test_bench_tools)
 gtest_discover_tests(test_bench_tools PROPERTIES LABELS unit)
+
+# busload against can-utils' canbusload on a live vcan0 (a QEMU guest when the host has no vcan0).
+add_test(NAME vcan_bench_busload_canbusload
+  COMMAND ${PROJECT_SOURCE_DIR}/scripts/vcan-run.sh --timeout 600 --
+          ${CMAKE_CURRENT_SOURCE_DIR}/vcan_busload_crosscheck.sh $<TARGET_FILE:adcs-bench-tools>)
+set_tests_properties(vcan_bench_busload_canbusload PROPERTIES LABELS vcan TIMEOUT 900)
