@@ -60,6 +60,9 @@ const std::vector<Case>& cases() {
       {"detumble_dwell_not_reached", Mode::Detumbling, [](ModeInputs&) {}, 29.0, Mode::Detumbling},
       {"detumble_one_axis_high", Mode::Detumbling, [](ModeInputs& i) { i.bdotRate_B_radps.z() = 0.036; }, 100.0, Mode::Detumbling},
       {"detumble_estimator_not_ready", Mode::Detumbling, [](ModeInputs& i) { i.estimatorReady = false; }, 100.0, Mode::Detumbling},
+      {"detumble_spin_along_field_gyro_disagrees", Mode::Detumbling, [](ModeInputs& i) { i.nominalRate_B_radps.x() = 0.5; }, 100.0, Mode::Detumbling},
+      {"detumble_gyro_just_below_ok", Mode::Detumbling, [](ModeInputs& i) { i.nominalRate_B_radps.x() = 0.034; }, 30.1, Mode::Nominal},
+      {"detumble_gyro_above_035", Mode::Detumbling, [](ModeInputs& i) { i.nominalRate_B_radps.x() = 0.04; }, 100.0, Mode::Detumbling},
       {"detumble_nominal_diag_fail", Mode::Detumbling, [](ModeInputs& i) { i.nominalDiagnosticsOk = false; }, 100.0, Mode::Detumbling},
       {"detumble_obc_nominal_no_shortcut", Mode::Detumbling, [](ModeInputs& i) { i.request = ModeRequest::Nominal; i.bdotRate_B_radps.x() = 0.1; }, 1.0, Mode::Detumbling},
       // Detumbling -> Stand-by: failed diagnostics (with dwell) or OBC.

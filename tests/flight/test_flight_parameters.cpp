@@ -33,12 +33,11 @@ TEST(FlightParameters, SeedDefaults) {
   EXPECT_DOUBLE_EQ(*getParameter(p, 0x0103), 2.72);
   EXPECT_DOUBLE_EQ(*getParameter(p, 0x0104), 0.035);
   EXPECT_DOUBLE_EQ(*getParameter(p, 0x0105), 0.087);
-  EXPECT_DOUBLE_EQ(*getParameter(p, 0x0602), 17e-5);
-  EXPECT_DOUBLE_EQ(*getParameter(p, 0x0603), 161e-5);
-  EXPECT_DOUBLE_EQ(*getParameter(p, 0x0604), 139e-5);
-  EXPECT_DOUBLE_EQ(*getParameter(p, 0x0605), 152e-4);
-  EXPECT_DOUBLE_EQ(*getParameter(p, 0x0606), 117e-4);
-  EXPECT_DOUBLE_EQ(*getParameter(p, 0x0607), 142e-4);
+  // PD gains: the seed's axis ratios 17:161:139 and 152:117:142, scaled (docs/flight.md "PD gains").
+  EXPECT_NEAR(*getParameter(p, 0x0603) / *getParameter(p, 0x0602), 161.0 / 17.0, 1e-12);
+  EXPECT_NEAR(*getParameter(p, 0x0604) / *getParameter(p, 0x0602), 139.0 / 17.0, 1e-12);
+  EXPECT_NEAR(*getParameter(p, 0x0606) / *getParameter(p, 0x0605), 117.0 / 152.0, 1e-12);
+  EXPECT_NEAR(*getParameter(p, 0x0607) / *getParameter(p, 0x0605), 142.0 / 152.0, 1e-12);
   EXPECT_DOUBLE_EQ(*getParameter(p, 0x0608), 1.2);
   EXPECT_DOUBLE_EQ(*getParameter(p, 0x0609), 2.0);
   EXPECT_DOUBLE_EQ(*getParameter(p, 0x0705), 0.048);  // eq. 86

@@ -61,7 +61,13 @@ Mode ModeManager::update(const ModeInputs& in, const ModeParameters& p) noexcept
       }
       const bool low = in.bdotRateValid && in.bdotRate_B_radps.cwiseAbs().maxCoeff() < p.detumbleToNominalRate_radps;
       rateLowTimer_s_ = low ? rateLowTimer_s_ + dt : 0.0;
-      if (low && held(rateLowTimer_s_, p.detumbleToNominalDwell_s) && in.nominalDiagnosticsOk && in.estimatorReady) {
+      // Diagnostic cross-check (docs/flight.md): eq. 3 sees only the rate normal to b, so a spin about
+      // the field line would pass the B-dot test; the bias-corrected gyro (bias of eq. 20-23) must
+      // agree that every axis is below the same 0.035 rad/s.
+      const bool gyroAgrees = !in.nominalRateValid ||
+                              in.nominalRate_B_radps.cwiseAbs().maxCoeff() < p.detumbleToNominalRate_radps;
+      if (low && held(rateLowTimer_s_, p.detumbleToNominalDwell_s) && in.nominalDiagnosticsOk && in.estimatorReady &&
+          gyroAgrees) {
         enter(Mode::Nominal);
       }
       break;

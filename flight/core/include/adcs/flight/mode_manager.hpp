@@ -6,7 +6,8 @@
 //   Stand-by -> Detumbling OBC request (Detumbling or Nominal), or |omega| > 2.72 rad/s for
 //                          standbyToDetumbleDwell, provided the detumbling diagnostics pass
 //   Detumbling -> Nominal  B-dot rate estimate < 0.035 rad/s on every axis for detumbleToNominalDwell
-//                          and the nominal diagnostics pass (estimator initialised, gyro, orbit)
+//                          and the nominal diagnostics pass (estimator initialised, gyro, orbit, and
+//                          the bias-corrected gyro below 0.035 rad/s on every axis too)
 //   Nominal -> Detumbling  any axis of omega > 0.087 rad/s for nominalToDetumbleDwell, or OBC request
 // Commissioning starts in Stand-by (startInDetumbling = false).
 #include "adcs/flight/attitude.hpp"

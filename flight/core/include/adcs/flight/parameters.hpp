@@ -85,7 +85,7 @@ struct EphemerisParameters {
 
 struct DetumbleParameters {
   DetumbleLaw law{DetumbleLaw::BDot};
-  double bdotGain_Am2PerTps{1.0e9};       // K of eq. 31; seed "B-dot gain 1" with b in nT (docs)
+  double bdotGain_Am2PerTps{1.0e4};       // K of eq. 31: k_opt/|b|^2 (Avanzini-Giulietti), not the seed's 1 (docs)
   double bdotFilterTimeConstant_s{0.3};   // low-pass on eq. 32 for the command; 0 = raw eq. 32
   double rateFilterTimeConstant_s{10.0};  // low-pass on eq. 3 for the trigger
   double gyroGain_Nms{0.0};               // k_b of eq. 3.4; 0 = time-optimal k_b* of eq. 3.6
@@ -118,8 +118,12 @@ struct EstimatorParameters {
 
 struct ControlParameters {
   AttitudeLaw law{AttitudeLaw::JnanamPd};
-  Vec3 kp{1.0e-5 * 17.0, 1.0e-5 * 161.0, 1.0e-5 * 139.0};   // "Analyses": Kp = 1e-5 diag(17,161,139)
-  Vec3 kd{1.0e-4 * 152.0, 1.0e-4 * 117.0, 1.0e-4 * 142.0};  // Kd = 1e-4 diag(152,117,142)
+  // The seed's "Analyses" gains Kp = 1e-5 diag(17,161,139), Kd = 1e-4 diag(152,117,142) keep their
+  // axis ratios but are scaled by 3e-5 and 3e-4: the seed values demand 1e3-1e4 times the 0.3 A m^2
+  // the coils can give and, projected normal to b, lock the residual rate onto the field line
+  // (docs/flight.md "PD gains"). Scaled: bandwidth below the field rotation rate (averaging regime).
+  Vec3 kp{5.1e-9, 4.83e-8, 4.17e-8};   // = 3e-5 * 1e-5 * (17, 161, 139)  [N m]
+  Vec3 kd{4.56e-6, 3.51e-6, 4.26e-6};  // = 3e-4 * 1e-4 * (152, 117, 142)  [N m s]
   double eclipseKpScale{1.2};  // "PD Kp gain during eclipse 1.2 Kp"
   double eclipseKdScale{2.0};  // "PD Kd gain during eclipse 2 Kd"
   double laEpsilon{1.0e-5};    // Pegasus table 4.8

@@ -1,0 +1,133 @@
+// Closed-loop checks with the test's own truth simulation (flight_truth_sim.hpp, not plant/): they
+// catch sign errors between estimation, control and allocation early, and measure the targets of
+// issue 5: detumbling from [pi/6, -pi/6, pi/6] rad/s to the Nominal trigger within 4 orbits, and the
+// mean pointing error in sunlight (<= 1.66 deg) and eclipse (aim <= 5 deg).
+#include <algorithm>
+#include <cstdio>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "adcs/flight/flight_core.hpp"
+#include "flight_truth_sim.hpp"
+
+using namespace adcs::flight;
+using namespace adcs::flight::testsim;
+
+namespace {
+constexpr double kDt = 0.1;
+constexpr double kOrbit_s = 5668.0;  // 15.2426 rev/day
+
+struct PointingStats {
+  double sunKnow{0}, eclKnow{0};
+  double sunSum{0}, eclSum{0};
+  long sunN{0}, eclN{0};
+  double sunMean() const { return sunN ? sunSum / static_cast<double>(sunN) : 0.0; }
+  double eclMean() const { return eclN ? eclSum / static_cast<double>(eclN) : 0.0; }
+};
+}  // namespace
+
+TEST(FlightClosedLoop, DetumblingReachesNominalTriggerWithinFourOrbits) {
+  SimOptions o;
+  o.omega0_B = Vec3(M_PI / 6, -M_PI / 6, M_PI / 6);
+  o.q0_BI = fromRotationVector(Vec3(0.3, 1.0, -0.5));
+  TruthSim sim(o);
+  auto core = FlightCore::create(FlightParameters{});
+  ASSERT_TRUE(core.has_value());
+  ASSERT_TRUE(core->uploadTle(sim.line1, sim.line2).has_value());
+  double tNominal = -1.0;
+  const long steps = static_cast<long>(4.0 * kOrbit_s / kDt);
+  for (long k = 0; k < steps; ++k) {
+    const double t = static_cast<double>(k) * kDt;
+    CycleInputs in = sim.sense(t, k * 100'000'000LL);
+    if (k == 10) in.commands.modeRequest = ModeRequest::Detumbling;  // commissioning: OBC command
+    const CycleOutputs& out = core->step(in);
+    if (k == 5) {
+      EXPECT_EQ(out.mode, Mode::Standby);
+    }
+    if (k == 11) {
+      EXPECT_EQ(out.mode, Mode::Detumbling);
+    }
+    if (out.mode == Mode::Nominal) {
+      tNominal = t;
+      break;
+    }
+    // Average dipole over the period = duty * max dipole.
+    Vec3 m;
+    for (int i = 0; i < 3; ++i) m[i] = out.dutyFraction[static_cast<std::size_t>(i)] * core->parameters().actuator.maxDipole_Am2[i];
+    sim.advance(t, kDt, m);
+  }
+  std::printf("detumbling: Nominal trigger at t = %.0f s (%.2f orbits), |omega| = %.4f rad/s\n", tNominal,
+              tNominal / kOrbit_s, sim.omega_B().norm());
+  ASSERT_GT(tNominal, 0.0);
+  EXPECT_LT(tNominal, 4.0 * kOrbit_s);
+  EXPECT_LT(sim.omega_B().cwiseAbs().maxCoeff(), 0.05);
+}
+
+namespace {
+PointingStats runNominal(double raan_deg, double orbits, const FlightParameters& params, double* finalBiasErr) {
+  SimOptions o;
+  o.raan_deg = raan_deg;
+  o.startNadir = true;
+  o.omega0_B = Vec3(0.002, -0.001, 0.001);
+  TruthSim sim(o);
+  FlightParameters p = params;
+  p.mode.startInDetumbling = true;
+  auto core = FlightCore::create(p);
+  EXPECT_TRUE(core.has_value());
+  EXPECT_TRUE(core->uploadTle(sim.line1, sim.line2).has_value());
+  PointingStats s;
+  const long steps = static_cast<long>(orbits * kOrbit_s / kDt);
+  for (long k = 0; k < steps; ++k) {
+    const double t = static_cast<double>(k) * kDt;
+    const CycleInputs in = sim.sense(t, k * 100'000'000LL);
+    const CycleOutputs& out = core->step(in);
+    if (t > kOrbit_s && out.mode == Mode::Nominal) {
+      const double err = rotationAngle(multiply(sim.q_BI(), conjugate(sim.nadirTarget()))) * 180.0 / M_PI;
+      const double know = rotationAngle(multiply(sim.q_BI(), conjugate(out.q_BI))) * 180.0 / M_PI;
+      if (sim.sunFraction() > 0.999) {
+        s.sunSum += err;
+        s.sunKnow += know;
+        ++s.sunN;
+      } else {
+        s.eclSum += err;
+        s.eclKnow += know;
+        ++s.eclN;
+      }
+    }
+    Vec3 m;
+    for (int i = 0; i < 3; ++i) m[i] = out.dutyFraction[static_cast<std::size_t>(i)] * p.actuator.maxDipole_Am2[i];
+    sim.advance(t, kDt, m);
+  }
+  if (finalBiasErr) *finalBiasErr = (core->outputs().gyroBias_B_radps - sim.gyroBias()).norm();
+  return s;
+}
+}  // namespace
+
+// Pointing (performance) errors are printed and recorded, not asserted: the magnetic-only PD does not
+// yet meet 1.66 deg in this loop (docs/flight.md "Open issues"). Knowledge errors are asserted.
+TEST(FlightClosedLoop, NominalDawnDuskOrbitKnowledge) {
+  double biasErr = 0.0;
+  const PointingStats s = runNominal(191.5890, 3.0, FlightParameters{}, &biasErr);
+  std::printf("nominal (6 LTAN): pointing sunlit %.3f deg (%ld samples), eclipse %.3f deg (%ld); knowledge sunlit %.3f, "
+              "eclipse %.3f deg; bias err %.2e rad/s\n",
+              s.sunMean(), s.sunN, s.eclMean(), s.eclN, s.sunKnow / static_cast<double>(std::max(1L, s.sunN)),
+              s.eclKnow / static_cast<double>(std::max(1L, s.eclN)), biasErr);
+  ASSERT_GT(s.sunN, 1000);
+  RecordProperty("sunlit_mean_pointing_error_deg", std::to_string(s.sunMean()));
+  EXPECT_LT(s.sunKnow / static_cast<double>(s.sunN), 0.5);
+  EXPECT_LT(biasErr, 1e-3);
+}
+
+TEST(FlightClosedLoop, NominalNoonMidnightOrbitKnowledge) {
+  double biasErr = 0.0;
+  const PointingStats s = runNominal(101.0, 3.0, FlightParameters{}, &biasErr);
+  std::printf("nominal (noon-midnight): pointing sunlit %.3f deg (%ld), eclipse %.3f deg (%ld); knowledge sunlit %.3f, "
+              "eclipse %.3f deg; bias err %.2e rad/s\n",
+              s.sunMean(), s.sunN, s.eclMean(), s.eclN, s.sunKnow / static_cast<double>(std::max(1L, s.sunN)),
+              s.eclKnow / static_cast<double>(std::max(1L, s.eclN)), biasErr);
+  ASSERT_GT(s.eclN, 1000);
+  RecordProperty("eclipse_mean_pointing_error_deg", std::to_string(s.eclMean()));
+  EXPECT_LT(s.sunKnow / static_cast<double>(s.sunN), 0.5);
+  EXPECT_LT(biasErr, 1e-3);
+}

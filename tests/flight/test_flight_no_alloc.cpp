@@ -1,0 +1,95 @@
+// step() performs no heap allocation: global operator new is counted around every step() of a
+// closed-loop run that visits Stand-by, Detumbling (B-dot), Wahba/bias collection and Nominal
+// (MEKF + PD + allocation), with eclipses, and with GNSS dropping out (SGP4 path).
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include <gtest/gtest.h>
+
+#include "adcs/flight/flight_core.hpp"
+#include "flight_truth_sim.hpp"
+
+namespace {
+std::atomic<long> gNewCalls{0};
+}  // namespace
+
+void* operator new(std::size_t n) {
+  gNewCalls.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) {
+  gNewCalls.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void* operator new(std::size_t n, std::align_val_t a) {
+  gNewCalls.fetch_add(1, std::memory_order_relaxed);
+  const auto al = static_cast<std::size_t>(a);
+  if (void* p = std::aligned_alloc(al, ((n + al - 1) / al) * al)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+
+using namespace adcs::flight;
+using namespace adcs::flight::testsim;
+
+TEST(FlightNoAlloc, CounterWorks) {
+  const long before = gNewCalls.load();
+  static int* volatile sink = nullptr;  // volatile: the new/delete pair must not be elided
+  sink = new int(3);
+  delete sink;
+  EXPECT_EQ(gNewCalls.load() - before, 1);
+}
+
+TEST(FlightNoAlloc, StepNeverAllocates) {
+  SimOptions o;
+  o.raan_deg = 101.0;  // eclipses
+  o.omega0_B = Vec3(0.05, -0.04, 0.03);
+  TruthSim sim(o);
+  auto core = FlightCore::create(FlightParameters{});
+  ASSERT_TRUE(core.has_value());
+  ASSERT_TRUE(core->uploadTle(sim.line1, sim.line2).has_value());
+  long allocations = 0;
+  bool sawDetumbling = false, sawNominal = false, sawEclipse = false;
+  for (long k = 0; k < 40000; ++k) {
+    const double t = static_cast<double>(k) * 0.1;
+    CycleInputs in = sim.sense(t, k * 100'000'000LL);
+    if (k == 5) in.commands.modeRequest = ModeRequest::Detumbling;
+    if (k > 30000) in.gnss.status.valid = false;  // SGP4 path
+    if (k == 35000) {
+      in.commands.profileValid = true;
+      in.commands.profile.profile = Profile::SunRoll;
+    }
+    if (k == 36000) {
+      in.commands.profileValid = true;
+      in.commands.profile.profile = Profile::GroundTarget;
+      in.commands.profile.targetLatitude_rad = 0.2;
+    }
+    if (k == 37000) {
+      in.commands.profileValid = true;
+      in.commands.profile.profile = Profile::OffNadir;
+      in.commands.profile.offNadirRoll_rad = 0.3;
+    }
+    if (k % 7919 == 0) in.magnetometer.magField_S_T[0].x() = std::nan("");  // fault path
+    const long before = gNewCalls.load();
+    const CycleOutputs& out = core->step(in);
+    allocations += gNewCalls.load() - before;
+    sawDetumbling = sawDetumbling || out.mode == Mode::Detumbling;
+    sawNominal = sawNominal || out.mode == Mode::Nominal;
+    sawEclipse = sawEclipse || out.eclipse;
+    Vec3 m;
+    for (int i = 0; i < 3; ++i) m[i] = out.dutyFraction[static_cast<std::size_t>(i)] * core->parameters().actuator.maxDipole_Am2[i];
+    sim.advance(t, 0.1, m);
+  }
+  EXPECT_TRUE(sawDetumbling);
+  EXPECT_TRUE(sawNominal);
+  EXPECT_TRUE(sawEclipse);
+  EXPECT_EQ(allocations, 0);
+}
