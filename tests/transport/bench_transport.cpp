@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <vector>
 
 #include <benchmark/benchmark.h>
 
@@ -69,6 +70,28 @@ void BM_UdpLockstepCycle(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * 9);
 }
 BENCHMARK(BM_UdpLockstepCycle);
+
+// The same cycle with the plant's burst as one sendBatch (one sendmmsg) and recvmmsg on the reader.
+void BM_UdpLockstepCycleBatched(benchmark::State& state) {
+  const auto port = static_cast<std::uint16_t>(40000 + (::getpid() % 1000) * 16 % 16000 + 32);
+  auto plant = UdpBus::open(port, quiet());
+  auto fsw = UdpBus::open(port, quiet());
+  if (!plant || !fsw) {
+    state.SkipWithError("cannot open the UDP bus");
+    return;
+  }
+  (void)(*plant)->receive(0ns);
+  const CanFrame f = sample();
+  const std::vector<CanFrame> burst(8, f);
+  for (auto _ : state) {
+    (void)(*plant)->sendBatch(burst);
+    for (int i = 0; i < 8; ++i) benchmark::DoNotOptimize((*fsw)->receive(100ms));
+    (void)(*fsw)->send(f);
+    benchmark::DoNotOptimize((*plant)->receive(100ms));
+  }
+  state.SetItemsProcessed(state.iterations() * 9);
+}
+BENCHMARK(BM_UdpLockstepCycleBatched);
 
 void BM_MemFrameOneWay(benchmark::State& state) {
   auto hub = MemBusHub::create();

@@ -268,3 +268,42 @@ TEST(TransportUdp, SendRetriesAreBoundedAndCounted) {
 
 }  // namespace
 }  // namespace adcs::protocol::transport
+
+namespace adcs::protocol::transport {
+namespace {
+
+TEST(TransportUdp, SendBatchReachesEveryPeerInOrder) {
+  const auto port = testPort(10);
+  auto a = UdpBus::open(port, quietOptions());
+  auto b = UdpBus::open(port, quietOptions());
+  auto c = UdpBus::open(port, quietOptions());
+  ASSERT_TRUE(a && b && c);
+  ASSERT_FALSE((*a)->receive(20ms).value());  // HELLOs from b and c
+  EXPECT_EQ((*a)->peerCount(), 2u);
+  std::vector<CanFrame> burst;
+  for (std::uint8_t i = 0; i < 40; ++i) burst.push_back(frame(0x180u + i, i));  // 80 datagrams: two chunks
+  auto sent = (*a)->sendBatch(burst);
+  ASSERT_TRUE(sent) << sent.error().message;
+  EXPECT_EQ(*sent, burst.size());
+  EXPECT_EQ((*a)->counters().sent, burst.size());
+  for (auto* rx : {b->get(), c->get()}) {
+    for (const auto& want : burst) {
+      auto got = recv(*rx);
+      ASSERT_TRUE(got);
+      EXPECT_EQ(got->frame, want);
+    }
+  }
+  // A bad frame stops the batch: the frames before it are sent and counted.
+  std::vector<CanFrame> withBad = {frame(0x100, 1), frame(0x800, 2), frame(0x101, 3)};
+  sent = (*a)->sendBatch(withBad);
+  ASSERT_TRUE(sent);
+  EXPECT_EQ(*sent, 1u);
+  EXPECT_EQ(recv(**b)->frame, frame(0x100, 1));
+  EXPECT_FALSE(recv(**b, 20ms));
+  auto firstBad = (*a)->sendBatch(std::span<const CanFrame>(withBad).subspan(1));
+  ASSERT_FALSE(firstBad);
+  EXPECT_EQ(firstBad.error().code, BusErrc::BadFrame);
+}
+
+}  // namespace
+}  // namespace adcs::protocol::transport

@@ -31,6 +31,19 @@ void defaultLogHook(LogLevel level, std::string_view line) {
   std::fprintf(stderr, "adcs-transport: %s: %.*s\n", tag, static_cast<int>(line.size()), line.data());
 }
 
+tl::expected<std::size_t, BusError> Bus::sendBatch(std::span<const CanFrame> frames) {
+  std::size_t sent = 0;
+  for (const auto& f : frames) {
+    auto r = send(f);
+    if (!r) {
+      if (sent == 0) return tl::unexpected(r.error());
+      return sent;
+    }
+    ++sent;
+  }
+  return sent;
+}
+
 namespace {
 constexpr std::uint32_t kEff = 0x8000'0000u;  // CAN_EFF_FLAG
 constexpr std::uint32_t kRtr = 0x4000'0000u;  // CAN_RTR_FLAG

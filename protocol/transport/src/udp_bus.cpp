@@ -26,6 +26,8 @@ constexpr std::size_t kFrameDatagram = kHeader + sizeof(can_frame);
 constexpr std::size_t kPendingMax = 4096;
 constexpr std::int64_t kDrainPeriod_ns = 10'000'000;  // a send-only node learns new peers within 10 ms
 
+constexpr std::size_t kControlBytes = CMSG_SPACE(sizeof(timespec)) + CMSG_SPACE(sizeof(std::uint32_t)) + 64;
+
 sockaddr_in loopback(std::uint16_t port) {
   sockaddr_in a{};
   a.sin_family = AF_INET;
@@ -43,6 +45,14 @@ void putHeader(std::uint8_t* buf, std::uint8_t type) {
 }
 
 }  // namespace
+
+struct UdpBus::RxBatch {
+  std::uint8_t buf[kRxBatch][kFrameDatagram + 1];
+  sockaddr_in from[kRxBatch];
+  iovec iov[kRxBatch];
+  alignas(cmsghdr) char control[kRxBatch][kControlBytes];
+  mmsghdr msgs[kRxBatch];
+};
 
 tl::expected<std::unique_ptr<UdpBus>, BusError> UdpBus::open(std::uint16_t basePort, BusOptions options) {
   const std::string name = "udp:" + std::to_string(basePort);
@@ -166,25 +176,109 @@ tl::expected<void, BusError> UdpBus::send(const CanFrame& frame) {
   return {};
 }
 
-tl::expected<UdpBus::Got, BusError> UdpBus::readOne(ReceivedFrame& out) {
-  std::uint8_t buf[kFrameDatagram + 1];
-  iovec iov{buf, sizeof(buf)};
-  sockaddr_in from{};
-  alignas(cmsghdr) char control[CMSG_SPACE(sizeof(timespec)) + CMSG_SPACE(sizeof(std::uint32_t)) + 64];
-  msghdr msg{};
-  msg.msg_name = &from;
-  msg.msg_namelen = sizeof(from);
-  msg.msg_iov = &iov;
-  msg.msg_iovlen = 1;
-  msg.msg_control = control;
-  msg.msg_controllen = sizeof(control);
-  const ssize_t n = ::recvmsg(fd_, &msg, MSG_DONTWAIT);
+// All frames to all peers with as few sendmmsg calls as possible (the plant's burst of sensor frames
+// after SYNC is one system call); the same bounded ENOBUFS/EAGAIN retry as send().
+tl::expected<std::size_t, BusError> UdpBus::sendBatch(std::span<const CanFrame> frames) {
+  if (options_.sendSyscall) return Bus::sendBatch(frames);  // the test seam covers single sends
+  if (const std::int64_t now = detail::monotonicNs(); now >= nextDrain_ns_) {
+    nextDrain_ns_ = now + kDrainPeriod_ns;
+    drainControl();
+  }
+  constexpr std::size_t kChunk = 64;
+  std::uint8_t bufs[kChunk][kFrameDatagram];
+  sockaddr_in to[kChunk];
+  iovec iov[kChunk];
+  mmsghdr msgs[kChunk];
+  std::size_t done = 0;  // frames fully sent
+  while (done < frames.size()) {
+    // Fill a chunk with whole frames (each to every peer).
+    std::size_t count = 0;
+    std::size_t framesInChunk = 0;
+    for (std::size_t f = done; f < frames.size(); ++f) {
+      if (count + peers_.size() > kChunk && framesInChunk > 0) break;
+      auto raw = toKernelFrame(frames[f]);
+      if (!raw) {
+        ++counters_.errors;
+        if (framesInChunk == 0 && done > 0) return done;
+        if (framesInChunk == 0) return tl::unexpected(BusError{raw.error().code, uri() + ": " + raw.error().message});
+        break;
+      }
+      for (const auto peer : peers_) {
+        if (count == kChunk) break;
+        putHeader(bufs[count], kFrame);
+        std::memcpy(bufs[count] + kHeader, &*raw, sizeof(can_frame));
+        to[count] = loopback(peer);
+        iov[count] = iovec{bufs[count], kFrameDatagram};
+        msgs[count] = mmsghdr{};
+        msgs[count].msg_hdr.msg_name = &to[count];
+        msgs[count].msg_hdr.msg_namelen = sizeof(to[count]);
+        msgs[count].msg_hdr.msg_iov = &iov[count];
+        msgs[count].msg_hdr.msg_iovlen = 1;
+        ++count;
+      }
+      ++framesInChunk;
+    }
+    std::size_t off = 0;
+    std::int64_t backoff_ns = std::chrono::nanoseconds(options_.sendBackoffInitial).count();
+    int attempt = 0;
+    while (off < count) {
+      const int r = ::sendmmsg(fd_, msgs + off, static_cast<unsigned>(count - off), MSG_DONTWAIT);
+      if (r > 0) {
+        off += static_cast<std::size_t>(r);
+        continue;
+      }
+      const int err = r < 0 ? errno : EIO;
+      if (err == EINTR) continue;
+      if (err == ECONNREFUSED) {  // a peer gone without BYE: skip that datagram
+        ++off;
+        continue;
+      }
+      if ((err == ENOBUFS || err == EAGAIN) && attempt < options_.sendRetries) {
+        ++attempt;
+        ++counters_.retries;
+        detail::sleepNs(backoff_ns);
+        backoff_ns = std::min(backoff_ns * 2, std::chrono::nanoseconds(options_.sendBackoffMax).count());
+        continue;
+      }
+      ++counters_.errors;
+      if (done > 0) return done;
+      return tl::unexpected(BusError{err == ENOBUFS || err == EAGAIN ? BusErrc::BufferFull : BusErrc::SendFailed,
+                                     uri() + ": sendmmsg failed: " + detail::errnoText(err)});
+    }
+    done += framesInChunk;
+    counters_.sent += framesInChunk;
+  }
+  return done;
+}
+
+// Reads every datagram that is waiting (up to kRxBatch per recvmmsg call): control datagrams update
+// the peer list, frames that pass the filters are queued in pending_. Returns how many were read.
+tl::expected<int, BusError> UdpBus::readBatch() {
+  if (!rx_) rx_ = std::make_unique<RxBatch>();
+  RxBatch& b = *rx_;
+  for (int i = 0; i < kRxBatch; ++i) {
+    b.iov[i] = iovec{b.buf[i], sizeof(b.buf[i])};
+    b.msgs[i].msg_hdr = msghdr{};
+    b.msgs[i].msg_hdr.msg_name = &b.from[i];
+    b.msgs[i].msg_hdr.msg_namelen = sizeof(b.from[i]);
+    b.msgs[i].msg_hdr.msg_iov = &b.iov[i];
+    b.msgs[i].msg_hdr.msg_iovlen = 1;
+    b.msgs[i].msg_hdr.msg_control = b.control[i];
+    b.msgs[i].msg_hdr.msg_controllen = sizeof(b.control[i]);
+    b.msgs[i].msg_len = 0;
+  }
+  const int n = ::recvmmsg(fd_, b.msgs, kRxBatch, MSG_DONTWAIT, nullptr);
   if (n < 0) {
     const int err = errno;
-    if (err == EAGAIN || err == EINTR || err == ECONNREFUSED) return Got::Nothing;
+    if (err == EAGAIN || err == EINTR || err == ECONNREFUSED) return 0;
     ++counters_.errors;
-    return tl::unexpected(BusError{BusErrc::ReceiveFailed, uri() + ": recvmsg failed: " + detail::errnoText(err)});
+    return tl::unexpected(BusError{BusErrc::ReceiveFailed, uri() + ": recvmmsg failed: " + detail::errnoText(err)});
   }
+  for (int i = 0; i < n; ++i) handleDatagram(b.buf[i], b.msgs[i].msg_len, b.from[i], b.msgs[i].msg_hdr);
+  return n;
+}
+
+void UdpBus::handleDatagram(const std::uint8_t* buf, std::size_t n, const sockaddr_in& from, msghdr& msg) {
   std::int64_t stamp = 0;
   for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
     if (c->cmsg_level != SOL_SOCKET) continue;
@@ -202,69 +296,56 @@ tl::expected<UdpBus::Got, BusError> UdpBus::readOne(ReceivedFrame& out) {
   const std::uint16_t fromPort = ntohs(from.sin_port);
   const bool fromBus = from.sin_addr.s_addr == htonl(INADDR_LOOPBACK) && fromPort >= basePort_ &&
                        fromPort < basePort_ + kUdpBusSlots && fromPort != port_;
-  if (!fromBus || n < static_cast<ssize_t>(kHeader) || std::memcmp(buf, kMagic, 4) != 0 || buf[4] != kVersion) {
+  if (!fromBus || n < kHeader || std::memcmp(buf, kMagic, 4) != 0 || buf[4] != kVersion) {
     ++counters_.errors;  // not one of ours: ignored
-    return Got::Control;
+    return;
   }
   const bool known = std::find(peers_.begin(), peers_.end(), fromPort) != peers_.end();
   switch (buf[5]) {
     case kHello:
       if (!known) peers_.push_back(fromPort);
       sendControl(kHelloAck, fromPort);
-      return Got::Control;
+      return;
     case kHelloAck:
       if (!known) peers_.push_back(fromPort);
-      return Got::Control;
+      return;
     case kBye:
       peers_.erase(std::remove(peers_.begin(), peers_.end(), fromPort), peers_.end());
-      return Got::Control;
+      return;
     case kFrame: break;
-    default: ++counters_.errors; return Got::Control;
+    default: ++counters_.errors; return;
   }
-  if (n != static_cast<ssize_t>(kFrameDatagram)) {
+  if (n != kFrameDatagram) {
     ++counters_.errors;
-    return Got::Control;
+    return;
   }
   if (!known) peers_.push_back(fromPort);  // we missed its HELLO
   can_frame raw{};
   std::memcpy(&raw, buf + kHeader, sizeof(raw));
-  out.frame = fromKernelFrame(raw);
-  out.timestamp_ns = stamp != 0 ? stamp : detail::realtimeNs();
-  if (!passes(out.frame, filters_, errorMask_)) return Got::Control;
-  return Got::Frame;
+  ReceivedFrame rf;
+  rf.frame = fromKernelFrame(raw);
+  rf.timestamp_ns = stamp != 0 ? stamp : detail::realtimeNs();
+  if (!passes(rf.frame, filters_, errorMask_)) return;
+  if (pending_.size() >= kPendingMax) {
+    ++counters_.dropped;
+    return;
+  }
+  pending_.push_back(rf);
 }
 
 void UdpBus::drainControl() {
   for (;;) {
-    ReceivedFrame rf;
-    auto got = readOne(rf);
-    if (!got || *got == Got::Nothing) return;
-    if (*got == Got::Frame) {
-      if (pending_.size() >= kPendingMax) {
-        ++counters_.dropped;
-      } else {
-        pending_.push_back(rf);
-      }
-    }
+    auto got = readBatch();
+    if (!got || *got < kRxBatch) return;
   }
 }
 
 tl::expected<std::optional<ReceivedFrame>, BusError> UdpBus::receive(std::chrono::nanoseconds timeout) {
   const std::int64_t deadline = detail::monotonicNs() + timeout.count();
   for (;;) {
-    ReceivedFrame rf;
-    bool have = false;
-    if (!pending_.empty()) {
-      rf = pending_.front();
+    while (!pending_.empty()) {
+      const ReceivedFrame rf = pending_.front();
       pending_.pop_front();
-      have = true;
-    } else {
-      auto got = readOne(rf);
-      if (!got) return tl::unexpected(got.error());
-      if (*got == Got::Control) continue;
-      have = *got == Got::Frame;
-    }
-    if (have) {
       if (rf.frame.error) {
         ++counters_.errorFrames;
         ++counters_.errors;
@@ -273,6 +354,9 @@ tl::expected<std::optional<ReceivedFrame>, BusError> UdpBus::receive(std::chrono
       ++counters_.received;
       return std::optional<ReceivedFrame>{rf};
     }
+    auto got = readBatch();
+    if (!got) return tl::unexpected(got.error());
+    if (*got > 0) continue;
     const std::int64_t remaining = deadline - detail::monotonicNs();
     if (remaining <= 0) return std::optional<ReceivedFrame>{};
     if (detail::waitReadable(fd_, remaining) < 0 && errno != EINTR) {

@@ -65,6 +65,9 @@ class Bus {
 
   // Sends one frame. Retries ENOBUFS/EAGAIN with bounded back-off (counted) before BufferFull.
   virtual tl::expected<void, BusError> send(const CanFrame& frame) = 0;
+  // Sends frames in order (the UDP fallback uses one sendmmsg for the whole burst). Returns how many
+  // were sent; an error only when the first one failed. Default: send() each.
+  virtual tl::expected<std::size_t, BusError> sendBatch(std::span<const CanFrame> frames);
   // Waits up to `timeout` for one frame that passes the filters; std::nullopt when none came in time.
   // timeout <= 0 polls without waiting. Usable from a single-threaded SYNC-driven loop.
   virtual tl::expected<std::optional<ReceivedFrame>, BusError> receive(std::chrono::nanoseconds timeout) = 0;

@@ -6,6 +6,9 @@
 // bus's ports are ignored. Each datagram carries a struct can_frame (16 bytes) behind an 8-byte header.
 // Receive timestamps are the kernel's (SO_TIMESTAMPNS, CLOCK_REALTIME). Opening one logs a warning
 // through BusOptions::log (the fallback is always announced).
+#include <netinet/in.h>
+#include <sys/socket.h>
+
 #include <cstdint>
 #include <memory>
 #include <deque>
@@ -24,6 +27,7 @@ class UdpBus final : public Bus {
   ~UdpBus() override;
 
   tl::expected<void, BusError> send(const CanFrame& frame) override;
+  tl::expected<std::size_t, BusError> sendBatch(std::span<const CanFrame> frames) override;
   tl::expected<std::optional<ReceivedFrame>, BusError> receive(std::chrono::nanoseconds timeout) override;
   tl::expected<void, BusError> setFilters(std::span<const CanFilter> filters, std::uint32_t errorMask) override;
   BusCounters counters() const override { return counters_; }
@@ -35,8 +39,10 @@ class UdpBus final : public Bus {
 
  private:
   UdpBus(int fd, std::uint16_t basePort, std::uint16_t port, BusOptions options);
-  enum class Got : std::uint8_t { Nothing, Frame, Control };
-  tl::expected<Got, BusError> readOne(ReceivedFrame& out);
+  static constexpr int kRxBatch = 32;
+  struct RxBatch;  // recvmmsg buffers
+  tl::expected<int, BusError> readBatch();
+  void handleDatagram(const std::uint8_t* buf, std::size_t n, const sockaddr_in& from, msghdr& msg);
   void sendControl(std::uint8_t type, std::uint16_t toPort);
   void drainControl();
 
@@ -51,6 +57,7 @@ class UdpBus final : public Bus {
   std::deque<ReceivedFrame> pending_;  // frames read while looking for control datagrams in send()
   std::int64_t nextDrain_ns_ = 0;
   std::uint32_t lastOverflow_ = 0;
+  std::unique_ptr<RxBatch> rx_;
 };
 
 }  // namespace adcs::protocol::transport
