@@ -81,8 +81,8 @@ if [[ ! -f "$initrd" ]]; then
   printf '%s\n' "${order[@]}" >"$work/modules.order"
   (cd "$work" && find . -mindepth 1 | cpio -o -H newc --quiet | gzip -1) >"$initrd.tmp"
   mv "$initrd.tmp" "$initrd"
-  # Older initramfs images of this cache are stale now.
-  find "$cache" -maxdepth 1 -name 'initrd-*.cpio.gz' ! -name "$(basename "$initrd")" -delete
+  # Older images are stale; keep those younger than an hour (a concurrent run may be about to boot one).
+  find "$cache" -maxdepth 1 -name 'initrd-*.cpio.gz' ! -name "$(basename "$initrd")" -mmin +60 -delete
 fi
 echo "KERNEL=$kernel"
 echo "INITRD=$initrd"

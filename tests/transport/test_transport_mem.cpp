@@ -249,3 +249,18 @@ TEST(TransportMem, AsioWaiterWakesOnAFrame) {
 
 }  // namespace
 }  // namespace adcs::protocol::transport
+
+namespace adcs::protocol::transport {
+namespace {
+
+TEST(TransportMem, HugeTimeoutDoesNotOverflow) {
+  auto hub = MemBusHub::create();
+  auto a = hub->attach("a"), b = hub->attach("b");
+  ASSERT_TRUE(a->send(frame(0x42)));
+  auto got = b->receive(std::chrono::nanoseconds::max());
+  ASSERT_TRUE(got && got->has_value());
+  EXPECT_EQ((*got)->frame.id, 0x42u);
+}
+
+}  // namespace
+}  // namespace adcs::protocol::transport

@@ -100,7 +100,7 @@ class MemBusNode final : public Bus {
 
   tl::expected<std::optional<ReceivedFrame>, BusError> receive(std::chrono::nanoseconds timeout) override {
     auto& impl = *hub_->impl_;
-    const std::int64_t deadline = detail::monotonicNs() + timeout.count();
+    const std::int64_t deadline = detail::deadlineAfter(timeout.count());
     std::unique_lock lock(impl.mutex);
     for (;;) {
       const std::int64_t now = detail::monotonicNs();

@@ -194,7 +194,7 @@ tl::expected<std::optional<ReceivedFrame>, BusError> SocketCanBus::readOne() {
 }
 
 tl::expected<std::optional<ReceivedFrame>, BusError> SocketCanBus::receive(std::chrono::nanoseconds timeout) {
-  const std::int64_t deadline = detail::monotonicNs() + timeout.count();
+  const std::int64_t deadline = detail::deadlineAfter(timeout.count());
   for (;;) {
     auto got = readOne();
     if (!got || got->has_value()) return got;

@@ -341,7 +341,7 @@ void UdpBus::drainControl() {
 }
 
 tl::expected<std::optional<ReceivedFrame>, BusError> UdpBus::receive(std::chrono::nanoseconds timeout) {
-  const std::int64_t deadline = detail::monotonicNs() + timeout.count();
+  const std::int64_t deadline = detail::deadlineAfter(timeout.count());
   for (;;) {
     while (!pending_.empty()) {
       const ReceivedFrame rf = pending_.front();
