@@ -18,6 +18,7 @@ void registerToolSubcommands(CLI::App& app) {
   addMetricsCommand(app, reg);
   addReportCommand(app, reg);
   addBusloadCommand(app, reg);
+  addReplayCommand(app, reg);
 }
 
 std::optional<int> runToolSubcommands(const CLI::App& app) {

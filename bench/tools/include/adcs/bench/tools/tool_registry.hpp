@@ -21,5 +21,6 @@ class ToolRegistry {
 void addMetricsCommand(CLI::App& app, ToolRegistry& reg);
 void addReportCommand(CLI::App& app, ToolRegistry& reg);
 void addBusloadCommand(CLI::App& app, ToolRegistry& reg);
+void addReplayCommand(CLI::App& app, ToolRegistry& reg);
 
 }  // namespace adcs::bench::tools
