@@ -19,9 +19,31 @@ namespace {
 
 using namespace std::chrono_literals;
 
-// Each test uses its own bus so parallel ctest runs do not meet: base port from the test's pid.
+// Each test uses its own bus, in 20000..29999 (below the ephemeral range and away from the default
+// 47400 that other suites use): a block of 16 ports, chosen from the pid and checked free by bind probes,
+// so parallel ctest processes do not meet.
+bool blockFree(std::uint16_t base) {
+  for (int i = 0; i < kUdpBusSlots; ++i) {
+    const int s = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_port = htons(static_cast<std::uint16_t>(base + i));
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    const bool ok = ::bind(s, reinterpret_cast<const sockaddr*>(&a), sizeof(a)) == 0;
+    ::close(s);
+    if (!ok) return false;
+  }
+  return true;
+}
+
 std::uint16_t testPort(int offset) {
-  return static_cast<std::uint16_t>(30000 + ((::getpid() * 7 + offset * 16) % 20000) / 16 * 16);
+  constexpr int kBlocks = 10000 / kUdpBusSlots;
+  const int start = (::getpid() * 37 + offset * 101) % kBlocks;
+  for (int k = 0; k < kBlocks; ++k) {
+    const auto base = static_cast<std::uint16_t>(20000 + ((start + k) % kBlocks) * kUdpBusSlots);
+    if (blockFree(base)) return base;
+  }
+  return 20000;
 }
 
 BusOptions quietOptions(std::vector<std::string>* lines = nullptr) {
