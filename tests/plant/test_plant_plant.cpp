@@ -175,6 +175,8 @@ omega_BI_B_dps = [5.0, -5.0, 5.0]
 [models]
 sensor_noise = false
 residual_dipole = false   # its compass pendulum (0.085 A m^2) would hold ~0.06 rad/s for hours
+[integration]
+step_ms = 50              # 2 substeps per period: plenty at 0.15 rad/s, 5x cheaper
 )");
   const auto run = [&](double gain, int periods) {
     Plant p = make(c);
@@ -215,7 +217,9 @@ TEST(PlantPlant, SensorsMatchTruthWithoutNoise) {
 }
 
 TEST(PlantPlant, EclipseOverPegasusOrbit) {
-  Plant p = make(config("[spacecraft]\nname = \"pegasus\"\n[models]\nsensor_noise = false\n"));
+  // Coarse integration step: only the orbit and the shadow matter here (keeps sanitizer builds quick).
+  Plant p = make(config("[spacecraft]\nname = \"pegasus\"\n[models]\nsensor_noise = false\n"
+                        "[integration]\nstep_ms = 100\ncontrol_period_ms = 1000\n"));
   double minFrac = 1.0, maxFrac = 0.0;
   bool penumbra = false, darkSensors = true;
   MtqCommand off;
