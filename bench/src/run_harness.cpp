@@ -130,6 +130,11 @@ int runScenario(const RunOptions& o) {
     std::fprintf(stderr, "adcs-bench: bad clock '%s': expected realtime, scaled:K or lockstep\n", o.clock.c_str());
     return 2;
   }
+  if (o.bus.rfind("mem:", 0) == 0 || o.bus == "mem") {
+    std::fprintf(stderr, "adcs-bench: bus '%s': an in-memory bus lives inside one process; a run needs "
+                 "socketcan:IFACE, udp[:PORT] or auto\n", o.bus.c_str());
+    return 2;
+  }
   const std::string plantd = o.plantdPath.empty() ? selfDir() + "/adcs-plantd" : o.plantdPath;
   const std::string fsw = o.fswPath.empty() ? selfDir() + "/adcs-fsw" : o.fswPath;
   for (const auto& exe : {plantd, fsw}) {

@@ -133,6 +133,8 @@ void PlantSession::closeCycle(std::vector<p::CanFrame>& out) {
 }
 
 void PlantSession::finish() {
+  if (finished_) return;  // idempotent: the end row is written once
+  finished_ = true;
   if (k_ % truthEvery_ == 0) writeTruth();
   if (truth_ != nullptr) truth_->flush();
 }

@@ -97,6 +97,7 @@ class PlantSession {
   std::optional<plant::MtqCommand> carryOver_;  // real time: arrived after the period's end
   std::int64_t lastAdcsHeartbeat_ns_ = 0;
   bool adcsLost_ = false;
+  bool finished_ = false;
   AdcsView adcs_{};
   SessionCounters counters_{};
 };
