@@ -41,3 +41,11 @@ if(TARGET adcs-bench AND TARGET adcs-plantd AND TARGET adcs-fsw)
   adcs_set_warnings(test_integration_processes)
   gtest_discover_tests(test_integration_processes PROPERTIES LABELS integration DISCOVERY_TIMEOUT 30)
 endif()
+
+# The closed loop over a real vcan0 (QEMU guest through scripts/vcan-run.sh when the host has no CAN).
+if(TARGET adcs-bench AND TARGET adcs-plantd AND TARGET adcs-fsw)
+  add_test(NAME vcan_integration_closed_loop
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vcan_closed_loop.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/bin
+                   ${CMAKE_CURRENT_BINARY_DIR}/vcan_closed_loop)
+  set_tests_properties(vcan_integration_closed_loop PROPERTIES LABELS vcan TIMEOUT 900)
+endif()
