@@ -200,6 +200,20 @@ TEST(PlantConfigLoader, ScenarioFileAndSpacecraftFileKey) {
     std::ofstream out(tmp);
     out << "[spacecraft]\nfile = \"" << (kDir / "pegasus.toml").string() << "\"\n[seed]\nplant = 3\n";
   }
+  // A relative spacecraft file is found next to the scenario file.
+  const auto dir = std::filesystem::temp_directory_path() / "adcs_plant_test_dir";
+  std::filesystem::create_directories(dir);
+  std::filesystem::copy_file(kDir / "pegasus.toml", dir / "craft.toml", std::filesystem::copy_options::overwrite_existing);
+  {
+    std::ofstream out(dir / "s.toml");
+    out << "[spacecraft]\nfile = \"craft.toml\"\n";
+  }
+  auto rel = loadPlantScenarioFile(dir / "s.toml");
+  ASSERT_TRUE(rel) << rel.error().message();
+  EXPECT_EQ(rel->spacecraft.name, "pegasus");
+  std::filesystem::remove_all(dir);
+  EXPECT_EQ(gyroRangeFromDps(500.0), GyroRange::Dps500);
+  EXPECT_FALSE(gyroRangeFromDps(300.0).has_value());
   auto c = loadPlantScenarioFile(tmp);
   ASSERT_TRUE(c) << c.error().message();
   EXPECT_EQ(c->spacecraft.name, "pegasus");

@@ -570,8 +570,9 @@ tl::expected<SpacecraftConfig, ConfigError> loadSpacecraftFile(const std::filesy
 
 std::filesystem::path defaultSpacecraftDir() { return std::filesystem::path(ADCS_SPACECRAFT_DIR); }
 
-tl::expected<PlantConfig, ConfigError> loadPlantScenario(const toml::table& scenario,
-                                                         const std::filesystem::path& spacecraftDir) {
+namespace {
+tl::expected<PlantConfig, ConfigError> loadScenario(const toml::table& scenario, const std::filesystem::path& spacecraftDir,
+                                                    const std::filesystem::path& baseDir) {
   for (const char* k : {"spacecraft", "orbit", "epoch", "initial", "integration", "models", "disturbances",
                         "environment", "sensors", "actuators", "faults"}) {
     ADCS_TRY(requireTable(scenario, k, k));
@@ -588,7 +589,10 @@ tl::expected<PlantConfig, ConfigError> loadPlantScenario(const toml::table& scen
       if (name.find_first_of("/\\.") != std::string::npos) return Unexpected(ConfigError{"spacecraft.name", "must be a bare name like \"jnanam\""});
       file = spacecraftDir / (name + ".toml");
     }
-    if (!path.empty()) file = path;
+    if (!path.empty()) {
+      file = path;
+      if (file.is_relative() && !baseDir.empty()) file = baseDir / file;  // relative to the scenario file
+    }
     ADCS_TRY(r.finish());
   }
   auto base = parseFile(file);
@@ -680,11 +684,18 @@ tl::expected<PlantConfig, ConfigError> loadPlantScenario(const toml::table& scen
   return cfg;
 }
 
+}  // namespace
+
+tl::expected<PlantConfig, ConfigError> loadPlantScenario(const toml::table& scenario,
+                                                         const std::filesystem::path& spacecraftDir) {
+  return loadScenario(scenario, spacecraftDir, {});
+}
+
 tl::expected<PlantConfig, ConfigError> loadPlantScenarioFile(const std::filesystem::path& file,
                                                              const std::filesystem::path& spacecraftDir) {
   auto t = parseFile(file);
   if (!t) return Unexpected(t.error());
-  return loadPlantScenario(*t, spacecraftDir);
+  return loadScenario(*t, spacecraftDir, file.parent_path());
 }
 
 }  // namespace adcs::plant

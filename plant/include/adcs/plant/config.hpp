@@ -103,6 +103,13 @@ enum class GyroRange : std::uint8_t { Dps125 = 0, Dps250, Dps500, Dps1000, Dps20
   constexpr std::array<double, 5> kRange{125.0, 250.0, 500.0, 1000.0, 2000.0};
   return kRange.at(static_cast<std::size_t>(r));
 }
+// The range whose full scale is exactly rangeDps (125, 250, 500, 1000, 2000); empty otherwise.
+[[nodiscard]] inline std::optional<GyroRange> gyroRangeFromDps(double rangeDps) {
+  for (std::uint8_t k = 0; k < 5; ++k) {
+    if (gyroRangeDps(static_cast<GyroRange>(k)) == rangeDps) return static_cast<GyroRange>(k);
+  }
+  return std::nullopt;
+}
 // BMX160 table: 262.4 LSB/(deg/s) at +-125 deg/s; halves with each doubling of the range.
 [[nodiscard]] inline double gyroLsbPerDps(GyroRange r) { return 262.4 * 125.0 / gyroRangeDps(r); }
 

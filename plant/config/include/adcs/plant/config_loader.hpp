@@ -26,6 +26,8 @@ namespace adcs::plant {
 // Plant part of a scenario: [spacecraft] (name or file, resolved against spacecraftDir, plus overrides of
 // the spacecraft tables [disturbances], [sensors.*], [environment]) [orbit] [epoch] [initial] [integration]
 // [models] [[faults.sensor]] [[faults.actuator]] [seed]. Defaults: jnanam, its TLE, the TLE epoch.
+// A relative [spacecraft] file is resolved against the scenario file's directory (File variant) or the
+// working directory (table variant).
 [[nodiscard]] tl::expected<PlantConfig, ConfigError> loadPlantScenario(
     const toml::table& scenario, const std::filesystem::path& spacecraftDir = defaultSpacecraftDir());
 [[nodiscard]] tl::expected<PlantConfig, ConfigError> loadPlantScenarioFile(
