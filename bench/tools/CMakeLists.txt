@@ -1,4 +1,4 @@
-# bench/tools: the analysis subcommands of adcs-bench (issue 7): metrics, report, busload, replay.
+# bench/tools: the analysis subcommands of adcs-bench (issue 7): metrics, report, busload, replay, timing.
 # Depends on protocol (codec) and the bench's metric definitions (adcs_bench_support), never on plant/ or
 # flight/ (ARCHITECTURE.md). The report's plotting script runs under /usr/bin/python3 (matplotlib, Agg).
 add_library(adcs_bench_tools STATIC
@@ -11,6 +11,8 @@ add_library(adcs_bench_tools STATIC
   src/busload_tool.cpp
   src/replay.cpp
   src/replay_tool.cpp
+  src/timing.cpp
+  src/timing_tool.cpp
   src/subcommands.cpp)
 target_include_directories(adcs_bench_tools PUBLIC include)
 target_link_libraries(adcs_bench_tools PUBLIC adcs_bench_support adcs_protocol_codec adcs_protocol_transport CLI11::CLI11 tl::expected

@@ -19,6 +19,7 @@ void registerToolSubcommands(CLI::App& app) {
   addReportCommand(app, reg);
   addBusloadCommand(app, reg);
   addReplayCommand(app, reg);
+  addTimingCommand(app, reg);
 }
 
 std::optional<int> runToolSubcommands(const CLI::App& app) {

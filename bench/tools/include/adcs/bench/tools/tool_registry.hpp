@@ -22,5 +22,6 @@ void addMetricsCommand(CLI::App& app, ToolRegistry& reg);
 void addReportCommand(CLI::App& app, ToolRegistry& reg);
 void addBusloadCommand(CLI::App& app, ToolRegistry& reg);
 void addReplayCommand(CLI::App& app, ToolRegistry& reg);
+void addTimingCommand(CLI::App& app, ToolRegistry& reg);
 
 }  // namespace adcs::bench::tools
