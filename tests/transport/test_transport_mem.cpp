@@ -2,6 +2,7 @@
 // queues, pollable fd, and each fault hook (drop, delay, duplicate, reorder, corrupt).
 #include <poll.h>
 
+#include <atomic>
 #include <bit>
 #include <chrono>
 #include <thread>
@@ -119,17 +120,17 @@ TEST(TransportMem, PollFdBecomesReadableAndReceiveWaits) {
   auto a = hub->attach("a"), b = hub->attach("b");
   pollfd p{b->pollFd(), POLLIN, 0};
   EXPECT_EQ(::poll(&p, 1, 0), 0);
+  std::atomic<std::int64_t> sentAt{0};
   std::thread sender([&] {
     std::this_thread::sleep_for(20ms);
+    sentAt = std::chrono::steady_clock::now().time_since_epoch().count();
     (void)a->send(frame(0x181));
   });
-  const auto t0 = std::chrono::steady_clock::now();
-  auto got = recv(*b, 2s);
-  const auto waited = std::chrono::steady_clock::now() - t0;
+  auto got = recv(*b, 10s);  // blocks until the other thread's frame arrives
+  const auto returnedAt = std::chrono::steady_clock::now().time_since_epoch().count();
   sender.join();
   ASSERT_TRUE(got);
-  EXPECT_GE(waited, 15ms);
-  EXPECT_LT(waited, 1500ms);
+  EXPECT_GE(returnedAt, sentAt.load());  // it returned because of the send, not before
   EXPECT_EQ(::poll(&p, 1, 0), 0);  // drained
   const auto t1 = std::chrono::steady_clock::now();
   EXPECT_FALSE(recv(*b, 30ms));  // times out

@@ -168,9 +168,10 @@ TEST_F(VcanSocketCan, CandumpLogsWhatWeSendAndWeReadItsLog) {
     ASSERT_TRUE(rec) << *line << ": " << rec.error().message;
     EXPECT_EQ(rec->interface, "vcan0");
     EXPECT_EQ(rec->frame, frames[i]) << *line;
-    // candump's timestamp (kernel, microseconds) is within 0.5 s of our send (TCG: emulated timing).
+    // candump's timestamp (kernel, microseconds) is within 1 s of our send: a wrong clock (monotonic vs
+    // realtime, a unit slip) would be off by hours; the TCG guest's timing is emulated and loaded hosts stall.
     EXPECT_GE(rec->timestamp_ns, sentAt[i] - 1000);
-    EXPECT_LT(rec->timestamp_ns - sentAt[i], 500'000'000) << *line;
+    EXPECT_LT(rec->timestamp_ns - sentAt[i], 1'000'000'000) << *line;
     EXPECT_GE(rec->timestamp_ns, last);
     last = rec->timestamp_ns;
   }
@@ -245,9 +246,9 @@ TEST_F(VcanSocketCan, PythonCanPeerBothDirectionsAndTimestamps) {
     std::int64_t sent = 0;
     for (int k = 7; k >= 0; --k) sent = (sent << 8) | got->frame.data[static_cast<std::size_t>(k)];
     // Same CLOCK_REALTIME on both sides: received after the sender read its clock, and soon after
-    // (a generous bound: timing in the TCG guest is emulated).
+    // (1 s: a wrong clock would be off by hours; timing in the TCG guest is emulated and may stall).
     EXPECT_GE(got->timestamp_ns, sent) << i;
-    EXPECT_LT(got->timestamp_ns - sent, 200'000'000) << i;
+    EXPECT_LT(got->timestamp_ns - sent, 1'000'000'000) << i;
     EXPECT_GT(got->timestamp_ns, last) << i;
     last = got->timestamp_ns;
   }

@@ -3,9 +3,13 @@
 // the handler calls bus.receive(0) until it returns nullopt. The descriptor stays owned by the bus.
 // GCC 12 reports -Wnull-dereference inside Boost 1.74's inlined scheduler code (a false positive that the
 // system-header rule does not silence once inlined); the diagnostic state is per location, so ignoring it
-// around these includes keeps the project's warning set (and -Werror) for our own code.
+// around these includes keeps the project's warning set (and -Werror) for our own code. Same for GCC's
+// -Wtsan note on Asio's fences in the TSan build.
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wnull-dereference"
+#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ >= 11
+#pragma GCC diagnostic ignored "-Wtsan"  // Asio's std::atomic_thread_fence under -fsanitize=thread
+#endif
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/posix/stream_descriptor.hpp>
 #pragma GCC diagnostic pop
