@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <thread>
@@ -142,6 +143,7 @@ TEST(BenchReplay, AChangedAnswerIsFoundAtItsCycle) {
   EXPECT_EQ(r.mismatches[0].cycle, 30u);
   EXPECT_EQ(r.mismatchesById.at(p::cob::kMtqCommand), 1u);
   EXPECT_NE(r.mismatches[0].what.find("expected 213#"), std::string::npos) << r.mismatches[0].what;
+  std::fputs(t::formatReplay(r).c_str(), stdout);  // the example in docs/bench.md
   std::filesystem::remove(path);
 }
 
