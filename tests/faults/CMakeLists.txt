@@ -4,3 +4,13 @@ add_executable(test_protocol_faults test_protocol_faults.cpp)
 target_link_libraries(test_protocol_faults PRIVATE adcs_protocol_faults GTest::gtest_main)
 adcs_set_warnings(test_protocol_faults)
 gtest_discover_tests(test_protocol_faults PROPERTIES LABELS unit)
+
+# The closed loop under faults: plant session + flight executive on a simulated clock (fault_loop.hpp).
+if(TARGET adcs_fsw_executive AND TARGET adcs_daemon_session AND TARGET adcs_plant_config)
+  add_executable(test_faults_closed_loop test_faults_closed_loop.cpp ${PROJECT_SOURCE_DIR}/flight/app/src/param_file.cpp)
+  target_link_libraries(test_faults_closed_loop PRIVATE adcs_protocol_faults adcs_daemon_session adcs_plant_config
+                        adcs_fsw_executive PkgConfig::TOMLPP GTest::gtest_main)
+  target_compile_definitions(test_faults_closed_loop PRIVATE ADCS_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/config/scenarios")
+  adcs_set_warnings(test_faults_closed_loop)
+  gtest_discover_tests(test_faults_closed_loop PROPERTIES LABELS integration DISCOVERY_TIMEOUT 30)
+endif()

@@ -1,0 +1,351 @@
+// The behaviours issue 8 requires under faults, each asserted on the closed loop (fault_loop.hpp: the
+// plant session and the flight executive on a simulated clock, faults injected by the FaultyBus
+// decorator on the bus and by the plant's sensor-fault configuration). docs/reliability.md maps each
+// fault to what the system did and to the test here that proves it.
+#include <gtest/gtest.h>
+
+#include <numeric>
+#include <set>
+
+#include "fault_loop.hpp"
+
+namespace {
+using namespace adcs::faults_test;
+namespace fl = adcs::flight;
+
+f::FaultRule rule(std::string_view spec) {
+  auto r = f::parseFaultSpec(spec);
+  EXPECT_TRUE(r.has_value()) << (r ? "" : r.error().message);
+  return r ? *r : f::FaultRule{};
+}
+f::FaultPlan planOf(std::initializer_list<std::string_view> specs, std::uint64_t seed = 1) {
+  f::FaultPlan pl;
+  pl.seed = seed;
+  for (auto s : specs) pl.rules.push_back(rule(s));
+  return pl;
+}
+
+// The cyclic frames of the ICD (COB-ID map, 10 Hz and 1 Hz rows).
+constexpr const char* kCyclicIds =
+    "0x080+0x191+0x291+0x391+0x192+0x292+0x392+0x213+0x190+0x290+0x390+0x490+0x100+0x194+0x294+0x394+0x492+0x193+0x1D0";
+
+// ---------------------------------------------------------------------------------------------------
+// 10 % random loss of every cyclic frame (both directions, seeded): the flight software keeps its mode
+// and its control authority (the detumbling rate reduction stays within 2x of the fault-free one), and
+// every missing frame is counted by the side that missed it, exactly.
+// Not asserted here (docs/reliability.md "Not done"): the Nominal-mode pointing clause, because the
+// closed loop over the bus does not reach Nominal yet (docs/flight.md "Results and open issues").
+TEST(FaultsClosedLoop, TenPercentLossKeepsModeAndControlAndCountsEveryLoss) {
+  const double duration = 900.0;
+  LoopSetup clean = makeSetup(kScenarios + "/jnanam-detumble.toml", duration);
+  FaultLoop a(clean);
+  const double rate0 = a.session().plant().truth().omega_BI_B.norm();
+  std::vector<Step> ref;
+  while (!a.session().finished()) ref.push_back(a.cycle());
+  const double rateRef = a.session().plant().truth().omega_BI_B.norm();
+
+  LoopSetup lossy = clean;
+  lossy.plantFaults = planOf({std::string("drop:direction=send,probability=0.1,ids=") + kCyclicIds}, 11);
+  lossy.fswFaults = planOf({std::string("drop:direction=send,probability=0.1,ids=") + kCyclicIds}, 12);
+  FaultLoop b(lossy);
+  std::vector<Step> got;
+  while (!b.session().finished()) got.push_back(b.cycle());
+  const double rateLossy = b.session().plant().truth().omega_BI_B.norm();
+
+  // The mode of every cycle the flight software stepped is the fault-free mode of that cycle.
+  ASSERT_EQ(ref.size(), got.size());
+  std::size_t stepped = 0;
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    if (!got[i].stepped) continue;
+    ++stepped;
+    ASSERT_EQ(got[i].mode, ref[i].mode) << "t = " << got[i].t_s;
+  }
+  EXPECT_GT(stepped, got.size() * 85 / 100);  // ~90 % of the SYNCs arrive
+  // Control authority: the rate removed with 10 % loss is at least half the fault-free one.
+  ASSERT_LT(rateRef, rate0);
+  EXPECT_GE(rate0 - rateLossy, 0.5 * (rate0 - rateRef))
+      << "rate " << rate0 << " -> " << rateRef << " fault-free, -> " << rateLossy << " with 10 % loss";
+
+  // Every missing frame is counted.
+  const auto& plantDrops = b.plantBus().events();
+  const auto& fswDrops = b.fswBus().events();
+  std::uint64_t syncDropped = 0, sensorDropped = 0, mtqDropped = 0;
+  for (const auto& e : plantDrops) {
+    if (e.frame.id == 0x080) ++syncDropped;
+    if (e.frame.id == 0x191 || e.frame.id == 0x291 || e.frame.id == 0x391 || e.frame.id == 0x192 || e.frame.id == 0x292 ||
+        e.frame.id == 0x392)
+      ++sensorDropped;
+  }
+  for (const auto& e : fswDrops) {
+    if (e.frame.id == p::cob::kMtqCommand) ++mtqDropped;
+  }
+  EXPECT_GT(syncDropped, 0u);
+  EXPECT_GT(sensorDropped, 0u);
+  EXPECT_GT(mtqDropped, 0u);
+  // Flight side: each lost SYNC is seen as a skipped counter (one syncError per gap) ...
+  EXPECT_GE(b.exec().counters().syncErrors, 1u);
+  // ... and every cycle that lost a sensor PDO was stepped at the deadline (missing data marked).
+  EXPECT_GT(b.exec().cycleCounters().deadlineClosed, 0u);
+  EXPECT_EQ(a.exec().cycleCounters().deadlineClosed, 0u);  // none without faults
+  // Plant side: every cycle whose magnetorquer command was lost (or answered nothing because its SYNC
+  // was lost) ended in a counted command timeout.
+  // Exactly: a cycle times out when its SYNC was lost (no command is ever sent for it) or its command
+  // was lost, and for no other reason.
+  std::set<long> syncLostCycles;
+  for (const auto& e : plantDrops) {
+    if (e.frame.id == 0x080) syncLostCycles.insert(std::lround(e.busTime_s / 0.1));
+  }
+  EXPECT_EQ(b.session().nodeCounters().commandTimeouts, syncLostCycles.size() + mtqDropped);
+  // Every cycle that lost a 10 Hz sensor PDO, and not its SYNC, was stepped at the deadline with the
+  // missing PDO marked (never silently reusing an older value).
+  std::set<long> sensorLostCycles;
+  for (const auto& e : plantDrops) {
+    const bool sensor = e.frame.id == 0x191 || e.frame.id == 0x291 || e.frame.id == 0x391 || e.frame.id == 0x192 ||
+                        e.frame.id == 0x292 || e.frame.id == 0x392;
+    const long c = std::lround(e.busTime_s / 0.1);
+    if (sensor && !syncLostCycles.count(c)) sensorLostCycles.insert(c);
+  }
+  EXPECT_EQ(b.exec().cycleCounters().deadlineClosed, sensorLostCycles.size());
+  EXPECT_EQ(b.session().nodeCounters().commandsApplied + b.session().nodeCounters().commandTimeouts,
+            b.session().nodeCounters().cycles);
+}
+
+
+std::size_t firstIndexAt(const std::vector<Step>& steps, double t_s) {
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    if (steps[i].t_s >= t_s - 1e-9) return i;
+  }
+  return steps.size();
+}
+
+// ---------------------------------------------------------------------------------------------------
+// Magnetometer silent for 60 s on the bus: marked invalid every cycle, no actuation on a stale field
+// (B-dot needs this cycle's field), the documented fallback to Stand-by after 5 s of failed diagnostics,
+// valid again as soon as it returns, and back to actuating on the OBC's command.
+TEST(FaultsClosedLoop, MagnetometerSilentSixtySeconds) {
+  LoopSetup s = makeSetup(kScenarios + "/jnanam-detumble.toml", 800.0);
+  s.plantFaults = planOf({"silent:ids=0x191,start_s=600,end_s=660"});
+  FaultLoop loop(s);
+  std::vector<Step> steps;
+  while (!loop.session().finished()) {
+    steps.push_back(loop.cycle());
+    if (std::abs(steps.back().t_s - 680.0) < 1e-6) loop.exec().requestMode(fl::ModeRequest::Detumbling);
+  }
+  const std::size_t outage = firstIndexAt(steps, 600.0), back = firstIndexAt(steps, 660.0);
+  ASSERT_LT(back, steps.size());
+  const auto modeBefore = steps[outage - 1].mode;
+  EXPECT_EQ(modeBefore, fl::Mode::Detumbling);
+  EXPECT_TRUE(steps[outage - 1].sensorValidity & fl::kSensorMag);
+  EXPECT_NE(steps[outage - 1].enableMask, 0u);
+  for (std::size_t i = outage; i < back; ++i) {
+    ASSERT_TRUE(steps[i].stepped) << steps[i].t_s;  // the cycle is stepped at the deadline without it
+    EXPECT_FALSE(steps[i].sensorValidity & fl::kSensorMag) << "t = " << steps[i].t_s;
+    EXPECT_EQ(steps[i].enableMask, 0u) << "t = " << steps[i].t_s;  // no actuation on stale field data
+  }
+  // Diagnostics failed continuously for 5 s -> Stand-by (docs/flight.md "Modes and triggers").
+  EXPECT_EQ(steps[firstIndexAt(steps, 606.0)].mode, fl::Mode::Standby);
+  EXPECT_EQ(loop.plantBus().faultCounters().of(f::FaultKind::Silent), back - outage);
+  EXPECT_EQ(loop.exec().cycleCounters().deadlineClosed, back - outage);  // each cycle counted
+  // Valid again on the first cycle after it returns.
+  EXPECT_TRUE(steps[back].sensorValidity & fl::kSensorMag);
+  // The OBC's detumble command at 680 s: Detumbling and actuating again.
+  EXPECT_EQ(steps.back().mode, fl::Mode::Detumbling);
+  EXPECT_NE(steps.back().enableMask, 0u);
+}
+
+// ---------------------------------------------------------------------------------------------------
+// SYNC stops (the plant is killed): magnetorquers commanded off within 3 periods, EMCY, Stand-by; the
+// plant restarted: the same flight software instance resynchronises.
+TEST(FaultsClosedLoop, SyncLossThenPlantRestart) {
+  LoopSetup s = makeSetup(kScenarios + "/jnanam-detumble.toml", 300.0);
+  s.syncLossPeriods = 3;
+  FaultLoop loop(s);
+  while (!loop.session().finished()) (void)loop.cycle();
+  ASSERT_FALSE(loop.exec().syncLost());
+  const std::int64_t lastSync = loop.now() - loop.session().period_ns();  // SYNC of the last cycle
+  const std::size_t before = loop.fromFsw.size();
+  loop.silence(2'000'000'000);  // the plant is gone for 2 s
+  EXPECT_TRUE(loop.exec().syncLost());
+  std::optional<std::int64_t> offAt, emcyAt;
+  for (std::size_t i = before; i < loop.fromFsw.size(); ++i) {
+    const auto& fr = loop.fromFsw[i].frame;
+    if (fr.id == p::cob::kMtqCommand && (fr.data[6] & 0x07u) == 0 && !offAt) offAt = loop.fromFsw[i].t_ns;
+    if (fr.id == p::emcyCobId(p::NodeId::Adcs) && !emcyAt) {
+      emcyAt = loop.fromFsw[i].t_ns;
+      EXPECT_EQ(fr.data[0] | (fr.data[1] << 8), p::emcy::kMonitoring);
+    }
+  }
+  ASSERT_TRUE(offAt.has_value());
+  ASSERT_TRUE(emcyAt.has_value());
+  const std::int64_t period = loop.session().period_ns();
+  EXPECT_LE(*offAt - lastSync, 3 * period + 10'000'000);  // + the 10 ms poll step of the loop
+  EXPECT_LE(*emcyAt - lastSync, 3 * period + 10'000'000);
+
+  // The plant comes back (a fresh adcs-plantd: SYNC counter from 1, NMT start again).
+  loop.startPlant();
+  std::vector<Step> steps;
+  for (int k = 0; k < 300; ++k) steps.push_back(loop.cycle());
+  EXPECT_FALSE(loop.exec().syncLost());
+  std::size_t firstStepped = steps.size();
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    if (steps[i].stepped) {
+      firstStepped = i;
+      break;
+    }
+  }
+  // Measured: the first SYNCs of the new plant carry counters below the last one seen, which the SYNC
+  // tracker classifies as stale (ICD "Time base") until the new counter passes the old one, so the
+  // resynchronisation takes up to one counter wrap (240 cycles, 24 s). docs/reliability.md records this
+  // and the fix (reset the tracker when the SYNC watchdog has tripped).
+  EXPECT_LE(firstStepped, 241u) << "the flight software stepped again only at restarted-plant cycle " << firstStepped;
+  std::printf("resynchronised at restarted-plant cycle %zu\n", firstStepped);
+  ASSERT_LT(firstStepped, steps.size());
+  EXPECT_EQ(steps.back().mode, fl::Mode::Standby);  // the watchdog requested Stand-by
+  // Every SYNC of the new plant after the first stepped cycle is answered by its RPDO.
+  EXPECT_GE(loop.session().nodeCounters().commandsApplied + firstStepped + 1u, 300u);
+}
+
+// ---------------------------------------------------------------------------------------------------
+// Battery below the Safe threshold: Safe with actuation off within one cycle of the EPS frame.
+TEST(FaultsClosedLoop, BatteryLowGoesSafeWithinOneCycle) {
+  LoopSetup s = makeSetup(kScenarios + "/jnanam-detumble.toml", 400.0);
+  adcs::plant::SensorFault low;
+  low.sensor = adcs::plant::SensorId::Battery;
+  low.kind = adcs::plant::SensorFaultKind::Offset;
+  low.start_s = 300.05;  // the next battery frame (whole seconds) after 300 s is the first low one
+  low.value = Eigen::Vector3d(-0.9, -0.9, -0.9);
+  s.sensorFaults.push_back(low);
+  FaultLoop loop(s);
+  std::vector<Step> steps;
+  while (!loop.session().finished()) steps.push_back(loop.cycle());
+  std::optional<std::int64_t> lowAt;
+  for (const auto& b : loop.battery) {
+    auto m = p::decode(b.frame);
+    ASSERT_TRUE(m.has_value());
+    const auto& bs = std::get<p::BatteryState>(*m);
+    if (bs.stateOfCharge < 0.15 && !lowAt) lowAt = b.t_ns;
+  }
+  ASSERT_TRUE(lowAt.has_value());
+  const double lowCycle_s = static_cast<double>(*lowAt - 1'000'000'000) * 1e-9;  // loop clock origin 1 s
+  const std::size_t k = firstIndexAt(steps, std::floor(lowCycle_s * 10.0 + 1e-6) / 10.0);
+  ASSERT_LT(k + 1, steps.size());
+  EXPECT_EQ(steps[k - 1].mode, fl::Mode::Detumbling);
+  EXPECT_NE(steps[k - 1].enableMask, 0u);
+  // The EPS frame goes before the 10 Hz set of its cycle, so the step of that very cycle sees it.
+  EXPECT_EQ(steps[k].mode, fl::Mode::Safe) << "battery low at t = " << lowCycle_s;
+  EXPECT_EQ(steps[k].enableMask, 0u);
+  for (std::size_t i = k; i < steps.size(); ++i) {
+    EXPECT_EQ(steps[i].mode, fl::Mode::Safe);
+    EXPECT_EQ(steps[i].enableMask, 0u);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------------
+// A babbling node flooding the bus at a full 1 Mbit/s (8000 frames/s) for 10 s: no crash, bounded
+// queues, the flood counted, control unaffected and running after it stops.
+TEST(FaultsClosedLoop, BabblingNodeIsCountedAndSurvived) {
+  LoopSetup s = makeSetup(kScenarios + "/jnanam-detumble.toml", 400.0);
+  s.plantFaults = planOf({"babble:babble_id=0x001,rate_hz=8000,start_s=300,end_s=310"});
+  FaultLoop loop(s);
+  std::vector<Step> steps;
+  std::uint64_t decodeBefore = 0;
+  while (!loop.session().finished()) {
+    steps.push_back(loop.cycle());
+    if (std::abs(steps.back().t_s - 299.9) < 1e-6) decodeBefore = loop.exec().counters().decodeErrors;
+  }
+  const std::uint64_t flood = loop.plantBus().faultCounters().of(f::FaultKind::Babble);
+  EXPECT_GE(flood, 79'000u);  // 10 s at 8000/s, emitted while the plant's node is busy
+  EXPECT_LE(flood, 80'001u);
+  // Every flood frame reached the flight software and was counted as an undecodable frame.
+  EXPECT_EQ(loop.exec().counters().decodeErrors - decodeBefore, flood);
+  EXPECT_EQ(loop.fswBus().inner().counters().dropped, 0u);  // the bounded queue never overflowed
+  // Control went on: every cycle stepped, actuated and answered, in the same mode throughout.
+  for (std::size_t i = firstIndexAt(steps, 200.0); i < steps.size(); ++i) {
+    ASSERT_TRUE(steps[i].stepped) << steps[i].t_s;
+    EXPECT_EQ(steps[i].mode, fl::Mode::Detumbling) << steps[i].t_s;
+    EXPECT_NE(steps[i].enableMask, 0u) << steps[i].t_s;
+  }
+  EXPECT_EQ(loop.session().nodeCounters().commandTimeouts, 0u);
+  const auto& ev = loop.plantBus().events();
+  ASSERT_EQ(ev.size(), 2u);
+  EXPECT_NEAR(ev[0].busTime_s, 300.0, 1e-9);
+  EXPECT_NEAR(ev[1].busTime_s, 310.0, 1e-9);
+}
+
+// ---------------------------------------------------------------------------------------------------
+// Every malformed frame kind of the ICD's bad-input list, sent live to both processes by a third node:
+// ignored and counted by each, nothing crashes, the loop goes on.
+TEST(FaultsClosedLoop, MalformedFramesAreIgnoredAndCountedByBothProcesses) {
+  LoopSetup s = makeSetup(kScenarios + "/jnanam-detumble.toml", 400.0);
+  FaultLoop loop(s);
+  while (loop.session().cycle() < 3000) (void)loop.cycle();
+  std::vector<p::CanFrame> bad;
+  const auto fr = [](std::uint32_t id, std::uint8_t dlc) {
+    p::CanFrame c;
+    c.id = id;
+    c.dlc = dlc;
+    return c;
+  };
+  bad.push_back(fr(0x123, 8));  // unknown identifiers
+  bad.push_back(fr(0x7F0, 8));
+  bad.push_back(fr(0x001, 0));
+  for (std::uint8_t dlc = 0; dlc <= 15; ++dlc) {  // every wrong DLC of a fixed-DLC message
+    if (dlc != 8) bad.push_back(fr(0x191, dlc));
+    if (dlc != 1) bad.push_back(fr(0x080, dlc));
+    if (dlc != 8) bad.push_back(fr(p::cob::kMtqCommand, dlc));
+  }
+  auto rtr = fr(0x191, 8);
+  rtr.rtr = true;
+  bad.push_back(rtr);  // remote frame
+  auto ext = fr(0x191, 8);
+  ext.extended = true;
+  bad.push_back(ext);  // 29-bit identifier aliasing a valid COB-ID
+  auto ext2 = fr(0x10000213, 8);
+  ext2.extended = true;
+  bad.push_back(ext2);
+  auto reservedMag = fr(0x191, 8);  // -32768 in an int16 field
+  reservedMag.data[0] = 0x00;
+  reservedMag.data[1] = 0x80;
+  reservedMag.data[7] = 1;
+  bad.push_back(reservedMag);
+  auto sync0 = fr(0x080, 1);  // SYNC counters 0 and 241
+  bad.push_back(sync0);
+  auto sync241 = fr(0x080, 1);
+  sync241.data[0] = 241;
+  bad.push_back(sync241);
+  auto dutyOut = fr(p::cob::kMtqCommand, 8);  // |duty| > 1
+  dutyOut.data[0] = 0x11;
+  dutyOut.data[1] = 0x27;  // 10001
+  dutyOut.data[6] = 0x07;
+  dutyOut.data[7] = 1;
+  bad.push_back(dutyOut);
+  auto badMode = fr(0x290, 8);  // mode code 5 (bad_enum)
+  badMode.data[6] = 0x05;
+  badMode.data[7] = 1;
+  bad.push_back(badMode);
+  auto reservedBits = fr(0x492, 8);  // reserved flag bits set
+  reservedBits.data[6] = 0xF8;
+  reservedBits.data[7] = 1;
+  bad.push_back(reservedBits);
+
+  const auto fswBefore = loop.exec().counters().decodeErrors;
+  const auto plantBefore = loop.session().counters().decodeErrors;
+  std::size_t sent = 0;
+  for (const auto& b : bad) {
+    loop.inject(b);
+    ++sent;
+    (void)loop.cycle();  // one malformed frame per cycle, between two cycles' traffic
+  }
+  EXPECT_EQ(loop.exec().counters().decodeErrors - fswBefore, sent);
+  EXPECT_EQ(loop.session().counters().decodeErrors - plantBefore, sent);
+  std::vector<Step> after;
+  while (!loop.session().finished()) after.push_back(loop.cycle());
+  ASSERT_FALSE(after.empty());
+  for (const auto& st : after) {
+    EXPECT_TRUE(st.stepped);
+    EXPECT_EQ(st.mode, fl::Mode::Detumbling);
+  }
+  EXPECT_EQ(loop.session().nodeCounters().commandTimeouts, 0u);
+}
+
+}  // namespace
