@@ -18,3 +18,9 @@ add_test(NAME vcan_bench_busload_canbusload
   COMMAND ${PROJECT_SOURCE_DIR}/scripts/vcan-run.sh --timeout 600 --
           ${CMAKE_CURRENT_SOURCE_DIR}/vcan_busload_crosscheck.sh $<TARGET_FILE:adcs-bench-tools>)
 set_tests_properties(vcan_bench_busload_canbusload PROPERTIES LABELS vcan TIMEOUT 900)
+
+# timing on a live vcan0 with a python-can peer, cyclictest side by side.
+add_test(NAME vcan_bench_timing_live
+  COMMAND ${PROJECT_SOURCE_DIR}/scripts/vcan-run.sh --timeout 600 --
+          ${CMAKE_CURRENT_SOURCE_DIR}/vcan_timing_live.sh $<TARGET_FILE:adcs-bench-tools>)
+set_tests_properties(vcan_bench_timing_live PROPERTIES LABELS vcan TIMEOUT 900)

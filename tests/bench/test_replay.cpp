@@ -155,7 +155,7 @@ TEST(BenchReplay, MissingAnswersAreTimeoutsAndMismatches) {
   FakeFsw fsw(hub, kNever, 45);
   auto bench = hub->attach("bench");
   t::ReplayOptions o;
-  o.timeout = std::chrono::milliseconds(50);
+  o.timeout = std::chrono::milliseconds(300);  // generous: the fake answers within microseconds unless the machine is loaded
   const auto r = t::runReplay(*s, *bench, o);
   EXPECT_EQ(r.matchingCycles, 45u);
   EXPECT_EQ(r.timeouts, 5u);

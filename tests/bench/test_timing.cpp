@@ -101,6 +101,13 @@ TEST(BenchTiming, MissesMissingAndOutOfOrderAreCounted) {
   EXPECT_NEAR(r.syncLateness.max_us, 0.0, 1e-9);
 }
 
+TEST(BenchTiming, TheLastOpenCycleIsNotAMissingResponse) {
+  auto v = stream(20, [](int) { return 0; }, [](int k) { return k == 19 ? -1 : 2'000'000; });
+  const auto r = t::analyseTiming(v, {});
+  EXPECT_EQ(r.responses, 19u);
+  EXPECT_EQ(r.responseMissing, 0u);
+}
+
 TEST(BenchTiming, StatsOfOneToThousand) {
   std::vector<double> v;
   for (int i = 1; i <= 1000; ++i) v.push_back(static_cast<double>(i));

@@ -111,6 +111,9 @@ TimingReport analyseTiming(const std::vector<p::transport::ReceivedFrame>& frame
       haveSensor = true;
     }
   }
+  // The last cycle has no next SYNC to bound it (a live capture stops at that SYNC, a log may end inside the
+  // cycle): its answer counts if it came, its absence does not.
+  answered = true;
   closeCycle();
   // Lateness against the absolute schedule, referenced to the earliest SYNC.
   if (!syncs.empty()) {
