@@ -116,6 +116,7 @@ TEST(FlightClosedLoop, NominalDawnDuskOrbitKnowledge) {
   ASSERT_GT(s.sunN, 1000);
   RecordProperty("sunlit_mean_pointing_error_deg", std::to_string(s.sunMean()));
   EXPECT_LT(s.sunKnow / static_cast<double>(s.sunN), 0.5);
+  EXPECT_LT(s.eclKnow / static_cast<double>(std::max(1L, s.eclN)), 2.0);
   EXPECT_LT(biasErr, 1e-3);
 }
 
@@ -129,5 +130,7 @@ TEST(FlightClosedLoop, NominalNoonMidnightOrbitKnowledge) {
   ASSERT_GT(s.eclN, 1000);
   RecordProperty("eclipse_mean_pointing_error_deg", std::to_string(s.eclMean()));
   EXPECT_LT(s.sunKnow / static_cast<double>(s.sunN), 0.5);
+  // Eclipse strategy: gyro propagation + magnetometer-only updates keep the knowledge within 2 deg.
+  EXPECT_LT(s.eclKnow / static_cast<double>(s.eclN), 2.0);
   EXPECT_LT(biasErr, 1e-3);
 }
