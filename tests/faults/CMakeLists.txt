@@ -14,3 +14,16 @@ if(TARGET adcs_fsw_executive AND TARGET adcs_daemon_session AND TARGET adcs_plan
   adcs_set_warnings(test_faults_closed_loop)
   gtest_discover_tests(test_faults_closed_loop PROPERTIES LABELS integration DISCOVERY_TIMEOUT 30)
 endif()
+
+# The soak driver (scripts/soak.sh) and its shortened CI form.
+if(TARGET adcs_fsw_executive AND TARGET adcs_daemon_session AND TARGET adcs_plant_config)
+  add_executable(faults_soak soak_main.cpp ${PROJECT_SOURCE_DIR}/flight/app/src/param_file.cpp)
+  target_link_libraries(faults_soak PRIVATE adcs_protocol_faults adcs_daemon_session adcs_plant_config
+                        adcs_fsw_executive PkgConfig::TOMLPP)
+  target_compile_definitions(faults_soak PRIVATE ADCS_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/config/scenarios")
+  adcs_set_warnings(faults_soak)
+  add_test(NAME test_faults_soak_short
+           COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/soak.sh --short --bin $<TARGET_FILE:faults_soak>
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/soak-short)
+  set_tests_properties(test_faults_soak_short PROPERTIES LABELS integration TIMEOUT 600)
+endif()

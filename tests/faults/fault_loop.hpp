@@ -230,6 +230,8 @@ class FaultLoop {
   };
   // Every battery frame the plant put on the bus, with the time it was seen.
   std::vector<Seen> battery;
+  bool record = true;                                  // keep fromFsw / battery (off for soak runs)
+  std::function<void(const p::CanFrame&)> onAnyFrame;  // every frame the monitor sees (soak digest)
 
   d::PlantSession& session() { return *session_; }
   fsw::Executive& exec() { return *exec_; }
@@ -250,6 +252,8 @@ class FaultLoop {
     // Frames from the ADCS node (0x10) and the magnetorquer command; the monitor cannot tell the sender
     // apart otherwise, and only the ADCS sends these COB-IDs.
     const bool fromAdcs = !fr.error && !fr.extended && (fr.id == p::cob::kMtqCommand || (fr.id & 0x3Fu) == 0x10u);
+    if (onAnyFrame) onAnyFrame(fr);
+    if (!record) return;
     if (fromAdcs && keepFsw(fr)) fromFsw.push_back(Seen{now_, fr});
     if (!fr.error && !fr.extended && fr.id == 0x492) battery.push_back(Seen{now_, fr});
   }
