@@ -175,3 +175,42 @@ TEST(BenchMetricsTool, CommandLineRunsAndHasHelpWithExamples) {
   EXPECT_NE(std::system((exe + " metrics " + (dir / "nope").string() + " 2>/dev/null").c_str()), 0);
   fs::remove_all(dir);
 }
+
+TEST(BenchMetricsTool, AxisMeansAgreeWithTheHarnessMetrics) {
+  // The harness's computeMetrics (adcs/bench/metrics.hpp) and this tool define e_p the same way: the
+  // per-axis mean |e_p| of each class must be identical on the same truth.
+  const auto dir = freshDir("harness");
+  synth::Spec sp;
+  sp.duration_s = 2000;
+  sp.perf = [](double ts, bool sunlit) {
+    return adcs::bench::Vec3{(sunlit ? 3.0 : 9.0) * std::sin(ts / 70.0), 2.0 * std::cos(ts / 50.0), -0.5};
+  };
+  synth::write(dir, sp);
+  auto truth = t::readCsv((dir / "truth.csv").string());
+  ASSERT_TRUE(truth);
+  adcs::bench::MetricsInput in;
+  for (const auto& r : truth->rows) {
+    adcs::bench::TruthSample s;
+    s.t_s = r[0];
+    s.q_BI = {r[1], r[2], r[3], r[4]};
+    s.r_I_km = {r[8], r[9], r[10]};
+    s.v_I_km_s = {r[11], r[12], r[13]};
+    s.sunFraction = r[14];
+    in.truth.push_back(s);
+  }
+  const auto h = adcs::bench::computeMetrics(in);
+  t::MetricsToolOptions o;
+  o.resamples = 10;
+  o.writeFiles = false;
+  auto r = t::runErrorMetric(dir.string(), o);
+  ASSERT_TRUE(r);
+  const auto& m = r->json;
+  const auto ape = m.find("\"ape\"");
+  const char* axes[] = {"\"x\"", "\"y\"", "\"z\""};
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_NEAR(numberAfter(m, "mean_abs_deg", m.find(axes[i], m.find("\"sunlit\"", ape))), h.sunlit.apeAxisMean_deg[i], 1e-6);
+    EXPECT_NEAR(numberAfter(m, "mean_abs_deg", m.find(axes[i], m.find("\"eclipse\"", ape))), h.eclipse.apeAxisMean_deg[i], 1e-6);
+  }
+  EXPECT_NEAR(numberAfter(m, "mean_abs_deg", m.find("\"angle\"", m.find("\"sunlit\"", ape))), h.sunlit.apeAngleMean_deg, 1e-6);
+  fs::remove_all(dir);
+}
