@@ -51,6 +51,7 @@ struct Options {
   double waitAdcs_s = 15.0;
   bool fifo = false;
   bool mlock = false;
+  std::int64_t spin_us = 0;
   std::string logLevel = "info";
 };
 
@@ -173,7 +174,7 @@ int Daemon::runLockstep() {
     while (!session_.commandReceived() && !gStop.load()) {
       const std::int64_t now = d::monotonicNow_ns();
       if (now >= end) break;
-      auto rx = bus_.receive(end - now);
+      auto rx = bus_.receiveSpin(end - now, o_.spin_us * 1000);
       if (!rx) {
         spdlog::error("receive: {}", rx.error());
         return kExitBus;
@@ -363,6 +364,8 @@ int main(int argc, char** argv) {
   app.add_option("--wait-adcs", o.waitAdcs_s, "wall seconds to wait for the ADCS heartbeat")->capture_default_str();
   app.add_flag("--fifo", o.fifo, "realtime: try SCHED_FIFO (needs CAP_SYS_NICE)");
   app.add_flag("--mlock", o.mlock, "realtime: try mlockall");
+  app.add_option("--spin-us", o.spin_us, "lock-step: poll this long without sleeping before blocking [us]")
+      ->capture_default_str();
   app.add_option("--log-level", o.logLevel, "trace, debug, info, warn, error")->capture_default_str();
   try {
     app.parse(argc, argv);

@@ -3,6 +3,7 @@
 // timeout, and names for logs. Transport announcements (the UDP fallback, `auto`) go to spdlog.
 #include <chrono>
 #include <memory>
+#include <algorithm>
 #include <optional>
 #include <spdlog/spdlog.h>
 #include <string>
@@ -41,6 +42,23 @@ class FswBus {
     if (!r) return tl::make_unexpected(r.error().message);
     if (!*r) return std::optional<adcs::protocol::CanFrame>{};
     return std::optional<adcs::protocol::CanFrame>{(*r)->frame};
+  }
+
+  // Lock-step: poll without sleeping for up to spin_ns before blocking, so the hand-over between the
+  // two processes costs no scheduler wake-up when the answer is only microseconds away.
+  tl::expected<std::optional<adcs::protocol::CanFrame>, std::string> receiveSpin(std::int64_t timeout_ns,
+                                                                                 std::int64_t spin_ns) {
+    if (spin_ns > 0) {
+      const auto start = std::chrono::steady_clock::now();
+      const auto spin = std::chrono::nanoseconds(std::min(spin_ns, timeout_ns));
+      do {
+        auto r = receive(0);
+        if (!r || *r) return r;
+      } while (std::chrono::steady_clock::now() - start < spin);
+      timeout_ns -= std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - start).count();
+      if (timeout_ns <= 0) return std::optional<adcs::protocol::CanFrame>{};
+    }
+    return receive(timeout_ns);
   }
 
   std::string description() const { return bus_->uri(); }

@@ -79,6 +79,7 @@ int main(int argc, char** argv) {
   int syncLossPeriods = 5;
   double lockstepSyncLoss_s = 10.0;
   double heartbeatTimeout_s = 3.0;
+  std::int64_t spin_us = 0;
   CLI::App app{"adcs-fsw: the ADCS flight software of adcs-hil as a CANopen node (ID 0x10). SYNC-driven: every "
                "SYNC opens a control cycle, the sensor PDOs are collected, flight/core steps, the magnetorquer "
                "command echoes the SYNC counter."};
@@ -94,6 +95,8 @@ int main(int argc, char** argv) {
   app.add_option("--lockstep-sync-loss", lockstepSyncLoss_s, "lock-step: relaxed SYNC watchdog [s wall]")
       ->capture_default_str();
   app.add_option("--heartbeat-timeout", heartbeatTimeout_s, "sensor-node heartbeat consumer time [s bus]")
+      ->capture_default_str();
+  app.add_option("--spin-us", spin_us, "lock-step: poll this long without sleeping before blocking [us]")
       ->capture_default_str();
   app.add_option("--log-level", logLevel, "trace, debug, info, warn, error")->capture_default_str();
   try {
@@ -188,7 +191,7 @@ int main(int argc, char** argv) {
   while (!gStop.load()) {
     const std::int64_t now = monotonicNow_ns();
     const std::int64_t wait = exec.wakeup(now) - now;
-    auto rx = bus->receive(std::max<std::int64_t>(wait, 0));
+    auto rx = bus->receiveSpin(std::max<std::int64_t>(wait, 0), eo.lockstep ? spin_us * 1000 : 0);
     if (!rx) {
       spdlog::error("receive: {}", rx.error());
       rc = kExitBus;
