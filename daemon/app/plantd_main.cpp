@@ -378,6 +378,7 @@ int main(int argc, char** argv) {
   }
   spdlog::set_pattern("%H:%M:%S.%e plantd %l: %v");
   spdlog::set_level(spdlog::level::from_str(o.logLevel));
+  spdlog::flush_on(spdlog::level::info);  // the log survives a SIGKILL; the harness shows its tail
 
   const auto clock = d::parseClockSpec(o.clock);
   if (!clock) {

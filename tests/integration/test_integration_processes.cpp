@@ -23,6 +23,18 @@ using namespace std::chrono_literals;
 const std::string kBin = ADCS_BIN_DIR;
 const std::string kScenarios = ADCS_SCENARIO_DIR;
 
+// Waits (up to 20 s) until `file` contains `text`.
+bool waitForText(const fs::path& file, const std::string& text) {
+  for (int i = 0; i < 200; ++i) {
+    std::ifstream in(file);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    if (ss.str().find(text) != std::string::npos) return true;
+    std::this_thread::sleep_for(100ms);
+  }
+  return false;
+}
+
 fs::path freshDir(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("adcs_it_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(d);
@@ -118,7 +130,8 @@ TEST(IntegrationProcesses, KillingTheFlightSoftwareIsReportedByThePlant) {
   auto fsw = b::ChildProcess::spawn("fsw", {kBin + "/adcs-fsw", "--bus", bus, "--clock", "lockstep"},
                                     (dir / "fsw.log").string());
   ASSERT_TRUE(fsw.has_value());
-  std::this_thread::sleep_for(1500ms);
+  // Kill the flight software once the closed loop runs (the plant has seen its telemetry).
+  ASSERT_TRUE(waitForText(dir / "plantd.log", "ADCS reports mode")) << slurp(dir / "plantd.log");
   ASSERT_TRUE(plant->running()) << slurp(dir / "plantd.log");
   fsw->signal(SIGKILL);
   const auto st = plant->waitFor(20s);
@@ -143,7 +156,7 @@ TEST(IntegrationProcesses, KillingThePlantIsReportedByTheFlightSoftware) {
                                      "1.0", "--stats", (dir / "fsw.json").string()},
                                     (dir / "fsw.log").string());
   ASSERT_TRUE(fsw.has_value());
-  std::this_thread::sleep_for(1500ms);
+  ASSERT_TRUE(waitForText(dir / "plantd.log", "ADCS reports mode")) << slurp(dir / "plantd.log");
   plant->signal(SIGKILL);
   std::string log;
   for (int i = 0; i < 100 && log.find("SYNC lost") == std::string::npos; ++i) {

@@ -110,6 +110,7 @@ int main(int argc, char** argv) {
   }
   spdlog::set_pattern("%H:%M:%S.%e fsw %l: %v");
   spdlog::set_level(spdlog::level::from_str(logLevel));
+  spdlog::flush_on(spdlog::level::info);  // the log survives a SIGKILL; the harness shows its tail
 
   w::ExecutiveOptions eo;
   if (clock == "lockstep") {
