@@ -43,6 +43,7 @@ struct LoopSetup {
   std::vector<plant::SensorFault> sensorFaults;  // appended to the scenario's plant faults
   std::function<void(plant::PlantConfig&)> editPlant;
   int syncLossPeriods = 0;             // 0: the scenario's [bus] sync_loss_periods
+  bool lockstepExecutive = false;      // the executive's lock-step options (relaxed watchdog, long deadline)
 };
 
 inline LoopSetup makeSetup(std::string scenario, double duration_s) {
@@ -105,7 +106,7 @@ class FaultLoop {
     auto core = flight::FlightCore::create(params_);
     if (!core) throw std::runtime_error("flight core");
     fsw::ExecutiveOptions eo;
-    eo.lockstep = false;  // real-time semantics on the simulated clock
+    eo.lockstep = setup_.lockstepExecutive;  // default: real-time semantics on the simulated clock
     eo.sensorDeadline_ns = static_cast<std::int64_t>(tables_.bus.sensorDeadline_s * 1e9);
     eo.syncLossPeriods = setup_.syncLossPeriods > 0 ? setup_.syncLossPeriods : tables_.bus.syncLossPeriods;
     eo.heartbeatTimeout_ns = static_cast<std::int64_t>(tables_.bus.heartbeatTimeout_s * 1e9);
@@ -114,6 +115,10 @@ class FaultLoop {
     exec_->boot(now_, out);
     sendFsw(out);
   }
+
+  // The flight software process dies: its node goes quiet (frames addressed to it are lost).
+  void killFsw() { exec_.reset(); }
+  bool fswAlive() const { return exec_ != nullptr; }
 
   // A fresh plant (a restart of adcs-plantd): new session from t = 0 of its own scenario.
   void startPlant() {
@@ -131,7 +136,7 @@ class FaultLoop {
     Step st;
     st.k = session_->cycle();
     st.t_s = static_cast<double>(session_->t_ns()) * 1e-9;
-    const std::uint64_t steppedBefore = exec_->cyclesStepped();
+    const std::uint64_t steppedBefore = exec_ ? exec_->cyclesStepped() : 0;
     const plant::Truth truth = session_->plant().truth();
     std::vector<p::CanFrame> out;
     session_->openCycle(out);
@@ -145,7 +150,7 @@ class FaultLoop {
     pump();
     cycleStart_ += session_->period_ns();
     advanceTo(cycleStart_);
-    st.stepped = exec_->cyclesStepped() > steppedBefore;
+    st.stepped = exec_ && exec_->cyclesStepped() > steppedBefore;
     if (st.stepped) {
       const auto& o = exec_->core().outputs();
       st.mode = o.mode;
@@ -172,7 +177,7 @@ class FaultLoop {
     while (now_ < when) {
       now_ = std::min(when, now_ + 10'000'000);
       std::vector<p::CanFrame> out;
-      exec_->poll(now_, out);
+      if (exec_) exec_->poll(now_, out);
       sendFsw(out);
       pump();
     }
@@ -188,7 +193,7 @@ class FaultLoop {
       while (auto r = fswBus_->receive(std::chrono::nanoseconds(0))) {
         if (!*r) break;
         any = true;
-        exec_->onFrame((*r)->frame, now_, out);
+        if (exec_) exec_->onFrame((*r)->frame, now_, out);
       }
       sendFsw(out);
       while (auto r = plantBus_->receive(std::chrono::nanoseconds(0))) {

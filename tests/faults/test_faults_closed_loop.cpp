@@ -348,4 +348,102 @@ TEST(FaultsClosedLoop, MalformedFramesAreIgnoredAndCountedByBothProcesses) {
   EXPECT_EQ(loop.session().nodeCounters().commandTimeouts, 0u);
 }
 
+// ---------------------------------------------------------------------------------------------------
+// The flight software killed mid-run and restarted: the plant keeps running and counts every
+// unanswered cycle; the new instance boots and announces itself; once the OBC starts it (NMT start, see
+// docs/reliability.md finding 5: the plant's OBC does not yet re-send it on a boot-up heartbeat) it
+// re-initialises by Wahba/SVD and is back in its mode and actuating within 120 s of simulated time.
+TEST(FaultsClosedLoop, FlightSoftwareKilledAndRestarted) {
+  LoopSetup s = makeSetup(kScenarios + "/jnanam-detumble.toml", 700.0);
+  FaultLoop loop(s);
+  while (loop.session().cycle() < 3000) (void)loop.cycle();
+  const auto modeBefore = loop.exec().core().outputs().mode;
+  ASSERT_EQ(modeBefore, fl::Mode::Detumbling);
+  const auto timeoutsBefore = loop.session().nodeCounters().commandTimeouts;
+  loop.killFsw();
+  for (int k = 0; k < 50; ++k) (void)loop.cycle();  // 5 s without the flight software
+  EXPECT_EQ(loop.session().nodeCounters().commandTimeouts - timeoutsBefore, 50u);  // each cycle counted
+  EXPECT_EQ(loop.session().nodeCounters().cycles, 3050u);                          // the plant went on
+  const std::size_t seenBefore = loop.fromFsw.size();
+  loop.startFsw();
+  loop.pump();
+  bool bootUp = false;
+  for (std::size_t i = seenBefore; i < loop.fromFsw.size(); ++i) {
+    const auto& fr = loop.fromFsw[i].frame;
+    bootUp = bootUp || (fr.id == p::heartbeatCobId(p::NodeId::Adcs) && fr.dlc == 1 && fr.data[0] == 0x00);
+  }
+  EXPECT_TRUE(bootUp);
+  for (int k = 0; k < 20; ++k) (void)loop.cycle();
+  EXPECT_EQ(loop.exec().cyclesStepped(), 0u);  // Pre-operational: no PDO processing without NMT start
+  p::CanFrame start;
+  start.id = 0x000;
+  start.dlc = 2;
+  start.data[0] = 0x01;
+  start.data[1] = 0x10;
+  loop.inject(start);
+  std::optional<double> backAt;
+  const double t0 = static_cast<double>(loop.session().t_ns()) * 1e-9;
+  while (!loop.session().finished()) {
+    const Step st = loop.cycle();
+    if (!backAt && st.stepped && st.mode == modeBefore && st.enableMask != 0) backAt = st.t_s;
+  }
+  ASSERT_TRUE(backAt.has_value());
+  EXPECT_LE(*backAt - t0, 120.0);
+  std::printf("flight software back in its mode %.1f s after NMT start\n", *backAt - t0);
+  // Every cycle after it came back was answered.
+  EXPECT_GT(loop.exec().cyclesStepped(), 0u);
+}
+
+// ---------------------------------------------------------------------------------------------------
+// Gyroscope silent for 60 s in Detumbling: marked invalid every cycle; the documented fallback is the
+// B-dot law, which needs only the magnetometer, so detumbling goes on actuating in the same mode.
+TEST(FaultsClosedLoop, GyroscopeSilentFallsBackToBdot) {
+  LoopSetup s = makeSetup(kScenarios + "/jnanam-detumble.toml", 700.0);
+  s.plantFaults = planOf({"silent:ids=0x291,start_s=600,end_s=660"});
+  FaultLoop loop(s);
+  std::vector<Step> steps;
+  while (!loop.session().finished()) steps.push_back(loop.cycle());
+  const std::size_t outage = firstIndexAt(steps, 600.0), back = firstIndexAt(steps, 660.0);
+  EXPECT_TRUE(steps[outage - 1].sensorValidity & fl::kSensorGyro);
+  for (std::size_t i = outage; i < back; ++i) {
+    ASSERT_TRUE(steps[i].stepped);
+    EXPECT_FALSE(steps[i].sensorValidity & fl::kSensorGyro) << steps[i].t_s;
+    EXPECT_EQ(steps[i].mode, fl::Mode::Detumbling) << steps[i].t_s;
+    EXPECT_NE(steps[i].enableMask, 0u) << steps[i].t_s;  // B-dot keeps actuating
+  }
+  EXPECT_TRUE(steps[back].sensorValidity & fl::kSensorGyro);
+  EXPECT_EQ(loop.exec().cycleCounters().deadlineClosed, back - outage);
+}
+
+// ---------------------------------------------------------------------------------------------------
+// Sensor frames reordered and duplicated inside their cycle: the flight software's commands are
+// bit-identical to the fault-free run (the cycle collector waits for the set, keeps the first copy),
+// and every duplicate is counted.
+TEST(FaultsClosedLoop, ReorderAndDuplicateInsideTheCycleChangeNothing) {
+  const auto commands = [](FaultLoop& loop) {
+    std::vector<p::CanFrame> v;
+    for (const auto& x : loop.fromFsw) {
+      if (x.frame.id == p::cob::kMtqCommand) v.push_back(x.frame);
+    }
+    return v;
+  };
+  LoopSetup clean = makeSetup(kScenarios + "/jnanam-detumble.toml", 120.0);
+  FaultLoop a(clean);
+  while (!a.session().finished()) (void)a.cycle();
+  LoopSetup faulty = clean;
+  faulty.plantFaults = planOf({"reorder:ids=0x191+0x192,probability=0.5", "duplicate:ids=0x291+0x292,probability=0.3"}, 5);
+  FaultLoop b(faulty);
+  while (!b.session().finished()) (void)b.cycle();
+  const auto ca = commands(a), cb = commands(b);
+  ASSERT_EQ(ca.size(), 1200u);
+  ASSERT_EQ(ca.size(), cb.size());
+  for (std::size_t i = 0; i < ca.size(); ++i) ASSERT_EQ(ca[i], cb[i]) << "command " << i;
+  const auto fc = b.plantBus().faultCounters();
+  EXPECT_GT(fc.of(f::FaultKind::Reorder), 500u);
+  EXPECT_GT(fc.of(f::FaultKind::Duplicate), 300u);
+  EXPECT_EQ(b.exec().cycleCounters().duplicatePdos, fc.of(f::FaultKind::Duplicate));
+  EXPECT_EQ(b.exec().cycleCounters().deadlineClosed, 0u);
+}
+
 }  // namespace
+
