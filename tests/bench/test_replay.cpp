@@ -110,6 +110,11 @@ TEST(BenchReplay, ScriptSplitsPlantAndAdcsFrames) {
   EXPECT_FALSE(t::isAdcsFrame(p::encode(p::Heartbeat{p::NodeId::Mtq, p::NmtState::Operational})));
   EXPECT_TRUE(t::isAdcsFrame(p::encode(p::MtqCommand{})));
   EXPECT_FALSE(t::isAdcsFrame(p::encode(p::MtqStatus{})));
+  EXPECT_FALSE(t::isAdcsFrame(p::encode(p::SdoRequest{})));   // 0x610: OBC -> ADCS
+  EXPECT_TRUE(t::isAdcsFrame(p::encode(p::SdoResponse{})));   // 0x590: ADCS -> OBC
+  EXPECT_TRUE(t::isAdcsFrame(p::encode(p::AdcsFaultCounters{})));  // 0x1D0 (TPDO5)
+  EXPECT_TRUE(t::isAdcsFrame(p::encode(p::Emergency{})));     // 0x090
+  EXPECT_FALSE(t::isAdcsFrame(p::encode(p::Sync{})));
   std::filesystem::remove(path);
 }
 

@@ -16,10 +16,15 @@ using Clock = std::chrono::steady_clock;
 
 bool isAdcsFrame(const p::CanFrame& f) {
   if (f.extended || f.error) return false;
-  // Every COB-ID of node 0x10 (function code + node ID), and the magnetorquer command the ADCS sends to
-  // the driver (its RPDO1, 0x213).
-  return (f.id & 0x7Fu) == p::toRaw(p::NodeId::Adcs) || (f.id & 0x7Fu) == (p::toRaw(p::NodeId::Adcs) | 0x40u) ||
-         f.id == p::cob::kMtqCommand;
+  // COB-IDs the ADCS node 0x10 transmits: its TPDOs (also TPDO5..8 at +0x40), EMCY, SDO response, heartbeat;
+  // not the ones addressed to it (RPDOs 0x2/3/4/5 + node, SDO request 0x600 + node), which the OBC sends.
+  // Plus the magnetorquer command the ADCS sends to the driver (the driver's RPDO1, 0x213).
+  if (f.id == p::cob::kMtqCommand) return true;
+  const std::uint32_t node = f.id & 0x7Fu;
+  if (node != p::toRaw(p::NodeId::Adcs) && node != (p::toRaw(p::NodeId::Adcs) | p::fc::kExtraPdoOffset)) return false;
+  const std::uint32_t fcode = f.id & 0x780u;
+  return fcode != p::fc::kRpdo1 && fcode != p::fc::kRpdo2 && fcode != p::fc::kRpdo3 && fcode != p::fc::kRpdo4 &&
+         fcode != p::fc::kSdoRx && f.id != p::cob::kSync && f.id != p::cob::kNmt;
 }
 
 tl::expected<ReplayScript, std::string> loadReplayScript(const std::string& logPath, const std::set<std::uint32_t>& ignore) {
@@ -33,13 +38,23 @@ tl::expected<ReplayScript, std::string> loadReplayScript(const std::string& logP
     const bool sync = !lf.frame.extended && !lf.frame.error && lf.frame.id == p::cob::kSync;
     if (sync) s.cycles.emplace_back();
     if (isAdcsFrame(lf.frame)) {
-      if (!s.cycles.empty() && !ignore.count(lf.frame.id)) s.cycles.back().expected.push_back(lf);
+      if (ignore.count(lf.frame.id)) continue;
+      if (isAsyncAnswer(lf.frame)) {
+        s.asyncExpected.push_back(lf);
+      } else if (!s.cycles.empty()) {
+        s.cycles.back().expected.push_back(lf);
+      }
     } else if (!lf.frame.error) {
       (s.cycles.empty() ? s.preamble : s.cycles.back().played).push_back(lf);
     }
   }
   if (s.cycles.empty()) return tl::make_unexpected(fmt::format("{}: no SYNC frame, nothing to replay", logPath));
   return s;
+}
+
+bool isAsyncAnswer(const p::CanFrame& f) {
+  // SDO responses and EMCY do not echo a SYNC; which cycle they fall into depends on scheduling.
+  return f.id == p::cob::kAdcsSdoResponse || f.id == p::emcyCobId(p::NodeId::Adcs);
 }
 
 namespace {
@@ -93,6 +108,7 @@ ReplayResult runReplay(const ReplayScript& script, tr::Bus& bus, const ReplayOpt
     if (o.pacing == ReplayPacing::Log) std::this_thread::sleep_until(at(f.timestamp_ns));
     (void)bus.send(f.frame);  // a failed send shows up as missing answers
   };
+  std::vector<p::CanFrame> asyncGot;
   auto receiveUntil = [&](Clock::time_point deadline, std::vector<p::CanFrame>& got, std::size_t wanted) {
     while (true) {
       const auto now = Clock::now();
@@ -101,8 +117,12 @@ ReplayResult runReplay(const ReplayScript& script, tr::Bus& bus, const ReplayOpt
       if (!f || !*f) return false;  // timeout (or a receive error)
       const auto& fr = (*f)->frame;
       if (isAdcsFrame(fr) && !o.ignore.count(fr.id)) {
-        got.push_back(fr);
         ++r.receivedFrames;
+        if (isAsyncAnswer(fr)) {
+          asyncGot.push_back(fr);
+          continue;
+        }
+        got.push_back(fr);
         if (wanted && got.size() >= wanted) return true;
       }
     }
@@ -131,6 +151,22 @@ ReplayResult runReplay(const ReplayScript& script, tr::Bus& bus, const ReplayOpt
     ++r.cycles;
     compareCycle(k, expected, got, r, o);
   }
+  // SDO responses and EMCY: compared as one sequence over the whole replay (a response may land in the
+  // cycle after its request). Wait for the outstanding ones, then compare.
+  std::vector<p::CanFrame> asyncExpected;
+  for (const auto& f : script.asyncExpected) {
+    if (n == script.cycles.size() || f.timestamp_ns < script.cycles[n].played.front().timestamp_ns) asyncExpected.push_back(f.frame);
+  }
+  r.expectedFrames += asyncExpected.size();
+  const auto asyncDeadline = Clock::now() + o.timeout;
+  while (asyncGot.size() < asyncExpected.size()) {
+    std::vector<p::CanFrame> sink;
+    if (!receiveUntil(asyncDeadline, sink, 1) && Clock::now() >= asyncDeadline) break;
+  }
+  const std::size_t before = r.matchingCycles;
+  compareCycle(kAsyncCycle, asyncExpected, asyncGot, r, o);
+  r.asyncMatch = r.matchingCycles > before;
+  r.matchingCycles = before;
   r.wall_s = std::chrono::duration<double>(Clock::now() - wallStart).count();
   return r;
 }
@@ -141,7 +177,9 @@ std::string formatReplay(const ReplayResult& r) {
       "{:.2f} s wall\n",
       r.cycles, r.matchingCycles, r.cycles - r.matchingCycles, r.expectedFrames, r.receivedFrames, r.timeouts, r.wall_s);
   for (const auto& [id, n] : r.mismatchesById) out += fmt::format("  {:03X}: {} mismatching frames\n", id, n);
-  for (const auto& m : r.mismatches) out += fmt::format("  cycle {}: {}\n", m.cycle, m.what);
+  for (const auto& m : r.mismatches) {
+    out += m.cycle == kAsyncCycle ? fmt::format("  SDO/EMCY sequence: {}\n", m.what) : fmt::format("  cycle {}: {}\n", m.cycle, m.what);
+  }
   out += r.ok() ? "replay: PASS (answers identical to the recording)\n" : "replay: FAIL\n";
   return out;
 }

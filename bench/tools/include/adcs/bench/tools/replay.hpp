@@ -9,8 +9,8 @@
 // Pacing: `answer` (default) sends cycle k's plant frames, then waits until the flight software has sent as
 // many frames as the log holds for that cycle (or --timeout), as fast as it answers; `log` sends every
 // played frame at its recorded time offset (canplayer timing) and collects whatever arrives in the cycle.
-// The answers of a cycle are compared as the sequence of (ID, payload) in arrival order, ignored IDs
-// removed (default: the ADCS heartbeat 0x710, whose phase follows the wall clock).
+// The answers of a cycle are compared per COB-ID, in arrival order, ignored IDs removed (default: the
+// ADCS heartbeat 0x710, whose phase follows the wall clock).
 #include <chrono>
 #include <cstdint>
 #include <map>
@@ -37,9 +37,14 @@ struct ReplayCycle {
 
 bool isAdcsFrame(const protocol::CanFrame& f);
 
+// SDO responses (0x590) and EMCY (0x090) echo no SYNC: the cycle they fall into depends on scheduling,
+// so they are compared as one ordered sequence over the whole replay, not per cycle.
+bool isAsyncAnswer(const protocol::CanFrame& f);
+
 struct ReplayScript {
-  std::vector<LoggedFrame> preamble;  // played frames before the first SYNC (NMT start, boot-up, ...)
-  std::vector<ReplayCycle> cycles;
+  std::vector<LoggedFrame> preamble;       // played frames before the first SYNC (NMT start, boot-up, ...)
+  std::vector<ReplayCycle> cycles;         // expected: the cyclic answers only
+  std::vector<LoggedFrame> asyncExpected;  // SDO responses and EMCY of the whole log, in order
 };
 tl::expected<ReplayScript, std::string> loadReplayScript(const std::string& logPath, const std::set<std::uint32_t>& ignore);
 
@@ -53,8 +58,10 @@ struct ReplayOptions {
   std::size_t maxReported = 10;             // mismatches listed in the summary
 };
 
+inline constexpr std::size_t kAsyncCycle = static_cast<std::size_t>(-1);  // Mismatch::cycle of the SDO/EMCY sequence
+
 struct Mismatch {
-  std::size_t cycle = 0;
+  std::size_t cycle = 0;  // kAsyncCycle for the SDO/EMCY sequence
   std::string what;  // "0x213: expected 213#..., got 213#..." / "missing 290#..." / "extra 390#..."
 };
 
@@ -66,8 +73,9 @@ struct ReplayResult {
   std::uint64_t receivedFrames = 0;
   std::map<std::uint32_t, std::uint64_t> mismatchesById;
   std::vector<Mismatch> mismatches;  // the first maxReported
+  bool asyncMatch = true;            // the SDO/EMCY sequence is identical
   double wall_s = 0.0;
-  bool ok() const { return cycles > 0 && matchingCycles == cycles; }
+  bool ok() const { return cycles > 0 && matchingCycles == cycles && asyncMatch; }
 };
 
 // Runs the replay on `bus` (any transport; the flight software must be on the same bus).
