@@ -47,7 +47,7 @@ p::MagnetometerSample field(std::size_t cycle, std::uint8_t counter) {
   return m;
 }
 
-std::filesystem::path writeRecording(std::size_t cycles) {
+std::filesystem::path writeRecording(std::size_t cycles, bool withSdo = false) {
   const auto path = std::filesystem::temp_directory_path() / fmt::format("adcs_replay_{}.log", ::getpid());
   std::ofstream f(path);
   const std::int64_t t0 = 1'700'000'000'000'000'000;
@@ -62,6 +62,9 @@ std::filesystem::path writeRecording(std::size_t cycles) {
     const auto onWire = std::get<p::MagnetometerSample>(*p::decode(p::encode(m)));
     std::int64_t dt = 2'000'000;
     for (const auto& a : answers(k, onWire, 0.0)) f << p::formatCandumpLine(a, ts + (dt += 100'000), "vcan0") << "\n";
+    // An SDO request in cycle 5 whose response the recorder logged in cycle 6 (after the next SYNC).
+    if (withSdo && k == 5) f << p::formatCandumpLine(p::encode(p::SdoRequest{p::NodeId::Adcs, {0x40, 0x00, 0x10, 0, 0, 0, 0, 0}}), ts + 5'000'000, "vcan0") << "\n";
+    if (withSdo && k == 6) f << p::formatCandumpLine(p::encode(p::SdoResponse{p::NodeId::Adcs, {0x4F, 0x00, 0x10, 0, 7, 0, 0, 0}}), ts + 50'000, "vcan0") << "\n";
   }
   return path;
 }
@@ -79,6 +82,9 @@ struct FakeFsw {
         auto msg = p::decode((*f)->frame);
         if (!msg) continue;
         if (std::holds_alternative<p::Sync>(*msg)) ++cycle;
+        if (std::holds_alternative<p::SdoRequest>(*msg)) {
+          (void)bus->send(p::encode(p::SdoResponse{p::NodeId::Adcs, {0x4F, 0x00, 0x10, 0, 7, 0, 0, 0}}));
+        }
         if (const auto* m = std::get_if<p::MagnetometerSample>(&*msg)) {
           const auto k = static_cast<std::size_t>(cycle);
           if (k >= silentFrom) continue;
@@ -166,6 +172,22 @@ TEST(BenchReplay, MissingAnswersAreTimeoutsAndMismatches) {
   EXPECT_EQ(r.timeouts, 5u);
   EXPECT_EQ(r.mismatchesById.at(p::cob::kMtqCommand), 5u);
   EXPECT_NE(r.mismatches[0].what.find("missing"), std::string::npos);
+  std::filesystem::remove(path);
+}
+
+TEST(BenchReplay, AnSdoResponseLoggedInTheNextCycleStillMatches) {
+  // The fake answers the request within its own cycle; the recording has it one cycle later: compared as
+  // the SDO sequence, not per cycle, this is a match.
+  const auto path = writeRecording(20, true);
+  auto s = t::loadReplayScript(path.string(), {0x710});
+  ASSERT_TRUE(s);
+  ASSERT_EQ(s->asyncExpected.size(), 1u);
+  auto hub = tr::MemBusHub::create();
+  FakeFsw fsw(hub, kNever, kNever);
+  auto bench = hub->attach("bench");
+  const auto r = t::runReplay(*s, *bench, {});
+  EXPECT_TRUE(r.ok()) << t::formatReplay(r);
+  EXPECT_EQ(r.expectedFrames, 41u);
   std::filesystem::remove(path);
 }
 
