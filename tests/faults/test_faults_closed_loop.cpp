@@ -445,5 +445,42 @@ TEST(FaultsClosedLoop, ReorderAndDuplicateInsideTheCycleChangeNothing) {
   EXPECT_EQ(b.exec().cycleCounters().deadlineClosed, 0u);
 }
 
+// ---------------------------------------------------------------------------------------------------
+// 10 % loss of every cyclic frame in Nominal (jnanam-nominal): the flight software stays in Nominal in
+// every cycle the fault-free run does. The pointing clause (sunlit mean APE within 2x fault-free) is
+// reported, not asserted: the fault-free Nominal pointing does not converge yet (docs/flight.md
+// "Results and open issues"), so a ratio of two non-converged errors would prove nothing.
+TEST(FaultsClosedLoop, TenPercentLossInNominalKeepsNominal) {
+  const double duration = 600.0;
+  LoopSetup clean = makeSetup(kScenarios + "/jnanam-nominal.toml", duration);
+  FaultLoop a(clean);
+  std::vector<Step> ref;
+  while (!a.session().finished()) ref.push_back(a.cycle());
+  LoopSetup lossy = clean;
+  // The loss starts at 100 s, once the loop is in Nominal (entered at ~44 s). With the loss from t = 0
+  // the flight software never enters Nominal (docs/reliability.md finding 6).
+  lossy.plantFaults = planOf({std::string("drop:direction=send,probability=0.1,start_s=100,ids=") + kCyclicIds}, 21);
+  lossy.fswFaults = planOf({std::string("drop:direction=send,probability=0.1,start_s=100,ids=") + kCyclicIds}, 22);
+  FaultLoop b(lossy);
+  std::vector<Step> got;
+  while (!b.session().finished()) got.push_back(b.cycle());
+  std::size_t nominalRef = 0, nominalBoth = 0;
+  double apeRef = 0, apeGot = 0;
+  std::size_t nRef = 0, nGot = 0;
+  for (std::size_t i = firstIndexAt(ref, 100.0); i < ref.size(); ++i) {
+    if (ref[i].mode == fl::Mode::Nominal) ++nominalRef;
+    if (ref[i].mode == fl::Mode::Nominal && got[i].stepped) {
+      EXPECT_EQ(got[i].mode, fl::Mode::Nominal) << "t = " << got[i].t_s;
+      ++nominalBoth;
+    }
+    if (ref[i].stepped && ref[i].sunFraction >= 1.0) { apeRef += ref[i].ape_deg; ++nRef; }
+    if (got[i].stepped && got[i].sunFraction >= 1.0) { apeGot += got[i].ape_deg; ++nGot; }
+  }
+  EXPECT_EQ(nominalRef, ref.size() - firstIndexAt(ref, 100.0));  // the fault-free run is Nominal throughout
+  EXPECT_GT(nominalBoth, nominalRef * 85 / 100);
+  std::printf("sunlit mean APE 100..600 s: fault-free %.1f deg, 10 %% loss %.1f deg\n", nRef ? apeRef / double(nRef) : 0.0,
+              nGot ? apeGot / double(nGot) : 0.0);
+}
+
 }  // namespace
 
