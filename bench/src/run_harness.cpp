@@ -283,7 +283,7 @@ int runScenario(const RunOptions& o) {
     const auto& m = metrics->metrics;
     const auto opt = [](const std::optional<double>& v) { return v ? fmt::format("{:.1f} s", *v) : std::string("never"); };
     std::fprintf(stderr, "adcs-bench: %s: %.1f s simulated in %.2f s (%.0fx real time)\n",
-                 failure.empty() ? "run complete" : "run FAILED", metrics->simDuration_s, info.wallDuration_s,
+                 failure.empty() ? "run complete" : (interrupted ? "run interrupted" : "run FAILED"), metrics->simDuration_s, info.wallDuration_s,
                  metrics->realtimeFactor);
     std::fprintf(stderr, "adcs-bench: detumble end %s, first Nominal %s; APE mean sunlit %.3f deg, eclipse %.3f deg; "
                  "AKE mean sunlit %.3f deg, eclipse %.3f deg\n",
