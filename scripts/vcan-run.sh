@@ -88,6 +88,17 @@ virtfs=(-virtfs "local,path=/,mount_tag=hostroot,security_model=none,readonly=on
         -virtfs "local,path=$ctl,mount_tag=ctl,security_model=none,multidevs=remap")
 : >"$ctl/mounts"
 i=0
+# The guest lays fresh tmpfs over /tmp and /run (the host root is read-only), which would hide a
+# checkout that lives there (CI clones and landing checks often do). Export the top folder of the
+# working directory under those paths read-only at the same path, mounted over the tmpfs.
+case "$PWD" in
+  /tmp/?*|/run/?*)
+    top=$(awk -F/ '{ print "/" $2 "/" $3 }' <<<"$PWD")
+    virtfs+=(-virtfs "local,path=$top,mount_tag=ro$i,security_model=none,readonly=on,multidevs=remap")
+    echo "ro$i $top ro" >>"$ctl/mounts"
+    i=$((i + 1))
+    ;;
+esac
 for d in "${results[@]}"; do
   abs=$(cd "$d" && pwd)
   virtfs+=(-virtfs "local,path=$abs,mount_tag=rw$i,security_model=none,multidevs=remap")

@@ -38,12 +38,15 @@ mount -t tmpfs tmpfs /host/tmp
 mount -t tmpfs tmpfs /host/run
 mkdir -p /host/tmp/adcs-ctl
 mount --bind /ctl /host/tmp/adcs-ctl
-# Writable exports: lines "TAG ABSOLUTE-HOST-PATH", mounted at the same path inside the guest.
+# Extra exports: lines "TAG ABSOLUTE-HOST-PATH [ro]", mounted at the same path inside the guest
+# (writable results folders, or a read-only checkout that lives under the guest's tmpfs /tmp).
 if [ -f /ctl/mounts ]; then
-  while read -r tag path; do
+  while read -r tag path mode; do
     [ -n "$tag" ] || continue
     [ -d "/host$path" ] || mkdir -p "/host$path"  # e.g. a folder under the guest's own /tmp
-    mount -t 9p -o "$p9opts" "$tag" "/host$path" || { say "cannot mount $path writable"; finish 125; }
+    opts="$p9opts"
+    [ "$mode" = ro ] && opts="$p9opts,ro,cache=loose"
+    mount -t 9p -o "$opts" "$tag" "/host$path" || { say "cannot mount $path ($tag)"; finish 125; }
   done </ctl/mounts
 fi
 
