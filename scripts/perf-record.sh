@@ -91,7 +91,7 @@ if m.exists():
     mj = json.load(open(m))
     lines.append(f"- Lock-step over the bus (`adcs-bench run jnanam-nominal --bus {bus} --clock lockstep --duration {lsdur}`, "
                  f"two processes): sim {mj.get('sim_duration_s')} s in {mj.get('wall_duration_s')} s wall = "
-                 f"**{mj.get('realtime_factor')}x real time**.")
+                 f"**{float(mj.get('realtime_factor') or 0):.0f}x real time**.")
 else:
     lines.append(f"- Lock-step over the bus: no metrics.json (see {perf}/lockstep.log).")
 lines.append("- Real-time timing (lateness percentiles idle vs loaded): `scripts/stress.sh` (10^4 cycles per run, "
