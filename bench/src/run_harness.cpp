@@ -101,8 +101,12 @@ std::string resolveRunBus(const std::string& uri, std::string& note) {
       return t::toString(resolved);
     }
   }
-  // A free block of 16 UDP ports from the default one upwards, so concurrent runs never share a bus.
-  for (int block = 0; block < 64; ++block) {
+  // A free block of 16 UDP ports, so concurrent runs never share a bus: the search starts at a block
+  // chosen by the process ID (two harnesses started together rarely probe the same block first) and
+  // skips the default block that `auto` in the other programs uses.
+  const int first = static_cast<int>(::getpid() % 60);
+  for (int i = 0; i < 60; ++i) {
+    const int block = 1 + (first + i) % 60;
     const auto base = static_cast<std::uint16_t>(t::kUdpDefaultPort + 16 * block);
     if (udpBlockFree(base)) {
       note = fmt::format("bus {} -> udp:{} (no vcan0 on this host: UDP loopback fallback on 127.0.0.1)", uri, base);
