@@ -18,8 +18,8 @@ if(TARGET adcs_protocol_transport)
   target_link_libraries(adcs_bench_run PUBLIC adcs_bench_support adcs_run_config adcs_protocol_codec adcs_protocol_transport)
   adcs_set_warnings(adcs_bench_run)
 
-  add_executable(adcs-bench app/bench_main.cpp app/report.cpp)
-  target_link_libraries(adcs-bench PRIVATE adcs_bench_run CLI11::CLI11)
+  add_executable(adcs-bench app/bench_main.cpp)
+  target_link_libraries(adcs-bench PRIVATE adcs_bench_run adcs_bench_tools CLI11::CLI11)
   adcs_set_warnings(adcs-bench)
 endif()
 

@@ -1,12 +1,10 @@
-// adcs-bench: black-box tools over the bus (issue 6). Subcommands:
-//   run SCENARIO.toml [--bus URI] [--clock C] [--out DIR]   run a scenario end to end
-//   metrics DIR                                              recompute DIR/metrics.json from its files
-//   report DIR                                               summary of a run directory (text + index.html)
+// adcs-bench: black-box tools over the bus. Subcommands:
+//   run SCENARIO.toml [--bus URI] [--clock C] [--out DIR]   run a scenario end to end (issue 6)
+//   metrics DIR      the harness's metrics recomputed from the files, then the full JNANAM error metric
+//   report DIR       figures + index.html (bench/tools, issue 7)
+//   busload, replay, timing                                  (bench/tools, issue 7; see docs/bench.md)
 #include <cstdio>
 #include <filesystem>
-#include <fmt/format.h>
-#include <fstream>
-#include <sstream>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -14,7 +12,7 @@
 #include "adcs/bench/run_harness.hpp"
 #include "adcs/bench/run_metrics.hpp"
 #include "adcs/daemon/run_config.hpp"
-#include "report.hpp"
+#include "adcs/bench/tools/subcommands.hpp"
 
 int main(int argc, char** argv) {
   namespace b = adcs::bench;
@@ -35,11 +33,8 @@ int main(int argc, char** argv) {
   run->add_option("--fsw", ro.fswPath, "adcs-fsw executable (default: next to adcs-bench)");
   run->add_flag("--quiet", ro.quiet, "no progress line and no summary");
 
-  std::string dir;
-  auto* metrics = app.add_subcommand("metrics", "recompute DIR/metrics.json from DIR's scenario.toml, truth.csv, bus.log");
-  metrics->add_option("dir", dir, "run directory")->required();
-  auto* report = app.add_subcommand("report", "summarise a run directory: prints the metrics, writes DIR/index.html");
-  report->add_option("dir", dir, "run directory")->required();
+  // metrics, report, busload, replay, timing: one source file per tool in bench/tools.
+  adcs::bench::tools::registerToolSubcommands(app);
 
   try {
     app.parse(argc, argv);
@@ -56,25 +51,29 @@ int main(int argc, char** argv) {
     return b::runScenario(ro);
   }
   namespace fs = std::filesystem;
-  if (!fs::is_directory(dir)) {
-    std::fprintf(stderr, "adcs-bench: %s is not a run directory\n", dir.c_str());
-    return 2;
-  }
-  if (metrics->parsed()) {
-    auto tables = adcs::daemon::loadScenarioTables(fs::path(dir) / "scenario.toml");
-    if (!tables) {
-      std::fprintf(stderr, "adcs-bench: %s\n", tables.error().message.c_str());
+  if (auto* metrics = app.get_subcommand("metrics"); metrics->parsed()) {
+    // The harness's own members of metrics.json (detumble, pointing windows, bus counters) are
+    // recomputed from the files first; the error-metric tool then merges its member into the same file.
+    const auto dir = metrics->get_option("dir")->as<std::string>();
+    if (!fs::is_directory(dir)) {
+      std::fprintf(stderr, "adcs-bench metrics: %s is not a run directory\n", dir.c_str());
       return 2;
     }
-    b::RunInfo info;
-    info.scenario = tables->run.name;
-    auto r = b::writeRunMetrics(dir, *tables, info);
-    if (!r) {
-      std::fprintf(stderr, "adcs-bench: %s\n", r.error().c_str());
-      return 1;
+    if (fs::exists(fs::path(dir) / "scenario.toml")) {
+      auto tables = adcs::daemon::loadScenarioTables(fs::path(dir) / "scenario.toml");
+      if (!tables) {
+        std::fprintf(stderr, "adcs-bench metrics: %s\n", tables.error().message.c_str());
+        return 2;
+      }
+      b::RunInfo info;
+      info.scenario = tables->run.name;
+      if (auto r = b::writeRunMetrics(dir, *tables, info); !r) {
+        std::fprintf(stderr, "adcs-bench metrics: %s\n", r.error().c_str());
+        return 1;
+      }
     }
-    std::fputs(r->json.c_str(), stdout);
-    return 0;
   }
-  return b::writeReport(dir);
+  if (auto rc = adcs::bench::tools::runToolSubcommands(app)) return *rc;
+  std::fprintf(stderr, "adcs-bench: no subcommand chosen (see --help)\n");
+  return 2;
 }
