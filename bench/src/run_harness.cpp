@@ -289,10 +289,13 @@ int runScenario(const RunOptions& o) {
     std::fprintf(stderr, "adcs-bench: %s: %.1f s simulated in %.2f s (%.0fx real time)\n",
                  failure.empty() ? "run complete" : (interrupted ? "run interrupted" : "run FAILED"), metrics->simDuration_s, info.wallDuration_s,
                  metrics->realtimeFactor);
-    std::fprintf(stderr, "adcs-bench: detumble end %s, first Nominal %s; APE mean sunlit %.3f deg, eclipse %.3f deg; "
-                 "AKE mean sunlit %.3f deg, eclipse %.3f deg\n",
-                 opt(m.detumbleEnd_s).c_str(), opt(m.nominalEntry_s).c_str(), m.sunlit.apeMean_deg,
-                 m.eclipse.apeMean_deg, m.sunlit.akeMean_deg, m.eclipse.akeMean_deg);
+    // An empty evaluation window (e.g. Nominal never reached) has no mean: say so instead of printing 0.
+    const auto deg = [](std::size_t n, double v) { return n ? fmt::format("{:.3f} deg", v) : std::string("n/a (no samples)"); };
+    std::fprintf(stderr, "adcs-bench: detumble end %s, first Nominal %s; APE mean sunlit %s, eclipse %s; "
+                 "AKE mean sunlit %s, eclipse %s\n",
+                 opt(m.detumbleEnd_s).c_str(), opt(m.nominalEntry_s).c_str(), deg(m.sunlit.samples, m.sunlit.apeMean_deg).c_str(),
+                 deg(m.eclipse.samples, m.eclipse.apeMean_deg).c_str(), deg(m.sunlit.akeSamples, m.sunlit.akeMean_deg).c_str(),
+                 deg(m.eclipse.akeSamples, m.eclipse.akeMean_deg).c_str());
     std::fprintf(stderr, "adcs-bench: run directory %s, metrics %s\n", dir.c_str(), (dir / "metrics.json").c_str());
   }
   if (interrupted) return 130;
