@@ -8,7 +8,7 @@ scripts/install-deps.sh
 cmake --preset release >/dev/null
 cmake --build --preset release -j "$(nproc)"
 if [[ ! -x build/bin/adcs-bench ]]; then
-  echo "main-job: build/bin/adcs-bench is not built yet (the closed-loop harness, issue 6, has not landed)" >&2
+  echo "main-job: build/bin/adcs-bench was not built (see the build output above)" >&2
   exit 3
 fi
 out="runs/jnanam-commissioning-$(date -u +%Y%m%dT%H%M%SZ)"
