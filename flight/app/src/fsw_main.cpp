@@ -76,7 +76,7 @@ int main(int argc, char** argv) {
   std::string statsPath;
   std::string logLevel = "info";
   double sensorDeadline_s = 0.05;
-  int syncLossPeriods = 3;
+  int syncLossPeriods = 5;
   double lockstepSyncLoss_s = 10.0;
   double heartbeatTimeout_s = 3.0;
   std::int64_t spin_us = 0;

@@ -31,7 +31,7 @@ struct ExecutiveOptions {
   std::int64_t period_ns = 100'000'000;
   std::int64_t sensorDeadline_ns = 50'000'000;   // real time; lock-step uses lockstepDeadline_ns
   std::int64_t lockstepDeadline_ns = 2'000'000'000;
-  int syncLossPeriods = 3;  // issue 8: magnetorquers commanded off within 3 periods of the last SYNC
+  int syncLossPeriods = 5;
   double scale = 1.0;                            // scaled:K -> periods are period/K of wall time
   std::int64_t lockstepSyncLoss_ns = 10'000'000'000;
   std::int64_t heartbeatTimeout_ns = 3'000'000'000;  // bus time
