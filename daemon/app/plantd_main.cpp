@@ -289,6 +289,7 @@ void Daemon::writeStats(bool completed, const std::string& failure) {
   f << fmt::format("  \"lockstep_timeouts\": {},\n", lockstepTimeouts_);
   f << fmt::format("  \"adcs_emcy\": {},\n", sc.adcsEmcy);
   f << fmt::format("  \"adcs_heartbeat_losses\": {},\n", sc.adcsHeartbeatLosses);
+  f << fmt::format("  \"adcs_restarts\": {},\n", sc.adcsRestarts);
   f << fmt::format("  \"plant_duty_clipped\": {},\n", pc.dutyClipped);
   f << fmt::format("  \"plant_coil_saturated\": {},\n", pc.coilSaturated);
   if (pacer_) {

@@ -101,6 +101,12 @@ FrameEvent PlantSession::onFrame(const p::CanFrame& frame, std::int64_t offset_n
     }
   } else if (const auto* hb = std::get_if<p::Heartbeat>(&*msg)) {
     if (hb->node == p::NodeId::Adcs) {
+      // NMT master duty (CiA 302): a boot-up from an ADCS we had already heard means it restarted; start it
+      // again, or a restarted adcs-fsw would wait Pre-operational for ever (docs/reliability.md finding 5).
+      if (hb->state == p::NmtState::BootUp && adcs_.heartbeatSeen) {
+        out.push_back(p::encode(p::NmtCommand{p::NmtCommandSpecifier::Start, static_cast<std::uint8_t>(p::NodeId::Adcs)}));
+        ++counters_.adcsRestarts;
+      }
       adcs_.heartbeatSeen = true;
       adcs_.nmtState = hb->state;
       lastAdcsHeartbeat_ns_ = t_ns();

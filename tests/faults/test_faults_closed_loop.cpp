@@ -350,9 +350,9 @@ TEST(FaultsClosedLoop, MalformedFramesAreIgnoredAndCountedByBothProcesses) {
 
 // ---------------------------------------------------------------------------------------------------
 // The flight software killed mid-run and restarted: the plant keeps running and counts every
-// unanswered cycle; the new instance boots and announces itself; once the OBC starts it (NMT start, see
-// docs/reliability.md finding 5: the plant's OBC does not yet re-send it on a boot-up heartbeat) it
-// re-initialises by Wahba/SVD and is back in its mode and actuating within 120 s of simulated time.
+// unanswered cycle; the new instance boots and announces itself; the plant's OBC (NMT master) answers the
+// boot-up with NMT start (docs/reliability.md finding 5) and the new instance re-initialises by
+// Wahba/SVD and is back in its mode and actuating within 120 s of simulated time.
 TEST(FaultsClosedLoop, FlightSoftwareKilledAndRestarted) {
   LoopSetup s = makeSetup(kScenarios + "/jnanam-detumble.toml", 700.0);
   FaultLoop loop(s);
@@ -365,6 +365,7 @@ TEST(FaultsClosedLoop, FlightSoftwareKilledAndRestarted) {
   EXPECT_EQ(loop.session().nodeCounters().commandTimeouts - timeoutsBefore, 50u);  // each cycle counted
   EXPECT_EQ(loop.session().nodeCounters().cycles, 3050u);                          // the plant went on
   const std::size_t seenBefore = loop.fromFsw.size();
+  EXPECT_EQ(loop.session().counters().adcsRestarts, 0u);
   loop.startFsw();
   loop.pump();
   bool bootUp = false;
@@ -373,23 +374,16 @@ TEST(FaultsClosedLoop, FlightSoftwareKilledAndRestarted) {
     bootUp = bootUp || (fr.id == p::heartbeatCobId(p::NodeId::Adcs) && fr.dlc == 1 && fr.data[0] == 0x00);
   }
   EXPECT_TRUE(bootUp);
-  for (int k = 0; k < 20; ++k) (void)loop.cycle();
-  EXPECT_EQ(loop.exec().cyclesStepped(), 0u);  // Pre-operational: no PDO processing without NMT start
-  p::CanFrame start;
-  start.id = 0x000;
-  start.dlc = 2;
-  start.data[0] = 0x01;
-  start.data[1] = 0x10;
-  loop.inject(start);
   std::optional<double> backAt;
   const double t0 = static_cast<double>(loop.session().t_ns()) * 1e-9;
   while (!loop.session().finished()) {
     const Step st = loop.cycle();
     if (!backAt && st.stepped && st.mode == modeBefore && st.enableMask != 0) backAt = st.t_s;
   }
+  EXPECT_EQ(loop.session().counters().adcsRestarts, 1u);  // the boot-up was answered with NMT start, once
   ASSERT_TRUE(backAt.has_value());
   EXPECT_LE(*backAt - t0, 120.0);
-  std::printf("flight software back in its mode %.1f s after NMT start\n", *backAt - t0);
+  std::printf("flight software back in its mode %.1f s after its restart\n", *backAt - t0);
   // Every cycle after it came back was answered.
   EXPECT_GT(loop.exec().cyclesStepped(), 0u);
 }

@@ -30,6 +30,7 @@ struct SessionCounters {
   std::uint64_t decodeErrors = 0;     // frames that are not valid ICD frames
   std::uint64_t adcsEmcy = 0;         // EMCY frames from the ADCS
   std::uint64_t adcsHeartbeatLosses = 0;
+  std::uint64_t adcsRestarts = 0;     // boot-up heartbeats of an ADCS already seen, answered with NMT start
   std::uint64_t lateCommands = 0;     // real time: received after the end of the period (applied next)
 };
 
