@@ -14,3 +14,6 @@ endif()
 if(ADCS_BUILD_FUZZERS)
   add_subdirectory(fuzz)
 endif()
+
+# Every vcan-labelled test boots a QEMU guest that keeps both cores busy under TCG emulation; those tests
+# are RUN_SERIAL so timing-sensitive unit tests (replay pacing, pacers) never run beside a guest.

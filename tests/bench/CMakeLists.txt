@@ -17,10 +17,10 @@ gtest_discover_tests(test_bench_tools PROPERTIES LABELS unit)
 add_test(NAME vcan_bench_busload_canbusload
   COMMAND ${PROJECT_SOURCE_DIR}/scripts/vcan-run.sh --timeout 600 --
           ${CMAKE_CURRENT_SOURCE_DIR}/vcan_busload_crosscheck.sh $<TARGET_FILE:adcs-bench-tools>)
-set_tests_properties(vcan_bench_busload_canbusload PROPERTIES LABELS vcan TIMEOUT 900)
+set_tests_properties(vcan_bench_busload_canbusload PROPERTIES LABELS vcan TIMEOUT 900 RUN_SERIAL TRUE)
 
 # timing on a live vcan0 with a python-can peer, cyclictest side by side.
 add_test(NAME vcan_bench_timing_live
   COMMAND ${PROJECT_SOURCE_DIR}/scripts/vcan-run.sh --timeout 600 --
           ${CMAKE_CURRENT_SOURCE_DIR}/vcan_timing_live.sh $<TARGET_FILE:adcs-bench-tools>)
-set_tests_properties(vcan_bench_timing_live PROPERTIES LABELS vcan TIMEOUT 900)
+set_tests_properties(vcan_bench_timing_live PROPERTIES LABELS vcan TIMEOUT 900 RUN_SERIAL TRUE)

@@ -33,7 +33,9 @@ wait "$p_peer"
 rc=0
 wait "$p_tool" || rc=$?
 cat "$out"
-grep -q "responses (0 missing, 0 late" "$out"
+# Every cycle answered; "late" is not asserted: in the TCG guest with cyclictest alongside, the python
+# peer itself can be scheduled past the next SYNC (emulated timing, docs/vcan-runner.md).
+grep -q "responses (0 missing," "$out"
 grep -Eq "fsw latency SYNC->0x213 +n +5[01] " "$out"
 grep -q "^cyclictest" "$out"
 exit "$rc"

@@ -47,7 +47,7 @@ if(TARGET adcs-bench AND TARGET adcs-plantd AND TARGET adcs-fsw)
   add_test(NAME vcan_integration_closed_loop
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vcan_closed_loop.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/bin
                    ${CMAKE_CURRENT_BINARY_DIR}/vcan_closed_loop)
-  set_tests_properties(vcan_integration_closed_loop PROPERTIES LABELS vcan TIMEOUT 900)
+  set_tests_properties(vcan_integration_closed_loop PROPERTIES LABELS vcan TIMEOUT 900 RUN_SERIAL TRUE)
 endif()
 
 add_executable(test_daemon_session test_daemon_session.cpp)

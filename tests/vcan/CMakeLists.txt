@@ -10,4 +10,4 @@ add_test(NAME vcan_socketcan_suite
   COMMAND ${PROJECT_SOURCE_DIR}/scripts/vcan-run.sh --timeout 600 -- $<TARGET_FILE:test_vcan_socketcan>)
 add_test(NAME vcan_runner_selftest
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/runner_selftest.sh ${PROJECT_SOURCE_DIR}/scripts/vcan-run.sh)
-set_tests_properties(vcan_socketcan_suite vcan_runner_selftest PROPERTIES LABELS vcan TIMEOUT 900)
+set_tests_properties(vcan_socketcan_suite vcan_runner_selftest PROPERTIES LABELS vcan TIMEOUT 900 RUN_SERIAL TRUE)
