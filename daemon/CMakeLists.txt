@@ -12,7 +12,7 @@ adcs_set_warnings(adcs_daemon_support)
 # The process tables of a scenario ([run] [flight] [obc] [bus]) and the top-level dispatch; toml++ only.
 add_library(adcs_run_config STATIC run_config/src/run_config.cpp)
 target_include_directories(adcs_run_config PUBLIC run_config/include)
-target_link_libraries(adcs_run_config PUBLIC tl::expected PkgConfig::TOMLPP PRIVATE spdlog::spdlog)
+target_link_libraries(adcs_run_config PUBLIC tl::expected PkgConfig::TOMLPP PRIVATE adcs_protocol_faults spdlog::spdlog)
 adcs_set_warnings(adcs_run_config)
 
 # The plant on the bus: emulated nodes, OBC script, one run's session (plant + codec).
@@ -29,6 +29,6 @@ adcs_set_warnings(adcs_daemon_session)
 # configure never breaks while they land.
 if(TARGET adcs_protocol_transport AND TARGET adcs_plant_config)
   add_executable(adcs-plantd app/plantd_main.cpp)
-  target_link_libraries(adcs-plantd PRIVATE adcs_daemon_session adcs_plant_config adcs_protocol_transport CLI11::CLI11)
+  target_link_libraries(adcs-plantd PRIVATE adcs_daemon_session adcs_plant_config adcs_protocol_transport adcs_protocol_faults CLI11::CLI11)
   adcs_set_warnings(adcs-plantd)
 endif()

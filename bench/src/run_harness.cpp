@@ -154,7 +154,7 @@ int runScenario(const RunOptions& o) {
     std::fprintf(stderr, "adcs-bench: cannot create %s: %s\n", dir.c_str(), ec.message().c_str());
     return 2;
   }
-  for (const char* stale : {"metrics.json", "plantd.json", "fsw.json", "progress", "truth.csv", "bus.log"}) {
+  for (const char* stale : {"metrics.json", "plantd.json", "fsw.json", "progress", "truth.csv", "bus.log", "faults-plantd.csv"}) {
     fs::remove(dir / stale, ec);
   }
   // The scenario as run. Relative paths inside it (spacecraft file, flight parameters) were resolved
@@ -186,7 +186,9 @@ int runScenario(const RunOptions& o) {
   std::vector<std::string> plantdArgs{plantd,      o.scenario, "--bus",     bus,
                                       "--clock",   o.clock,    "--truth",   (dir / "truth.csv").string(),
                                       "--bus-log", (dir / "bus.log").string(), "--stats", (dir / "plantd.json").string(),
-                                      "--progress", (dir / "progress").string()};
+                                      "--progress", (dir / "progress").string(),
+                                      // written only when the scenario's [bus_faults] injects faults
+                                      "--fault-log", (dir / "faults-plantd.csv").string()};
   if (o.duration_s) plantdArgs.insert(plantdArgs.end(), {"--duration", fmt::format("{:.17g}", *o.duration_s)});
   plantdArgs.insert(plantdArgs.end(), o.plantdArgs.begin(), o.plantdArgs.end());
 

@@ -2,19 +2,26 @@
 // adcs-plantd's narrow view of the bus transport (protocol/transport): open by URI, send, receive with a
 // timeout, and names for logs. Transport announcements (the UDP fallback, `auto`) go to spdlog.
 #include <chrono>
+#include <filesystem>
 #include <memory>
 #include <algorithm>
 #include <optional>
 #include <spdlog/spdlog.h>
 #include <string>
+#include <vector>
 
 #include <tl/expected.hpp>
 
+#include "adcs/protocol/faults/faulty_bus.hpp"
 #include "adcs/protocol/transport/open_bus.hpp"
 
 class PlantdBus {
  public:
-  static tl::expected<PlantdBus, std::string> open(const std::string& uri) {
+  // faults/specs: the scenario's [bus_faults] and --fault specs (docs/reliability.md); with none the bus
+  // is used as opened. eventLog: where the injected faults are recorded (empty: not written).
+  static tl::expected<PlantdBus, std::string> open(const std::string& uri, const toml::table* faults = nullptr,
+                                                 const std::vector<std::string>& specs = {},
+                                                 const std::filesystem::path& eventLog = {}) {
     namespace t = adcs::protocol::transport;
     t::BusOptions opts;
     opts.log = [](t::LogLevel level, std::string_view line) {
@@ -26,8 +33,12 @@ class PlantdBus {
     };
     auto bus = t::openBus(uri, opts);
     if (!bus) return tl::make_unexpected(bus.error().message);
+    auto wrapped = adcs::protocol::faults::applyFaults(std::move(*bus), faults, specs,
+                                                       {.name = "plantd", .eventLog = eventLog});
+    if (!wrapped) return tl::make_unexpected(wrapped.error().message);
+    if (faults != nullptr || !specs.empty()) spdlog::warn("bus: fault injection active: {}", (*wrapped)->uri());
     PlantdBus b;
-    b.bus_ = std::move(*bus);
+    b.bus_ = std::move(*wrapped);
     return b;
   }
 

@@ -45,6 +45,8 @@ struct Options {
   std::string clock = "lockstep";
   std::string truthPath;
   std::string busLogPath;
+  std::vector<std::string> faultSpecs;  // --fault (docs/reliability.md)
+  std::string faultLogPath;
   std::string statsPath;
   std::string progressPath;
   double duration_s = 0.0;  // 0: the scenario's
@@ -359,6 +361,9 @@ int main(int argc, char** argv) {
   app.add_option("--clock", o.clock, "pacing: realtime, scaled:K or lockstep")->capture_default_str();
   app.add_option("--truth", o.truthPath, "write truth.csv here");
   app.add_option("--bus-log", o.busLogPath, "write every frame here (candump -L)");
+  app.add_option("--fault", o.faultSpecs, "inject a bus fault, KIND[:key=value,...], repeatable (docs/reliability.md); "
+                                          "adds to the scenario's [bus_faults]");
+  app.add_option("--fault-log", o.faultLogPath, "record every injected fault here (CSV)");
   app.add_option("--stats", o.statsPath, "write the run's counters here (JSON)");
   app.add_option("--progress", o.progressPath, "keep a one-line progress file here (sim time, wall time, mode)");
   app.add_option("--duration", o.duration_s, "override [run] duration_s (seconds of sim time)");
@@ -407,7 +412,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "adcs-plantd: %s: %s\n", o.scenario.c_str(), plant.error().message().c_str());
     return kExitUsage;
   }
-  auto bus = PlantdBus::open(o.bus);
+  auto bus = PlantdBus::open(o.bus, tables->busFaults ? &*tables->busFaults : nullptr, o.faultSpecs, o.faultLogPath);
   if (!bus) {
     std::fprintf(stderr, "adcs-plantd: %s\n", bus.error().c_str());
     return kExitBus;

@@ -44,6 +44,10 @@ endif()
 
 # The closed loop over a real vcan0 (QEMU guest through scripts/vcan-run.sh when the host has no CAN).
 if(TARGET adcs-bench AND TARGET adcs-plantd AND TARGET adcs-fsw)
+  # The scenario's [bus_faults] applied by adcs-plantd's fault decorator (docs/reliability.md).
+  add_test(NAME integration_bus_faults_run
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bus_faults_run.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
+  set_tests_properties(integration_bus_faults_run PROPERTIES LABELS integration TIMEOUT 300)
   add_test(NAME vcan_integration_closed_loop
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vcan_closed_loop.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/bin
                    ${CMAKE_CURRENT_BINARY_DIR}/vcan_closed_loop)

@@ -1,5 +1,7 @@
 #include "adcs/daemon/run_config.hpp"
 
+#include "adcs/protocol/faults/fault_plan.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
@@ -249,7 +251,7 @@ tl::expected<ScenarioTables, ScenarioError> parseScenarioTables(const toml::tabl
   ScenarioTables s;
   s.file = file;
   s.run.name = file.stem().string();
-  static const std::vector<std::string> kOwn{"run", "flight", "obc", "bus"};
+  static const std::vector<std::string> kOwn{"run", "flight", "obc", "bus", "bus_faults"};
   for (const auto& [k, v] : root) {
     const std::string key(k.str());
     const bool own = std::find(kOwn.begin(), kOwn.end(), key) != kOwn.end();
@@ -270,6 +272,13 @@ tl::expected<ScenarioTables, ScenarioError> parseScenarioTables(const toml::tabl
   }
   if (const auto* t = root.get_as<toml::table>("bus")) {
     if (auto r = parseBus(c, *t, s.bus); !r) return Err(r.error());
+  }
+  if (const auto* t = root.get_as<toml::table>("bus_faults")) {
+    // Validated now (a bad key fails the scenario with one line), applied when the bus is opened.
+    if (auto plan = adcs::protocol::faults::parseFaultPlanToml(*t); !plan) {
+      return Err(ScenarioError{c.file + ": " + plan.error().message});
+    }
+    s.busFaults = *t;
   }
   for (const auto& cmd : s.obc.commands) {
     if (cmd.t_s > s.run.duration_s) {

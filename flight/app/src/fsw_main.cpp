@@ -74,6 +74,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> paramFiles;
   std::vector<std::string> params;
   std::string statsPath;
+  std::vector<std::string> faultSpecs;  // --fault (docs/reliability.md)
+  std::string faultLogPath;
   std::string logLevel = "info";
   double sensorDeadline_s = 0.05;
   int syncLossPeriods = 5;
@@ -89,6 +91,8 @@ int main(int argc, char** argv) {
   app.add_option("--params", paramFiles, "flight parameter file(s) (config/flight/*.toml), applied in order");
   app.add_option("--param", params, "one parameter override name=value (after the files)");
   app.add_option("--stats", statsPath, "write the counters here (JSON) at exit");
+  app.add_option("--fault", faultSpecs, "inject a bus fault, KIND[:key=value,...], repeatable (docs/reliability.md)");
+  app.add_option("--fault-log", faultLogPath, "record every injected fault here (CSV)");
   app.add_option("--sensor-deadline", sensorDeadline_s, "real time: step at the latest this long after SYNC [s]")
       ->capture_default_str();
   app.add_option("--sync-loss-periods", syncLossPeriods, "SYNC watchdog in control periods")->capture_default_str();
@@ -159,7 +163,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "adcs-fsw: flight parameters: %s\n", w::describe(core.error()).c_str());
     return kExitUsage;
   }
-  auto bus = FswBus::open(busUri);
+  auto bus = FswBus::open(busUri, nullptr, faultSpecs, faultLogPath);
   if (!bus) {
     std::fprintf(stderr, "adcs-fsw: %s\n", bus.error().c_str());
     return kExitBus;

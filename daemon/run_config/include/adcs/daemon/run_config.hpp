@@ -68,6 +68,8 @@ struct ScenarioTables {
   FlightTable flight;
   ObcTable obc;
   BusTable bus;
+  // [bus_faults]: parsed and validated by protocol/faults (parseFaultPlanToml) when the bus is opened.
+  std::optional<toml::table> busFaults;
 };
 
 // One line: "<file>: <key>: <reason>".

@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# The fault decorator wired into the processes (issue 8): a scenario's [bus_faults] drops the plant's
+# magnetometer PDOs at random; the run completes, every injected drop is in faults-plantd.csv, and the
+# flight software closed exactly one cycle on its deadline per dropped frame. A misspelt [bus_faults]
+# key fails the scenario with one line naming it.
+#   usage: bus_faults_run.sh BIN_DIR SOURCE_DIR
+set -euo pipefail
+bin=$1
+src=$2
+out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
+
+"$bin/adcs-bench" run "$src/tests/integration/data/jnanam-bus-faults.toml" --bus udp --clock lockstep \
+  --out "$out/run" --duration 10 --quiet
+drops=$(grep -c ',drop,send,' "$out/run/faults-plantd.csv")
+closed=$(grep -o '"deadline_misses": [0-9]*' "$out/run/fsw.json" | grep -o '[0-9]*$')
+echo "bus_faults_run: $drops magnetometer frames dropped, $closed cycles closed on the deadline"
+[[ "$drops" -gt 0 ]]
+[[ "$drops" == "$closed" ]]
+
+sed 's/^probability = /probabilty = /' "$src/tests/integration/data/jnanam-bus-faults.toml" >"$out/typo.toml"
+sed -i 's|"../../../config/flight/jnanam.toml"|"'"$src"'/config/flight/jnanam.toml"|' "$out/typo.toml"
+set +e
+msg=$("$bin/adcs-bench" run "$out/typo.toml" --bus udp --clock lockstep --out "$out/typo" --duration 1 --quiet 2>&1)
+rc=$?
+set -e
+echo "bus_faults_run: typo -> exit $rc: $msg"
+[[ "$rc" == 2 ]]
+grep -q "probabilty" <<<"$msg"
+[[ $(wc -l <<<"$msg") == 1 ]]
