@@ -23,7 +23,7 @@
 #include "adcs/daemon/truth_csv.hpp"
 #include "adcs/plant/config_loader.hpp"
 #include "adcs/protocol/codec.hpp"
-#include "plantd_bus.hpp"
+#include "adcs/protocol/process_bus.hpp"
 
 namespace {
 namespace d = adcs::daemon;
@@ -59,7 +59,7 @@ struct Options {
 
 class Daemon {
  public:
-  Daemon(Options o, d::ClockSpec clock, d::ScenarioTables tables, PlantdBus bus, d::PlantSession session,
+  Daemon(Options o, d::ClockSpec clock, d::ScenarioTables tables, adcs::protocol::ProcessBus bus, d::PlantSession session,
          std::int64_t epochUnix_ns, d::TruthCsvWriter& truthWriter)
       : o_(std::move(o)), clock_(clock), tables_(std::move(tables)), bus_(std::move(bus)), session_(std::move(session)),
         epochUnix_ns_(epochUnix_ns), truth(truthWriter) {}
@@ -79,7 +79,7 @@ class Daemon {
   Options o_;
   d::ClockSpec clock_;
   d::ScenarioTables tables_;
-  PlantdBus bus_;
+  adcs::protocol::ProcessBus bus_;
   d::PlantSession session_;
   std::int64_t epochUnix_ns_;
   d::BusLogWriter log_;
@@ -412,7 +412,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "adcs-plantd: %s: %s\n", o.scenario.c_str(), plant.error().message().c_str());
     return kExitUsage;
   }
-  auto bus = PlantdBus::open(o.bus, tables->busFaults ? &*tables->busFaults : nullptr, o.faultSpecs, o.faultLogPath);
+  auto bus = adcs::protocol::ProcessBus::open("plantd", o.bus, tables->busFaults ? &*tables->busFaults : nullptr, o.faultSpecs, o.faultLogPath);
   if (!bus) {
     std::fprintf(stderr, "adcs-plantd: %s\n", bus.error().c_str());
     return kExitBus;

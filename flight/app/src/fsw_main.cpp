@@ -15,7 +15,7 @@
 #include "adcs/flight/flight_core.hpp"
 #include "adcs/fsw/executive.hpp"
 #include "adcs/fsw/param_file.hpp"
-#include "fsw_bus.hpp"
+#include "adcs/protocol/process_bus.hpp"
 
 namespace {
 namespace p = adcs::protocol;
@@ -34,7 +34,7 @@ std::int64_t monotonicNow_ns() {
   return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
 }
 
-void writeStats(const std::string& path, const w::Executive& e, const FswBus& bus, double wall_s) {
+void writeStats(const std::string& path, const w::Executive& e, const adcs::protocol::ProcessBus& bus, double wall_s) {
   if (path.empty()) return;
   std::ofstream out(path);
   const auto& cc = e.cycleCounters();
@@ -163,7 +163,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "adcs-fsw: flight parameters: %s\n", w::describe(core.error()).c_str());
     return kExitUsage;
   }
-  auto bus = FswBus::open(busUri, nullptr, faultSpecs, faultLogPath);
+  auto bus = adcs::protocol::ProcessBus::open("fsw", busUri, nullptr, faultSpecs, faultLogPath);
   if (!bus) {
     std::fprintf(stderr, "adcs-fsw: %s\n", bus.error().c_str());
     return kExitBus;

@@ -1,5 +1,6 @@
 #pragma once
-// adcs-plantd's narrow view of the bus transport (protocol/transport): open by URI, send, receive with a
+// The processes' narrow view of the bus transport (protocol/transport), shared by adcs-plantd and adcs-fsw:
+// open by URI (with the fault decorator of protocol/faults when faults are configured), send, receive with a
 // timeout, and names for logs. Transport announcements (the UDP fallback, `auto`) go to spdlog.
 #include <chrono>
 #include <filesystem>
@@ -15,13 +16,17 @@
 #include "adcs/protocol/faults/faulty_bus.hpp"
 #include "adcs/protocol/transport/open_bus.hpp"
 
-class PlantdBus {
+namespace adcs::protocol {
+
+class ProcessBus {
  public:
   // faults/specs: the scenario's [bus_faults] and --fault specs (docs/reliability.md); with none the bus
   // is used as opened. eventLog: where the injected faults are recorded (empty: not written).
-  static tl::expected<PlantdBus, std::string> open(const std::string& uri, const toml::table* faults = nullptr,
-                                                 const std::vector<std::string>& specs = {},
-                                                 const std::filesystem::path& eventLog = {}) {
+  // processName names the decorator in logs and URIs ("plantd", "fsw").
+  static tl::expected<ProcessBus, std::string> open(const std::string& processName, const std::string& uri,
+                                                    const toml::table* faults = nullptr,
+                                                    const std::vector<std::string>& specs = {},
+                                                    const std::filesystem::path& eventLog = {}) {
     namespace t = adcs::protocol::transport;
     t::BusOptions opts;
     opts.log = [](t::LogLevel level, std::string_view line) {
@@ -34,10 +39,10 @@ class PlantdBus {
     auto bus = t::openBus(uri, opts);
     if (!bus) return tl::make_unexpected(bus.error().message);
     auto wrapped = adcs::protocol::faults::applyFaults(std::move(*bus), faults, specs,
-                                                       {.name = "plantd", .eventLog = eventLog});
+                                                       {.name = processName, .eventLog = eventLog});
     if (!wrapped) return tl::make_unexpected(wrapped.error().message);
     if (faults != nullptr || !specs.empty()) spdlog::warn("bus: fault injection active: {}", (*wrapped)->uri());
-    PlantdBus b;
+    ProcessBus b;
     b.bus_ = std::move(*wrapped);
     return b;
   }
@@ -85,3 +90,5 @@ class PlantdBus {
  private:
   std::unique_ptr<adcs::protocol::transport::Bus> bus_;
 };
+
+}  // namespace adcs::protocol
