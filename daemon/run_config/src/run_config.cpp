@@ -251,7 +251,7 @@ tl::expected<ScenarioTables, ScenarioError> parseScenarioTables(const toml::tabl
   ScenarioTables s;
   s.file = file;
   s.run.name = file.stem().string();
-  static const std::vector<std::string> kOwn{"run", "flight", "obc", "bus", "bus_faults"};
+  static const std::vector<std::string> kOwn{"run", "flight", "obc", "bus", "bus_faults", "dispersions"};  // [dispersions]: adcs-bench campaign (bench/campaign)
   for (const auto& [k, v] : root) {
     const std::string key(k.str());
     const bool own = std::find(kOwn.begin(), kOwn.end(), key) != kOwn.end();
