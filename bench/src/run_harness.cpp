@@ -190,6 +190,10 @@ int runScenario(const RunOptions& o) {
                                       // written only when the scenario's [bus_faults] injects faults
                                       "--fault-log", (dir / "faults-plantd.csv").string()};
   if (o.duration_s) plantdArgs.insert(plantdArgs.end(), {"--duration", fmt::format("{:.17g}", *o.duration_s)});
+  // Real time: the plant asks for SCHED_FIFO and mlockall by default (issue 6: zero deadline misses over
+  // 10^4 cycles). Both are best-effort: without CAP_SYS_NICE / CAP_IPC_LOCK the plant says so in its log
+  // and plantd.json (sched_fifo, mlockall) and runs on the normal scheduler. docs/performance.md "Timing".
+  if (o.clock == "realtime") plantdArgs.insert(plantdArgs.end(), {"--fifo", "--mlock"});
   plantdArgs.insert(plantdArgs.end(), o.plantdArgs.begin(), o.plantdArgs.end());
 
   struct sigaction sa {};
