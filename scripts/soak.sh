@@ -9,8 +9,17 @@
 # Usage: scripts/soak.sh [--short] [--hours H] [--bin PATH] [--out DIR] [--fault SPEC]... [--fault-seed N]
 #   --short   2 simulated hours (72,000 cycles, ~15 s): the CI form, ctest test_faults_soak_short
 # Default binary: build/bin/faults_soak (cmake --build build --target faults_soak). docs/reliability.md.
+#
+# scripts/soak.sh --processes [--hours H] [--short] [--bin-dir DIR] [--out DIR] [--bus URI]
+#   the two real processes instead (adcs-bench run --clock lockstep over UDP, RSS of both children
+#   sampled from /proc, rerun compared by bus.log payload digest): scripts/soak_processes.py;
+#   --short is its CI form (0.2 h, ctest test_soak_processes_short).
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
+if [[ "${1:-}" == "--processes" ]]; then
+  shift
+  exec /usr/bin/python3 "$here/scripts/soak_processes.py" "$@"
+fi
 hours=24
 bin="$here/build/bin/faults_soak"
 out="$here/build/soak"
@@ -24,7 +33,7 @@ while [[ $# -gt 0 ]]; do
     --out) out="$2"; shift 2 ;;
     --fault) extra+=(--fault "$2"); faulty=1; shift 2 ;;
     --fault-seed) extra+=(--fault-seed "$2"); shift 2 ;;
-    -h|--help) sed -n '2,13p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,16p' "$0"; exit 0 ;;
     *) echo "soak.sh: unknown argument $1" >&2; exit 2 ;;
   esac
 done
