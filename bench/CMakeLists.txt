@@ -28,3 +28,4 @@ if(TARGET adcs_protocol_transport)
   target_link_libraries(adcs-obc PRIVATE adcs_protocol_codec adcs_protocol_transport CLI11::CLI11 spdlog::spdlog)
   adcs_set_warnings(adcs-obc)
 endif()
+add_subdirectory(campaign)   # adcs-bench campaign / tune (issue 7); links itself into adcs-bench

@@ -3,6 +3,7 @@
 //   metrics DIR      the harness's metrics recomputed from the files, then the full JNANAM error metric
 //   report DIR       figures + index.html (bench/tools, issue 7)
 //   busload, replay, timing                                  (bench/tools, issue 7; see docs/bench.md)
+//   campaign SCENARIO, tune SCENARIO   Monte Carlo campaign, PD gain tuning (bench/campaign, issue 7)
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -13,6 +14,7 @@
 #include "adcs/bench/run_metrics.hpp"
 #include "adcs/daemon/run_config.hpp"
 #include "adcs/bench/tools/subcommands.hpp"
+#include "adcs/bench/campaign/subcommands.hpp"
 
 int main(int argc, char** argv) {
   namespace b = adcs::bench;
@@ -35,6 +37,8 @@ int main(int argc, char** argv) {
 
   // metrics, report, busload, replay, timing: one source file per tool in bench/tools.
   adcs::bench::tools::registerToolSubcommands(app);
+  // campaign, tune: bench/campaign (docs/bench.md "campaign", "tune").
+  adcs::bench::campaign::registerCampaignSubcommands(app);
 
   try {
     app.parse(argc, argv);
@@ -74,6 +78,7 @@ int main(int argc, char** argv) {
     }
   }
   if (auto rc = adcs::bench::tools::runToolSubcommands(app)) return *rc;
+  if (auto rc = adcs::bench::campaign::runCampaignSubcommands(app)) return *rc;
   std::fprintf(stderr, "adcs-bench: no subcommand chosen (see --help)\n");
   return 2;
 }

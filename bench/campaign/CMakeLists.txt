@@ -1,0 +1,27 @@
+# bench/campaign: Monte Carlo campaigns and PD gain tuning (issue 7): `adcs-bench campaign`, `adcs-bench tune`.
+# Black box over the bus: every sample is an `adcs-bench run` child on its own UDP bus; depends on the
+# harness's support code, the scenario tables reader (daemon/run_config) and astro (epoch of a TLE),
+# never on plant/ or flight/ (ARCHITECTURE.md).
+add_library(adcs_bench_campaign STATIC
+  src/seeds.cpp
+  src/dispersions.cpp
+  src/json_reader.cpp
+  src/run_summary.cpp
+  src/run_pool.cpp
+  src/nelder_mead.cpp
+  src/campaign.cpp
+  src/tune.cpp
+  src/campaign_tool.cpp
+  src/tune_tool.cpp
+  src/subcommands.cpp)
+target_include_directories(adcs_bench_campaign PUBLIC include)
+target_link_libraries(adcs_bench_campaign PUBLIC adcs_bench_support adcs_run_config adcs_astro CLI11::CLI11 tl::expected PkgConfig::TOMLPP
+                                          PRIVATE spdlog::spdlog)
+# Where [spacecraft] name = "X" is found, as the plant loader does (plant/config/CMakeLists.txt).
+target_compile_definitions(adcs_bench_campaign PRIVATE ADCS_SPACECRAFT_DIR="${PROJECT_SOURCE_DIR}/config/spacecraft")
+adcs_set_warnings(adcs_bench_campaign)
+
+# adcs-bench hosts the two subcommands (bench/app/bench_main.cpp registers them).
+if(TARGET adcs-bench)
+  target_link_libraries(adcs-bench PRIVATE adcs_bench_campaign)
+endif()

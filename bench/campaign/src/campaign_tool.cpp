@@ -1,0 +1,75 @@
+// adcs-bench campaign: the command line of runCampaign (campaign.hpp).
+#include <memory>
+#include <thread>
+
+#include "adcs/bench/campaign/campaign.hpp"
+#include "adcs/bench/campaign/subcommands.hpp"
+
+namespace adcs::bench::campaign {
+
+std::function<int()> addCampaignCommand(CLI::App& app, CLI::App*& sub) {
+  auto o = std::make_shared<CampaignOptions>();
+  auto keep = std::make_shared<std::string>("failed");
+  auto require = std::make_shared<std::string>("");
+  auto duration = std::make_shared<double>(0.0);
+  o->pool.jobs = static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
+  sub = app.add_subcommand(
+      "campaign",
+      "Monte Carlo campaign over the scenario's [dispersions]: each run is the base scenario with its draws applied "
+      "(DIR/scenarios/run-III.toml), run by `adcs-bench run` in lock-step on its own UDP bus, J at a time; writes "
+      "DIR/campaign.json and DIR/campaign.csv (distributions of detumble_end_s, nominal_entry_s, APE and AKE sunlit/eclipse; "
+      "failures with their seeds).");
+  sub->footer(
+      "Examples:\n"
+      "  adcs-bench campaign config/scenarios/jnanam-detumble.toml --runs 50 --jobs 2 --seed 7\n"
+      "  adcs-bench campaign config/scenarios/jnanam-nominal.toml --runs 20 --duration 3000 --require ape_sunlit_deg\n"
+      "  adcs-bench campaign config/scenarios/jnanam-detumble.toml --run-seed 4527890011 --out runs/rerun  # one run again\n"
+      "  adcs-bench run runs/c1/scenarios/run-007.toml   # reproduces run 7 of campaign runs/c1 exactly (lock-step)\n"
+      "Dispersion schema: docs/bench.md \"campaign\".");
+  sub->add_option("scenario", o->scenario, "scenario file with a [dispersions] table")->required();
+  sub->add_option("--runs,-n", o->runs, "number of runs")->capture_default_str();
+  sub->add_option("--jobs,-j", o->pool.jobs, "runs in parallel (each is two processes: adcs-plantd + adcs-fsw)")->capture_default_str();
+  sub->add_option("--seed", o->masterSeed, "master seed: run i uses the derived seed printed in the summary")->capture_default_str();
+  sub->add_option("--run-seed", o->runSeeds, "run exactly these run seeds (from a summary) instead of --runs derived ones");
+  sub->add_option("--out", o->outDir, "campaign directory (default runs/campaign-<scenario>-<UTC time>)");
+  sub->add_option("--duration", *duration, "shorten every run to this sim time [s] (written into the per-run scenarios)");
+  sub->add_option("--require", *require,
+                  "comma-separated metrics a passing run must have (detumble_end_s, nominal_entry_s, ape_sunlit_deg, "
+                  "ape_eclipse_deg, ake_sunlit_deg, ake_eclipse_deg); default none");
+  sub->add_option("--keep", *keep, "keep truth.csv and bus.log of: all, failed (default) or none of the runs")->capture_default_str();
+  sub->add_option("--clock", o->pool.clock, "pacing of the runs: lockstep (reproducible), scaled:K or realtime")->capture_default_str();
+  sub->add_option("--plantd", o->pool.plantdPath, "adcs-plantd executable (default: next to adcs-bench)");
+  sub->add_option("--fsw", o->pool.fswPath, "adcs-fsw executable (default: next to adcs-bench)");
+  sub->add_option("--bench", o->pool.benchExe, "adcs-bench executable for the runs (default: this one)");
+  sub->add_flag("--quiet", o->quiet, "no progress bar and no summary (campaign.json is still written)");
+  return [o, keep, require, duration]() {
+    if (*duration != 0.0) o->duration_s = *duration;
+    if (*keep == "all") {
+      o->keep = KeepFiles::All;
+    } else if (*keep == "failed") {
+      o->keep = KeepFiles::Failed;
+    } else if (*keep == "none") {
+      o->keep = KeepFiles::None;
+    } else {
+      std::fprintf(stderr, "adcs-bench campaign: --keep %s: expected all, failed or none\n", keep->c_str());
+      return 2;
+    }
+    o->require.clear();
+    std::string cur;
+    for (const char c : *require + ",") {
+      if (c == ',') {
+        if (!cur.empty() && cur != "none") o->require.push_back(cur);
+        cur.clear();
+      } else if (c != ' ') {
+        cur += c;
+      }
+    }
+    if (o->pool.jobs < 1) {
+      std::fprintf(stderr, "adcs-bench campaign: --jobs must be >= 1\n");
+      return 2;
+    }
+    return runCampaign(*o);
+  };
+}
+
+}  // namespace adcs::bench::campaign
