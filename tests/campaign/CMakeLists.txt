@@ -5,3 +5,14 @@ target_compile_definitions(test_campaign_units PRIVATE ADCS_SOURCE_DIR="${PROJEC
                            ADCS_SPACECRAFT_DIR="${PROJECT_SOURCE_DIR}/config/spacecraft")
 adcs_set_warnings(test_campaign_units)
 gtest_discover_tests(test_campaign_units PROPERTIES LABELS unit)
+
+# The two subcommands end to end: adcs-bench children running adcs-plantd + adcs-fsw over UDP, lock-step.
+if(TARGET adcs-bench AND TARGET adcs-plantd AND TARGET adcs-fsw)
+  add_executable(test_campaign_tools test_campaign_tools.cpp)
+  target_link_libraries(test_campaign_tools PRIVATE adcs_bench_campaign GTest::gtest_main)
+  target_compile_definitions(test_campaign_tools PRIVATE ADCS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                             ADCS_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/config/scenarios" ADCS_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+  add_dependencies(test_campaign_tools adcs-bench adcs-plantd adcs-fsw)
+  adcs_set_warnings(test_campaign_tools)
+  gtest_discover_tests(test_campaign_tools PROPERTIES LABELS integration TIMEOUT 300)
+endif()

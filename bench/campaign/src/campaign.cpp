@@ -58,6 +58,18 @@ std::string reproduceLine(const RunRecord& r, const PoolOptions& pool) {
          (pool.fswPath.empty() ? "" : " --fsw " + pool.fswPath) + (pool.plantdPath.empty() ? "" : " --plantd " + pool.plantdPath);
 }
 
+// The harness's own first line (what failed) and the last line of the child's log it quoted (why).
+std::string harnessLogSummary(const std::string& logPath) {
+  std::ifstream in(logPath);
+  std::string first, quoted;
+  for (std::string line; std::getline(in, line);) {
+    if (first.empty() && line.rfind("adcs-bench: ", 0) == 0 && line.find("last lines of") == std::string::npos) first = line.substr(12);
+    if (line.rfind("  | ", 0) == 0) quoted = line.substr(4);
+  }
+  if (quoted.empty()) return first;
+  return first.empty() ? quoted : first + ": " + quoted;
+}
+
 void classify(RunRecord& r, const CampaignOptions& o, const std::vector<int>& required) {
   const std::string metricsPath = (fs::path(r.runDir) / "metrics.json").string();
   if (fs::exists(metricsPath)) {
@@ -70,6 +82,7 @@ void classify(RunRecord& r, const CampaignOptions& o, const std::vector<int>& re
   if (!r.outcome.status.success()) {
     r.reason = fmt::format("adcs-bench run {}", r.outcome.status.describe());
     if (r.metrics && !r.metrics->failure.empty()) r.reason += ": " + r.metrics->failure;
+    if (const auto why = harnessLogSummary(r.outcome.logPath); !why.empty()) r.reason += ": " + why;
     return;
   }
   if (!r.metrics) {
