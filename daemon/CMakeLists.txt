@@ -20,6 +20,7 @@ add_library(adcs_daemon_session STATIC
   src/bus_log.cpp
   src/emulated_nodes.cpp
   src/obc_script.cpp
+  src/plant_fault_log.cpp
   src/plant_session.cpp)
 target_include_directories(adcs_daemon_session PUBLIC include)
 target_link_libraries(adcs_daemon_session PUBLIC adcs_daemon_support adcs_run_config adcs_plant adcs_protocol_codec spdlog::spdlog)

@@ -47,6 +47,7 @@ struct Options {
   std::string busLogPath;
   std::vector<std::string> faultSpecs;  // --fault (docs/reliability.md)
   std::string faultLogPath;
+  std::string plantFaultLogPath;  // default: faults-plant.csv beside --fault-log
   std::string statsPath;
   std::string progressPath;
   double duration_s = 0.0;  // 0: the scenario's
@@ -75,6 +76,7 @@ class Daemon {
   int runPaced();
   void progress(bool force);
   void writeStats(bool completed, const std::string& failure);
+  void writePlantFaultLog();
 
   Options o_;
   d::ClockSpec clock_;
@@ -261,10 +263,24 @@ int Daemon::runPaced() {
   return gStop.load() && !session_.finished() ? kExitStopped : 0;
 }
 
+// The scenario's plant faults with the sim time each became active / ended (docs/reliability.md).
+void Daemon::writePlantFaultLog() {
+  const d::PlantFaultLog& log = session_.faultLog();
+  std::string path = o_.plantFaultLogPath;
+  if (path.empty() && !o_.faultLogPath.empty()) {
+    path = (std::filesystem::path(o_.faultLogPath).parent_path() / "faults-plant.csv").string();
+  }
+  if (path.empty() || !log.anyConfigured()) return;
+  std::ofstream f(path);
+  log.writeCsv(f);
+  if (!f) spdlog::error("cannot write {}", path);
+}
+
 void Daemon::writeStats(bool completed, const std::string& failure) {
   session_.finish();
   truth.flush();
   log_.flush();
+  writePlantFaultLog();
   if (o_.statsPath.empty()) return;
   std::ofstream f(o_.statsPath);
   const auto& nc = session_.nodeCounters();
@@ -364,6 +380,9 @@ int main(int argc, char** argv) {
   app.add_option("--fault", o.faultSpecs, "inject a bus fault, KIND[:key=value,...], repeatable (docs/reliability.md); "
                                           "adds to the scenario's [bus_faults]");
   app.add_option("--fault-log", o.faultLogPath, "record every injected fault here (CSV)");
+  app.add_option("--plant-fault-log", o.plantFaultLogPath,
+                 "record the scenario's sensor/actuator faults (start/end in sim time) here (CSV); default: "
+                 "faults-plant.csv in the directory of --fault-log, written only when the scenario has any");
   app.add_option("--stats", o.statsPath, "write the run's counters here (JSON)");
   app.add_option("--progress", o.progressPath, "keep a one-line progress file here (sim time, wall time, mode)");
   app.add_option("--duration", o.duration_s, "override [run] duration_s (seconds of sim time)");

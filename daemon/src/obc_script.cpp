@@ -1,6 +1,7 @@
 #include "adcs/daemon/obc_script.hpp"
 
 #include <fmt/format.h>
+#include <optional>
 
 #include "adcs/protocol/codec.hpp"
 #include "adcs/protocol/object_dictionary.hpp"
@@ -137,6 +138,27 @@ void ObcScript::poll(std::int64_t now_ns, std::vector<p::CanFrame>& out) {
     if (step.state == p::SdoTransferState::Aborted) {
       finish(false, fmt::format("no answer: {}", sdoAbortText(step.abortCode.value_or(0))));
     }
+  }
+  start(now_ns, out);
+}
+
+void ObcScript::onAdcsRestart(std::int64_t now_ns, std::vector<p::CanFrame>& out) {
+  const double now_s = static_cast<double>(now_ns) * 1e-9;
+  std::optional<std::size_t> lastMode;
+  for (std::size_t i = 0; i < next_; ++i) {
+    const ObcCommand& c = commands_[i];
+    if (c.action == ObcAction::Mode) lastMode = i;
+    if (c.action != ObcAction::UploadTle && c.action != ObcAction::Set) continue;
+    Job j = build(c);
+    j.t_s = now_s;
+    j.what += " (after ADCS restart)";
+    queue_.push_back(std::move(j));
+  }
+  if (lastMode) {
+    Job j = build(commands_[*lastMode]);
+    j.t_s = now_s;
+    j.what += " (after ADCS restart)";
+    queue_.push_back(std::move(j));
   }
   start(now_ns, out);
 }

@@ -10,6 +10,7 @@ namespace p = adcs::protocol;
 
 PlantSession::PlantSession(plant::Plant plant, const ScenarioTables& tables, TruthCsvWriter* truth, bool lockstep)
     : plant_(std::move(plant)),
+      faultLog_(plant_.config()),
       truth_(truth),
       lockstep_(lockstep),
       period_ns_(plant_.config().integration.controlPeriod_ns),
@@ -56,6 +57,7 @@ void PlantSession::openCycle(std::vector<p::CanFrame>& out) {
     applied_ = *carryOver_;  // a late real-time command applies from the start of this period
     carryOver_.reset();
   }
+  faultLog_.onCycle(k_, static_cast<double>(t_ns()) * 1e-9);
   nodes_.openCycle(k_, t_ns(), plant_, out);
   obc_.poll(t_ns(), out);
   // ADCS heartbeat consumer on bus time (docs/running.md): reported once per loss.
@@ -106,6 +108,7 @@ FrameEvent PlantSession::onFrame(const p::CanFrame& frame, std::int64_t offset_n
       if (hb->state == p::NmtState::BootUp && adcs_.heartbeatSeen) {
         out.push_back(p::encode(p::NmtCommand{p::NmtCommandSpecifier::Start, static_cast<std::uint8_t>(p::NodeId::Adcs)}));
         ++counters_.adcsRestarts;
+        obc_.onAdcsRestart(t_ns(), out);  // and its configuration again (TLE, parameters, mode)
       }
       adcs_.heartbeatSeen = true;
       adcs_.nmtState = hb->state;

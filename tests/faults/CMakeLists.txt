@@ -7,7 +7,8 @@ gtest_discover_tests(test_protocol_faults PROPERTIES LABELS unit)
 
 # The closed loop under faults: plant session + flight executive on a simulated clock (fault_loop.hpp).
 if(TARGET adcs_fsw_executive AND TARGET adcs_daemon_session AND TARGET adcs_plant_config)
-  add_executable(test_faults_closed_loop test_faults_closed_loop.cpp ${PROJECT_SOURCE_DIR}/flight/app/src/param_file.cpp)
+  add_executable(test_faults_closed_loop test_faults_closed_loop.cpp test_faults_plant_closed_loop.cpp
+                 ${PROJECT_SOURCE_DIR}/flight/app/src/param_file.cpp)
   target_link_libraries(test_faults_closed_loop PRIVATE adcs_protocol_faults adcs_daemon_session adcs_plant_config
                         adcs_fsw_executive PkgConfig::TOMLPP GTest::gtest_main)
   target_compile_definitions(test_faults_closed_loop PRIVATE ADCS_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/config/scenarios")

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <limits>
 #include <memory>
@@ -35,6 +36,13 @@ namespace f = adcs::protocol::faults;
 
 inline const std::string kScenarios = ADCS_SCENARIO_DIR;
 
+// %.17g, not std::to_string: std::to_string prints "%f", which turned every gain below 5e-7 into 0.
+inline std::string exactDecimal(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
 struct LoopSetup {
   std::string scenario;
   double duration_s = 0.0;             // replaces [run] duration_s (0: keep)
@@ -42,7 +50,8 @@ struct LoopSetup {
   f::FaultPlan fswFaults;              // on what the flight node sends / receives
   std::vector<plant::SensorFault> sensorFaults;  // appended to the scenario's plant faults
   std::function<void(plant::PlantConfig&)> editPlant;
-  int syncLossPeriods = 0;             // 0: the scenario's [bus] sync_loss_periods
+  int syncLossPeriods = 0;             // 0: the scenario's [bus] sync_loss_periods (watchdog stage 1)
+  int syncStandbyPeriods = 0;          // 0: the scenario's [bus] sync_standby_periods (stage 2)
   bool lockstepExecutive = false;      // the executive's lock-step options (relaxed watchdog, long deadline)
 };
 
@@ -62,6 +71,10 @@ struct Step {  // what one control cycle produced, as the bus and the processes 
   bool stepped = false;
   double ape_deg = std::numeric_limits<double>::quiet_NaN();               // truth vs commanded attitude (flight's q_TI) at the cycle start
   double sunFraction = 1.0;
+  double rate_radps = 0.0;            // truth |omega_BI_B| at the cycle start
+  double ake_deg = std::numeric_limits<double>::quiet_NaN();  // truth vs estimated q_BI (estimator running)
+  double dipole_Am2 = 0.0;            // |commanded dipole| of the cycle
+  flight::EstimatorState estimator = flight::EstimatorState::Off;
 };
 
 class FaultLoop {
@@ -84,7 +97,7 @@ class FaultLoop {
       if (!r) throw std::runtime_error(r.error());
     }
     for (const auto& [name, value] : tables_.flight.parameters) {
-      auto r = fsw::applyParameterAssignment(fp, name + "=" + std::to_string(value));
+      auto r = fsw::applyParameterAssignment(fp, name + "=" + exactDecimal(value));
       if (!r) throw std::runtime_error(r.error());
     }
     params_ = fp;
@@ -109,6 +122,8 @@ class FaultLoop {
     eo.lockstep = setup_.lockstepExecutive;  // default: real-time semantics on the simulated clock
     eo.sensorDeadline_ns = static_cast<std::int64_t>(tables_.bus.sensorDeadline_s * 1e9);
     eo.syncLossPeriods = setup_.syncLossPeriods > 0 ? setup_.syncLossPeriods : tables_.bus.syncLossPeriods;
+    eo.syncStandbyPeriods = setup_.syncStandbyPeriods > 0 ? setup_.syncStandbyPeriods : tables_.bus.syncStandbyPeriods;
+    eo.lockstepDeadline_ns = static_cast<std::int64_t>(tables_.bus.lockstepSensorDeadline_s * 1e9);
     eo.heartbeatTimeout_ns = static_cast<std::int64_t>(tables_.bus.heartbeatTimeout_s * 1e9);
     exec_ = std::make_unique<fsw::Executive>(std::move(*core), eo, nullptr);
     std::vector<p::CanFrame> out;
@@ -160,8 +175,16 @@ class FaultLoop {
       const double dot = std::abs(truth.q_BI[0] * o.q_TI.w + truth.q_BI[1] * o.q_TI.x + truth.q_BI[2] * o.q_TI.y +
                                   truth.q_BI[3] * o.q_TI.z);
       st.ape_deg = 2.0 * std::acos(std::min(1.0, dot)) * 180.0 / M_PI;
+      st.estimator = o.estimatorState;
+      if (o.estimatorState == flight::EstimatorState::Running) {
+        const double dk = std::abs(truth.q_BI[0] * o.q_BI.w + truth.q_BI[1] * o.q_BI.x + truth.q_BI[2] * o.q_BI.y +
+                                   truth.q_BI[3] * o.q_BI.z);
+        st.ake_deg = 2.0 * std::acos(std::min(1.0, dk)) * 180.0 / M_PI;
+      }
+      st.dipole_Am2 = o.dipoleCommand_B_Am2.norm();
     }
     st.sunFraction = truth.sunFraction;
+    st.rate_radps = truth.omega_BI_B.norm();
     return st;
   }
 

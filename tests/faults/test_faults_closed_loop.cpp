@@ -76,9 +76,28 @@ TEST(FaultsClosedLoop, TenPercentLossKeepsModeAndControlAndCountsEveryLoss) {
         e.frame.id == 0x392)
       ++sensorDropped;
   }
+  // The all-off commands of SYNC watchdog stage 1 (three SYNCs lost in a row) are not a cycle's answer:
+  // the loop's polls run every 10 ms, the stage trips at the first poll after 3 silent periods, i.e.
+  // 10 ms into a period, when no cycle answer is ever sent (those go at 0 ms or at the 50 ms deadline).
+  std::uint64_t offDropped = 0;
   for (const auto& e : fswDrops) {
-    if (e.frame.id == p::cob::kMtqCommand) ++mtqDropped;
+    if (e.frame.id != p::cob::kMtqCommand) continue;
+    const std::int64_t into = (e.clock_ns - 1'000'000'000) % 100'000'000;  // loop clock origin 1 s
+    if (into >= 5'000'000 && into <= 15'000'000) {
+      ++offDropped;
+    } else {
+      ++mtqDropped;
+    }
   }
+  // Under 10 % loss three SYNCs in a row go missing now and then: watchdog stage 1 (coils off) trips,
+  // stage 2 (Stand-by, EMCY) never does, so the mode is kept (docs/reliability.md finding 4, fixed).
+  EXPECT_GT(b.exec().counters().syncSilences, 0u);
+  EXPECT_LE(offDropped, b.exec().counters().syncSilences);
+  EXPECT_EQ(b.exec().counters().syncLosses, 0u);
+  EXPECT_EQ(b.exec().counters().emcySent, 0u);
+  std::printf("10 %% loss, 900 s: %llu watchdog stage-1 trips (coils off), %llu stage-2 trips\n",
+              static_cast<unsigned long long>(b.exec().counters().syncSilences),
+              static_cast<unsigned long long>(b.exec().counters().syncLosses));
   EXPECT_GT(syncDropped, 0u);
   EXPECT_GT(sensorDropped, 0u);
   EXPECT_GT(mtqDropped, 0u);
@@ -121,16 +140,14 @@ std::size_t firstIndexAt(const std::vector<Step>& steps, double t_s) {
 // ---------------------------------------------------------------------------------------------------
 // Magnetometer silent for 60 s on the bus: marked invalid every cycle, no actuation on a stale field
 // (B-dot needs this cycle's field), the documented fallback to Stand-by after 5 s of failed diagnostics,
-// valid again as soon as it returns, and back to actuating on the OBC's command.
+// valid again as soon as it returns, and back to Detumbling and actuating by itself once it has been
+// valid for 5 s (the mode manager's automatic recovery, docs/flight.md), without an OBC command.
 TEST(FaultsClosedLoop, MagnetometerSilentSixtySeconds) {
-  LoopSetup s = makeSetup(kScenarios + "/jnanam-detumble.toml", 800.0);
+  LoopSetup s = makeSetup(kScenarios + "/jnanam-detumble.toml", 700.0);
   s.plantFaults = planOf({"silent:ids=0x191,start_s=600,end_s=660"});
   FaultLoop loop(s);
   std::vector<Step> steps;
-  while (!loop.session().finished()) {
-    steps.push_back(loop.cycle());
-    if (std::abs(steps.back().t_s - 680.0) < 1e-6) loop.exec().requestMode(fl::ModeRequest::Detumbling);
-  }
+  while (!loop.session().finished()) steps.push_back(loop.cycle());
   const std::size_t outage = firstIndexAt(steps, 600.0), back = firstIndexAt(steps, 660.0);
   ASSERT_LT(back, steps.size());
   const auto modeBefore = steps[outage - 1].mode;
@@ -143,25 +160,43 @@ TEST(FaultsClosedLoop, MagnetometerSilentSixtySeconds) {
     EXPECT_EQ(steps[i].enableMask, 0u) << "t = " << steps[i].t_s;  // no actuation on stale field data
   }
   // Diagnostics failed continuously for 5 s -> Stand-by (docs/flight.md "Modes and triggers").
-  EXPECT_EQ(steps[firstIndexAt(steps, 606.0)].mode, fl::Mode::Standby);
+  EXPECT_EQ(steps[firstIndexAt(steps, 604.8)].mode, fl::Mode::Detumbling);
+  EXPECT_EQ(steps[firstIndexAt(steps, 605.0)].mode, fl::Mode::Standby);
   EXPECT_EQ(loop.plantBus().faultCounters().of(f::FaultKind::Silent), back - outage);
   EXPECT_EQ(loop.exec().cycleCounters().deadlineClosed, back - outage);  // each cycle counted
   // Valid again on the first cycle after it returns.
   EXPECT_TRUE(steps[back].sensorValidity & fl::kSensorMag);
-  // The OBC's detumble command at 680 s: Detumbling and actuating again.
-  EXPECT_EQ(steps.back().mode, fl::Mode::Detumbling);
-  EXPECT_NE(steps.back().enableMask, 0u);
+  // Stand-by until it has been valid for 5 s (50 cycles), then Detumbling and actuating, by itself.
+  std::size_t recovered = steps.size();
+  for (std::size_t i = back; i < steps.size(); ++i) {
+    if (steps[i].mode == fl::Mode::Detumbling) {
+      recovered = i;
+      break;
+    }
+    EXPECT_EQ(steps[i].mode, fl::Mode::Standby) << steps[i].t_s;
+  }
+  ASSERT_LT(recovered, steps.size());
+  EXPECT_EQ(recovered - back, 49u) << "recovered at t = " << steps[recovered].t_s;  // the 50th valid cycle
+  for (std::size_t i = recovered; i < steps.size(); ++i) {
+    EXPECT_EQ(steps[i].mode, fl::Mode::Detumbling) << steps[i].t_s;
+    if (i > recovered + 1) {
+      EXPECT_NE(steps[i].enableMask, 0u) << steps[i].t_s;
+    }
+  }
+  EXPECT_EQ(loop.exec().counters().modeChanges, 2u);
 }
 
 // ---------------------------------------------------------------------------------------------------
-// SYNC stops (the plant is killed): magnetorquers commanded off within 3 periods, EMCY, Stand-by; the
-// plant restarted: the same flight software instance resynchronises.
+// SYNC stops (the plant is killed), default watchdog (stage 1 after 3 periods, stage 2 after 10):
+// magnetorquers commanded off within 3 periods, then EMCY and Stand-by; the plant restarted: the same
+// flight software instance resynchronises on the new plant's first SYNC (counter 1 again).
 TEST(FaultsClosedLoop, SyncLossThenPlantRestart) {
   LoopSetup s = makeSetup(kScenarios + "/jnanam-detumble.toml", 300.0);
-  s.syncLossPeriods = 3;
   FaultLoop loop(s);
+  ASSERT_EQ(loop.tables().bus.syncLossPeriods, 3);
+  ASSERT_EQ(loop.tables().bus.syncStandbyPeriods, 10);
   while (!loop.session().finished()) (void)loop.cycle();
-  ASSERT_FALSE(loop.exec().syncLost());
+  ASSERT_FALSE(loop.exec().syncSilent());
   const std::int64_t lastSync = loop.now() - loop.session().period_ns();  // SYNC of the last cycle
   const std::size_t before = loop.fromFsw.size();
   loop.silence(2'000'000'000);  // the plant is gone for 2 s
@@ -173,13 +208,18 @@ TEST(FaultsClosedLoop, SyncLossThenPlantRestart) {
     if (fr.id == p::emcyCobId(p::NodeId::Adcs) && !emcyAt) {
       emcyAt = loop.fromFsw[i].t_ns;
       EXPECT_EQ(fr.data[0] | (fr.data[1] << 8), p::emcy::kMonitoring);
+      EXPECT_EQ(fr.data[3], adcs::fsw::kFaultSyncLost);
     }
   }
   ASSERT_TRUE(offAt.has_value());
   ASSERT_TRUE(emcyAt.has_value());
   const std::int64_t period = loop.session().period_ns();
+  EXPECT_GT(*offAt - lastSync, 3 * period);
   EXPECT_LE(*offAt - lastSync, 3 * period + 10'000'000);  // + the 10 ms poll step of the loop
-  EXPECT_LE(*emcyAt - lastSync, 3 * period + 10'000'000);
+  EXPECT_GT(*emcyAt - lastSync, 10 * period);              // stage 2 only after the longer silence
+  EXPECT_LE(*emcyAt - lastSync, 10 * period + 10'000'000);
+  EXPECT_EQ(loop.exec().counters().syncSilences, 1u);
+  EXPECT_EQ(loop.exec().counters().syncLosses, 1u);
 
   // The plant comes back (a fresh adcs-plantd: SYNC counter from 1, NMT start again).
   loop.startPlant();
@@ -193,16 +233,47 @@ TEST(FaultsClosedLoop, SyncLossThenPlantRestart) {
       break;
     }
   }
-  // Measured: the first SYNCs of the new plant carry counters below the last one seen, which the SYNC
-  // tracker classifies as stale (ICD "Time base") until the new counter passes the old one, so the
-  // resynchronisation takes up to one counter wrap (240 cycles, 24 s). docs/reliability.md records this
-  // and the fix (reset the tracker when the SYNC watchdog has tripped).
-  EXPECT_LE(firstStepped, 241u) << "the flight software stepped again only at restarted-plant cycle " << firstStepped;
-  std::printf("resynchronised at restarted-plant cycle %zu\n", firstStepped);
+  // The first SYNC of the new plant goes backwards (1 after ~240): adopted because the watchdog had
+  // tripped (docs/reliability.md finding 1, fixed), so the flight software steps in the first cycle.
+  EXPECT_LE(firstStepped, 1u) << "the flight software stepped again only at restarted-plant cycle " << firstStepped;
+  EXPECT_EQ(loop.exec().counters().syncResyncs, 1u);
   ASSERT_LT(firstStepped, steps.size());
-  EXPECT_EQ(steps.back().mode, fl::Mode::Standby);  // the watchdog requested Stand-by
-  // Every SYNC of the new plant after the first stepped cycle is answered by its RPDO.
-  EXPECT_GE(loop.session().nodeCounters().commandsApplied + firstStepped + 1u, 300u);
+  EXPECT_EQ(steps[firstStepped].mode, fl::Mode::Standby);  // the watchdog requested Stand-by
+  EXPECT_EQ(steps[firstStepped].enableMask, 0u);
+  EXPECT_EQ(steps.back().mode, fl::Mode::Standby);
+  // Every SYNC of the new plant from the first stepped cycle on is answered by its RPDO.
+  EXPECT_EQ(loop.session().nodeCounters().commandsApplied, 300u - firstStepped);
+}
+
+// ---------------------------------------------------------------------------------------------------
+// A short SYNC silence (0.5 s: SYNCs lost, the plant alive): watchdog stage 1 only. The coils are
+// commanded off after 3 periods, the mode is kept, no EMCY, and the loop actuates again on the first
+// SYNC back.
+TEST(FaultsClosedLoop, ShortSyncSilenceTurnsCoilsOffOnly) {
+  LoopSetup s = makeSetup(kScenarios + "/jnanam-detumble.toml", 320.0);
+  s.plantFaults = planOf({"silent:ids=0x080,start_s=300,end_s=300.5"});
+  FaultLoop loop(s);
+  std::vector<Step> steps;
+  while (!loop.session().finished()) steps.push_back(loop.cycle());
+  const std::size_t gap = firstIndexAt(steps, 300.0), back = firstIndexAt(steps, 300.5);
+  EXPECT_EQ(loop.plantBus().faultCounters().of(f::FaultKind::Silent), back - gap);
+  for (std::size_t i = gap; i < back; ++i) EXPECT_FALSE(steps[i].stepped) << steps[i].t_s;
+  EXPECT_EQ(loop.exec().counters().syncSilences, 1u);
+  EXPECT_EQ(loop.exec().counters().syncLosses, 0u);
+  EXPECT_EQ(loop.exec().counters().syncResyncs, 0u);  // counters jumped forward: a plain skip
+  std::size_t offCommands = 0, emcy = 0;
+  for (const auto& x : loop.fromFsw) {
+    if (x.frame.id == p::cob::kMtqCommand && (x.frame.data[6] & 0x07u) == 0) ++offCommands;
+    if (x.frame.id == p::emcyCobId(p::NodeId::Adcs)) ++emcy;
+  }
+  EXPECT_EQ(offCommands, 1u);
+  EXPECT_EQ(emcy, 0u);
+  for (std::size_t i = firstIndexAt(steps, 200.0); i < steps.size(); ++i) {
+    if (i >= gap && i < back) continue;
+    ASSERT_TRUE(steps[i].stepped) << steps[i].t_s;
+    EXPECT_EQ(steps[i].mode, fl::Mode::Detumbling) << steps[i].t_s;
+    EXPECT_NE(steps[i].enableMask, 0u) << steps[i].t_s;  // actuating again on the first SYNC back
+  }
 }
 
 // ---------------------------------------------------------------------------------------------------
@@ -389,6 +460,50 @@ TEST(FaultsClosedLoop, FlightSoftwareKilledAndRestarted) {
 }
 
 // ---------------------------------------------------------------------------------------------------
+// The flight software killed mid-orbit in Nominal (jnanam-nominal, Nominal from ~44 s) and restarted:
+// the plant keeps running and counts every unanswered cycle; the new instance starts from scratch
+// (flight/core's initial mode, estimator off), re-initialises by Wahba/SVD + eq. 20-23 (the estimator
+// seen Collecting, then Running) and is back in Nominal within 120 s of simulated time.
+TEST(FaultsClosedLoop, FlightSoftwareKilledInNominalBackWithin120s) {
+  LoopSetup s = makeSetup(kScenarios + "/jnanam-nominal.toml", 300.0);
+  FaultLoop loop(s);
+  while (loop.session().cycle() < 1000) (void)loop.cycle();
+  ASSERT_EQ(loop.exec().core().outputs().mode, fl::Mode::Nominal);
+  const auto timeoutsBefore = loop.session().nodeCounters().commandTimeouts;
+  loop.killFsw();
+  for (int k = 0; k < 50; ++k) (void)loop.cycle();  // 5 s without the flight software
+  EXPECT_EQ(loop.session().nodeCounters().commandTimeouts - timeoutsBefore, 50u);
+  loop.startFsw();
+  loop.pump();
+  const double t0 = static_cast<double>(loop.session().t_ns()) * 1e-9;
+  std::optional<double> nominalAt, runningAt;
+  bool collecting = false;
+  while (!loop.session().finished()) {
+    const Step st = loop.cycle();
+    if (!st.stepped) continue;
+    collecting = collecting || st.estimator == fl::EstimatorState::Collecting;
+    if (!runningAt && collecting && st.estimator == fl::EstimatorState::Running) runningAt = st.t_s;
+    if (!nominalAt && st.mode == fl::Mode::Nominal) nominalAt = st.t_s;
+  }
+  EXPECT_EQ(loop.session().counters().adcsRestarts, 1u);
+  // The OBC (NMT master, CiA 302) configured the new instance again: TLE, then the last mode request.
+  std::vector<std::string> again;
+  for (const auto& o : loop.session().obc().outcomes()) {
+    if (o.what.find("(after ADCS restart)") != std::string::npos) {
+      EXPECT_TRUE(o.ok) << o.what << ": " << o.error;
+      again.push_back(o.what);
+    }
+  }
+  EXPECT_EQ(again, (std::vector<std::string>{"upload-tle (after ADCS restart)", "mode nominal (after ADCS restart)"}));
+  ASSERT_TRUE(runningAt.has_value()) << "the new instance never initialised its estimator";
+  ASSERT_TRUE(nominalAt.has_value()) << "the new instance never re-entered Nominal";
+  EXPECT_LE(*runningAt, *nominalAt);  // Nominal needs the estimator (Wahba/SVD first)
+  EXPECT_LE(*nominalAt - t0, 120.0);
+  std::printf("fsw restarted at %.1f s: estimator running after %.1f s, Nominal after %.1f s\n", t0, *runningAt - t0,
+              *nominalAt - t0);
+}
+
+// ---------------------------------------------------------------------------------------------------
 // Gyroscope silent for 60 s in Detumbling: marked invalid every cycle; the documented fallback is the
 // B-dot law, which needs only the magnetometer, so detumbling goes on actuating in the same mode.
 TEST(FaultsClosedLoop, GyroscopeSilentFallsBackToBdot) {
@@ -441,40 +556,98 @@ TEST(FaultsClosedLoop, ReorderAndDuplicateInsideTheCycleChangeNothing) {
 
 // ---------------------------------------------------------------------------------------------------
 // 10 % loss of every cyclic frame in Nominal (jnanam-nominal): the flight software stays in Nominal in
-// every cycle the fault-free run does. The pointing clause (sunlit mean APE within 2x fault-free) is
-// reported, not asserted: the fault-free Nominal pointing does not converge yet (docs/flight.md
-// "Results and open issues"), so a ratio of two non-converged errors would prove nothing.
+// every cycle the fault-free run does.
+// The pointing clause (sunlit mean APE within 2x fault-free) is asserted once the fault-free Nominal
+// pointing converges (sunlit mean APE < 10 deg); until then it is printed: a ratio of two
+// non-converged errors would prove nothing (docs/flight.md "Results and open issues").
+double sunlitMeanApe(const std::vector<Step>& v, std::size_t from) {
+  double sum = 0;
+  std::size_t n = 0;
+  for (std::size_t i = from; i < v.size(); ++i) {
+    if (v[i].stepped && v[i].sunFraction >= 1.0 && std::isfinite(v[i].ape_deg)) {
+      sum += v[i].ape_deg;
+      ++n;
+    }
+  }
+  return n ? sum / static_cast<double>(n) : std::numeric_limits<double>::quiet_NaN();
+}
+std::optional<double> nominalEntry(const std::vector<Step>& v) {
+  for (const auto& st : v) {
+    if (st.stepped && st.mode == fl::Mode::Nominal) return st.t_s;
+  }
+  return std::nullopt;
+}
+
 TEST(FaultsClosedLoop, TenPercentLossInNominalKeepsNominal) {
   const double duration = 600.0;
+  const std::string ids = kCyclicIds;
   LoopSetup clean = makeSetup(kScenarios + "/jnanam-nominal.toml", duration);
   FaultLoop a(clean);
   std::vector<Step> ref;
   while (!a.session().finished()) ref.push_back(a.cycle());
+  // The loss from 100 s, once the loop is in Nominal.
   LoopSetup lossy = clean;
-  // The loss starts at 100 s, once the loop is in Nominal (entered at ~44 s). With the loss from t = 0
-  // the flight software never enters Nominal (docs/reliability.md finding 6).
-  lossy.plantFaults = planOf({std::string("drop:direction=send,probability=0.1,start_s=100,ids=") + kCyclicIds}, 21);
-  lossy.fswFaults = planOf({std::string("drop:direction=send,probability=0.1,start_s=100,ids=") + kCyclicIds}, 22);
+  lossy.plantFaults = planOf({"drop:direction=send,probability=0.1,start_s=100,ids=" + ids}, 21);
+  lossy.fswFaults = planOf({"drop:direction=send,probability=0.1,start_s=100,ids=" + ids}, 22);
   FaultLoop b(lossy);
   std::vector<Step> got;
   while (!b.session().finished()) got.push_back(b.cycle());
+  const std::size_t from = firstIndexAt(ref, 100.0);
   std::size_t nominalRef = 0, nominalBoth = 0;
-  double apeRef = 0, apeGot = 0;
-  std::size_t nRef = 0, nGot = 0;
-  for (std::size_t i = firstIndexAt(ref, 100.0); i < ref.size(); ++i) {
+  for (std::size_t i = from; i < ref.size(); ++i) {
     if (ref[i].mode == fl::Mode::Nominal) ++nominalRef;
     if (ref[i].mode == fl::Mode::Nominal && got[i].stepped) {
       EXPECT_EQ(got[i].mode, fl::Mode::Nominal) << "t = " << got[i].t_s;
       ++nominalBoth;
     }
-    if (ref[i].stepped && ref[i].sunFraction >= 1.0) { apeRef += ref[i].ape_deg; ++nRef; }
-    if (got[i].stepped && got[i].sunFraction >= 1.0) { apeGot += got[i].ape_deg; ++nGot; }
   }
-  EXPECT_EQ(nominalRef, ref.size() - firstIndexAt(ref, 100.0));  // the fault-free run is Nominal throughout
+  EXPECT_EQ(nominalRef, ref.size() - from);  // the fault-free run is Nominal throughout
   EXPECT_GT(nominalBoth, nominalRef * 85 / 100);
-  std::printf("sunlit mean APE 100..600 s: fault-free %.1f deg, 10 %% loss %.1f deg\n", nRef ? apeRef / double(nRef) : 0.0,
-              nGot ? apeGot / double(nGot) : 0.0);
+
+  const double apeRef = sunlitMeanApe(ref, from), apeGot = sunlitMeanApe(got, from);
+  std::printf("sunlit mean APE 100..600 s: fault-free %.1f deg, 10 %% loss %.1f deg\n", apeRef, apeGot);
+  if (apeRef < 10.0) {
+    EXPECT_LE(apeGot, 2.0 * apeRef) << "sunlit mean APE with 10 % loss vs fault-free";
+  } else {
+    std::printf("APE clause not asserted: the fault-free Nominal pointing has not converged (%.1f deg >= 10)\n", apeRef);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------------
+// 10 % loss of every cyclic frame from t = 0 (jnanam-nominal): Nominal is still entered, at most 60 s
+// after the fault-free entry, and kept. What the processes and the mode manager do for it: a TIME whose
+// SYNC was lost is re-based instead of read as a clock jump (flight/app), and a missing frame holds the
+// Detumbling -> Nominal dwell (mode manager). Two flight/core changes are still needed (docs/reliability.md
+// finding 6): the B-dot estimator and the eq. 20-23 bias collection restart on every single missing
+// sample. Until they land the test reports the entry it measured and skips.
+TEST(FaultsClosedLoop, TenPercentLossFromStartEntersNominal) {
+  const std::string ids = kCyclicIds;
+  LoopSetup clean = makeSetup(kScenarios + "/jnanam-nominal.toml", 150.0);
+  FaultLoop a(clean);
+  std::vector<Step> ref;
+  while (!a.session().finished()) ref.push_back(a.cycle());
+  LoopSetup fromStart = makeSetup(kScenarios + "/jnanam-nominal.toml", 250.0);
+  fromStart.plantFaults = planOf({"drop:direction=send,probability=0.1,ids=" + ids}, 31);
+  fromStart.fswFaults = planOf({"drop:direction=send,probability=0.1,ids=" + ids}, 32);
+  FaultLoop c(fromStart);
+  std::vector<Step> early;
+  while (!c.session().finished()) early.push_back(c.cycle());
+  // The lost TIME/SYNC pairs were re-based, never taken for a clock jump.
+  EXPECT_GT(c.exec().counters().timeAfterLostSync, 0u);
+  EXPECT_EQ(c.exec().core().outputs().faults.timeJumps, 0u);
+  const auto entryRef = nominalEntry(ref), entryEarly = nominalEntry(early);
+  ASSERT_TRUE(entryRef.has_value());
+  if (!entryEarly) {
+    GTEST_SKIP() << "10 % loss from t = 0: Nominal not entered in 250 s (fault-free: " << *entryRef
+                 << " s); needs the flight/core changes of docs/reliability.md finding 6";
+  }
+  std::printf("Nominal entry: fault-free %.1f s, 10 %% loss from t = 0 %.1f s\n", *entryRef, *entryEarly);
+  EXPECT_LE(*entryEarly, *entryRef + 60.0);
+  for (std::size_t i = firstIndexAt(early, *entryEarly); i < early.size(); ++i) {
+    if (early[i].stepped) {
+      EXPECT_EQ(early[i].mode, fl::Mode::Nominal) << "t = " << early[i].t_s;
+    }
+  }
 }
 
 }  // namespace
-

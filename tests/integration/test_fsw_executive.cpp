@@ -62,18 +62,44 @@ TEST(FswCycleCollector, DuplicatePdoKeepsTheFirst) {
   EXPECT_EQ(c.counters().duplicatePdos, 1u);
 }
 
-TEST(FswSyncWatchdog, TripsOnceAfterTimeoutAndRearmsOnSync) {
-  SyncWatchdog w(500);
-  EXPECT_FALSE(w.check(10'000));  // never armed before the first SYNC
+TEST(FswSyncWatchdog, TwoStagesTripOnceEachAndRearmOnSync) {
+  SyncWatchdog w(300, 1000);  // stage 1 after 300, stage 2 after 1000
+  EXPECT_FALSE(w.check(10'000).silent);  // never armed before the first SYNC
   w.onSync(0);
-  EXPECT_FALSE(w.check(500));
-  EXPECT_TRUE(w.check(501));
-  EXPECT_FALSE(w.check(900));  // only once
-  EXPECT_TRUE(w.lost());
-  w.onSync(1000);
+  EXPECT_EQ(w.nextCheck_ns(), 301);
+  auto e = w.check(300);
+  EXPECT_FALSE(e.silent || e.lost);
+  e = w.check(301);
+  EXPECT_TRUE(e.silent);
+  EXPECT_FALSE(e.lost);
+  EXPECT_TRUE(w.silent());
   EXPECT_FALSE(w.lost());
-  EXPECT_TRUE(w.check(1501));
-  EXPECT_EQ(w.trips(), 2u);
+  EXPECT_EQ(w.nextCheck_ns(), 1001);
+  EXPECT_FALSE(w.check(900).silent);  // stage 1 only once
+  e = w.check(1001);
+  EXPECT_FALSE(e.silent);
+  EXPECT_TRUE(e.lost);
+  EXPECT_FALSE(w.check(5000).lost);  // stage 2 only once
+  EXPECT_FALSE(w.nextCheck_ns().has_value());
+  w.onSync(6000);  // the next SYNC re-arms both stages
+  EXPECT_FALSE(w.silent());
+  EXPECT_FALSE(w.lost());
+  // A short silence (SYNCs lost at random) trips stage 1 only.
+  EXPECT_TRUE(w.check(6400).silent);
+  w.onSync(6450);
+  const auto e2 = w.check(6700);
+  EXPECT_FALSE(e2.silent || e2.lost);
+  EXPECT_EQ(w.silences(), 2u);
+  EXPECT_EQ(w.trips(), 1u);
+}
+
+TEST(FswSyncWatchdog, CoincidentStagesTripTogether) {
+  SyncWatchdog w(500, 200);  // stage 2 never before stage 1 (lock-step: both the same wall time)
+  w.onSync(0);
+  const auto e = w.check(501);
+  EXPECT_TRUE(e.silent);
+  EXPECT_TRUE(e.lost);
+  EXPECT_EQ(w.timeout_ns(), 500);
 }
 
 TEST(FswHeartbeatMonitor, LostAndRegainedTransitions) {

@@ -191,8 +191,8 @@ tl::expected<void, ScenarioError> parseObc(const Ctx& c, const toml::table& t, O
 tl::expected<void, ScenarioError> parseBus(const Ctx& c, const toml::table& t, BusTable& b) {
   if (auto ok = onlyKeys(c, t, "bus.",
                          {"lockstep_timeout_s", "lockstep_timeout_policy", "compute_latency_s",
-                          "sensor_deadline_s", "sync_loss_periods", "lockstep_sync_loss_s",
-                          "heartbeat_timeout_s", "miss_threshold_s"});
+                          "sensor_deadline_s", "sync_loss_periods", "sync_standby_periods", "lockstep_sync_loss_s",
+                          "lockstep_sensor_deadline_s", "heartbeat_timeout_s", "miss_threshold_s"});
       !ok)
     return ok;
   const auto positive = [&](std::string_view key, double& out, double maxValue) -> tl::expected<void, ScenarioError> {
@@ -208,6 +208,7 @@ tl::expected<void, ScenarioError> parseBus(const Ctx& c, const toml::table& t, B
   if (auto r = positive("lockstep_timeout_s", b.lockstepTimeout_s, 600.0); !r) return r;
   if (auto r = positive("sensor_deadline_s", b.sensorDeadline_s, 0.1); !r) return r;
   if (auto r = positive("lockstep_sync_loss_s", b.lockstepSyncLoss_s, 3600.0); !r) return r;
+  if (auto r = positive("lockstep_sensor_deadline_s", b.lockstepSensorDeadline_s, 60.0); !r) return r;
   if (auto r = positive("heartbeat_timeout_s", b.heartbeatTimeout_s, 60.0); !r) return r;
   if (auto r = positive("miss_threshold_s", b.missThreshold_s, 0.1); !r) return r;
   ADCS_TRY(lat, number(c, t, "bus.", "compute_latency_s"));
@@ -221,6 +222,14 @@ tl::expected<void, ScenarioError> parseBus(const Ctx& c, const toml::table& t, B
       return Err(c.error("bus.sync_loss_periods", "must be a whole number in [2, 1000]"));
     b.syncLossPeriods = static_cast<int>(*periods);
   }
+  ADCS_TRY(standby, number(c, t, "bus.", "sync_standby_periods"));
+  if (standby) {
+    if (*standby < 2.0 || *standby > 10000.0 || std::floor(*standby) != *standby)
+      return Err(c.error("bus.sync_standby_periods", "must be a whole number in [2, 10000]"));
+    b.syncStandbyPeriods = static_cast<int>(*standby);
+  }
+  if (b.syncStandbyPeriods < b.syncLossPeriods)
+    return Err(c.error("bus.sync_standby_periods", "must not be below bus.sync_loss_periods"));
   ADCS_TRY(pol, string(c, t, "bus.", "lockstep_timeout_policy"));
   if (pol) {
     if (*pol == "abort") {

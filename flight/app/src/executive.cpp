@@ -15,6 +15,8 @@ namespace f = adcs::flight;
 
 namespace {
 constexpr std::int64_t kNsPerS = 1'000'000'000;
+// A TIME frame up to this many periods ahead, outside an open cycle, is one whose SYNC was lost.
+constexpr std::int64_t kMaxLostSyncsForTime = 10;
 
 // OD parameter entries bound to flight parameters: physical OD value * factor = flight value
 // (docs/running.md "Object dictionary binding"). bdotGain: the ICD carries the seed's gain (field in nT),
@@ -223,7 +225,11 @@ Executive::Executive(f::FlightCore core, ExecutiveOptions options, ExecutiveLog 
       collector_(kAllSensorPdos, options.lockstep ? options.lockstepDeadline_ns
                                                   : static_cast<std::int64_t>(static_cast<double>(options.sensorDeadline_ns) / options.scale)),
       syncWatchdog_(options.lockstep ? options.lockstepSyncLoss_ns
-                                     : static_cast<std::int64_t>(static_cast<double>(options.syncLossPeriods * options.period_ns) / options.scale)),
+                                     : static_cast<std::int64_t>(static_cast<double>(options.syncLossPeriods) *
+                                                                 static_cast<double>(options.period_ns) / options.scale),
+                    options.lockstep ? options.lockstepSyncLoss_ns
+                                     : static_cast<std::int64_t>(static_cast<double>(options.syncStandbyPeriods) *
+                                                                 static_cast<double>(options.period_ns) / options.scale)),
       heartbeats_(options.heartbeatTimeout_ns) {
   od_ = new AdcsOdHandler(*this);
   sdo_.emplace(p::NodeId::Adcs, p::adcsObjectDictionary(), *od_);
@@ -250,8 +256,8 @@ void Executive::boot(std::int64_t now_ns, std::vector<p::CanFrame>& out) {
   out.push_back(p::encode(p::Heartbeat{p::NodeId::Adcs, p::NmtState::BootUp}));
   nmt_ = p::NmtState::PreOperational;
   if (options_.lockstep) {
-    log(0, fmt::format("lock-step: SYNC watchdog relaxed to {:.1f} s of wall time (the plant may pause), "
-                       "sensor deadline {:.1f} s",
+    log(0, fmt::format("lock-step: both SYNC watchdog stages relaxed to {:.1f} s of wall time (the plant may "
+                       "pause), sensor deadline {:.2f} s",
                        static_cast<double>(options_.lockstepSyncLoss_ns) * 1e-9,
                        static_cast<double>(options_.lockstepDeadline_ns) * 1e-9));
   }
@@ -304,7 +310,18 @@ void Executive::emcy(std::uint16_t code, std::uint8_t reg, std::uint8_t fault, s
 }
 
 void Executive::onSync(std::uint8_t counter, std::int64_t now_ns, std::vector<p::CanFrame>& out) {
-  const p::SyncCheck check = syncTracker_.onSync(counter);
+  p::SyncCheck check = syncTracker_.onSync(counter);
+  // After a silence of at least watchdog stage 1 a SYNC that goes backwards (or repeats) is a restarted
+  // time master counting from 1 again, not an old frame: adopt it at once instead of waiting up to a
+  // whole counter wrap for it to pass the old one (docs/reliability.md finding 1). A forward jump is
+  // still a plain skip (SYNCs lost on the bus), which keeps the cycle index.
+  if (syncWatchdog_.silent() && (check.event == p::SyncEvent::Stale || check.event == p::SyncEvent::Repeated)) {
+    syncTracker_.reset();
+    check = syncTracker_.onSync(counter);
+    ++counters_.syncResyncs;
+    ++cycleIndex_;  // bus time goes on; the next TIME frame re-bases the mission time
+    log(1, fmt::format("SYNC {} adopted after a silence: time master restarted, resynchronised", counter));
+  }
   switch (check.event) {
     case p::SyncEvent::First: break;
     case p::SyncEvent::InSequence: ++cycleIndex_; break;
@@ -422,15 +439,28 @@ void Executive::onFrame(const p::CanFrame& frame, std::int64_t now_ns, std::vect
   }
   if (const auto* t = std::get_if<p::TimeOfDay>(&*msg)) {
     const std::int64_t utc = p::unixNsFromTimeOfDay(*t);
+    std::uint64_t cycleOfTime = cycleIndex_;  // TIME follows its cycle's SYNC (ICD "Time base")
     if (epochUtc_ns_) {
       const std::int64_t predicted =
           timeUtc_ns_ + (static_cast<std::int64_t>(cycleIndex_) - static_cast<std::int64_t>(timeCycle_)) * options_.period_ns;
-      if (std::abs(utc - predicted) > 5'000'000) timeSetPending_ = true;  // the OBC's clock jumped
+      const std::int64_t diff = utc - predicted;
+      // A TIME whose own SYNC was lost arrives after the last SYNC's cycle has been stepped and reads
+      // n whole periods ahead: it belongs to cycle cycleIndex_ + n (the next SYNC will say so as a skip).
+      // Taking it for a clock jump would restart B-dot, guidance and ephemeris twice per lost SYNC.
+      const std::int64_t n = (diff + options_.period_ns / 2) / options_.period_ns;
+      const std::int64_t residual = diff - n * options_.period_ns;
+      if (diff > options_.period_ns / 2 && n <= kMaxLostSyncsForTime && std::abs(residual) <= 5'000'000 &&
+          !collector_.open()) {
+        cycleOfTime = cycleIndex_ + static_cast<std::uint64_t>(n);
+        ++counters_.timeAfterLostSync;
+      } else if (std::abs(diff) > 5'000'000) {
+        timeSetPending_ = true;  // the OBC's clock jumped
+      }
     } else {
       epochUtc_ns_ = utc;
     }
     timeUtc_ns_ = utc;
-    timeCycle_ = cycleIndex_;
+    timeCycle_ = cycleOfTime;
     return;
   }
   if (const auto* hb = std::get_if<p::Heartbeat>(&*msg)) {
@@ -479,16 +509,24 @@ void Executive::poll(std::int64_t now_ns, std::vector<p::CanFrame>& out) {
     if (auto c = collector_.close(now_ns)) stepCycle(*c, out);
   }
   if (auto r = sdo_->poll(now_ns)) out.push_back(*r);
-  if (syncWatchdog_.check(now_ns)) {
-    ++counters_.syncLosses;
-    coilsInhibited_ = true;
-    pendingModeRequest_ = f::ModeRequest::Standby;
-    log(2, fmt::format("SYNC lost for {:.2f} s of wall time: magnetorquers off, EMCY, Stand-by requested",
-                       static_cast<double>(syncWatchdog_.timeout_ns()) * 1e-9));
-    // Magnetorquers off now: an all-disabled command for the last SYNC (the driver also times out).
+  const SyncWatchdog::Events sw = syncWatchdog_.check(now_ns);
+  if (sw.silent) {
+    // Stage 1: no SYNC for N1 periods. Magnetorquers off now (an all-disabled command for the last SYNC;
+    // the driver also times out); the mode is kept, so random SYNC loss costs nothing but coil time.
+    ++counters_.syncSilences;
     p::MtqCommand off;
     off.syncCounter = lastSync_ == 0 ? std::uint8_t{1} : lastSync_;
     out.push_back(p::encode(off));
+    log(1, fmt::format("no SYNC for {:.2f} s of wall time: magnetorquers commanded off",
+                       static_cast<double>(syncWatchdog_.coilsOffTimeout_ns()) * 1e-9));
+  }
+  if (sw.lost) {
+    // Stage 2: a real outage of the time master. EMCY, Stand-by; no actuation in the first cycle back.
+    ++counters_.syncLosses;
+    coilsInhibited_ = true;
+    pendingModeRequest_ = f::ModeRequest::Standby;
+    log(2, fmt::format("SYNC lost for {:.2f} s of wall time: EMCY, Stand-by requested",
+                       static_cast<double>(syncWatchdog_.timeout_ns()) * 1e-9));
     emcy(p::emcy::kMonitoring, p::emcy::kRegCommunication, kFaultSyncLost, out);
   }
   // Before the first SYNC (and while SYNC is lost) the heartbeat runs on wall time; before the first
@@ -506,7 +544,7 @@ void Executive::poll(std::int64_t now_ns, std::vector<p::CanFrame>& out) {
 std::int64_t Executive::wakeup(std::int64_t now_ns) const {
   std::int64_t next = now_ns + (anySync_ ? 50'000'000 : 20'000'000);
   if (auto d = collector_.deadline_ns()) next = std::min(next, *d);
-  if (anySync_ && !syncWatchdog_.lost()) next = std::min(next, syncWatchdog_.lastSync_ns() + syncWatchdog_.timeout_ns() + 1);
+  if (auto w = syncWatchdog_.nextCheck_ns()) next = std::min(next, *w);
   return std::max(next, now_ns);
 }
 

@@ -52,7 +52,10 @@ void writeStats(const std::string& path, const w::Executive& e, const adcs::prot
   out << fmt::format("  \"frames_received\": {},\n", c.framesReceived);
   out << fmt::format("  \"decode_errors\": {},\n", c.decodeErrors);
   out << fmt::format("  \"sync_errors\": {},\n", c.syncErrors);
+  out << fmt::format("  \"sync_silences\": {},\n", c.syncSilences);
   out << fmt::format("  \"sync_losses\": {},\n", c.syncLosses);
+  out << fmt::format("  \"sync_resyncs\": {},\n", c.syncResyncs);
+  out << fmt::format("  \"time_after_lost_sync\": {},\n", c.timeAfterLostSync);
   out << fmt::format("  \"sensor_heartbeat_losses\": {},\n", c.sensorHeartbeatLosses);
   out << fmt::format("  \"emcy_sent\": {},\n", c.emcySent);
   out << fmt::format("  \"mode_changes\": {},\n", c.modeChanges);
@@ -78,8 +81,10 @@ int main(int argc, char** argv) {
   std::string faultLogPath;
   std::string logLevel = "info";
   double sensorDeadline_s = 0.05;
-  int syncLossPeriods = 5;
+  int syncLossPeriods = 3;
+  int syncStandbyPeriods = 10;
   double lockstepSyncLoss_s = 10.0;
+  double lockstepSensorDeadline_s = 0.5;
   double heartbeatTimeout_s = 3.0;
   std::int64_t spin_us = 0;
   CLI::App app{"adcs-fsw: the ADCS flight software of adcs-hil as a CANopen node (ID 0x10). SYNC-driven: every "
@@ -95,7 +100,13 @@ int main(int argc, char** argv) {
   app.add_option("--fault-log", faultLogPath, "record every injected fault here (CSV)");
   app.add_option("--sensor-deadline", sensorDeadline_s, "real time: step at the latest this long after SYNC [s]")
       ->capture_default_str();
-  app.add_option("--sync-loss-periods", syncLossPeriods, "SYNC watchdog in control periods")->capture_default_str();
+  app.add_option("--sync-loss-periods", syncLossPeriods, "SYNC watchdog stage 1: magnetorquers off after this many "
+                 "silent control periods")->capture_default_str();
+  app.add_option("--sync-standby-periods", syncStandbyPeriods, "SYNC watchdog stage 2: EMCY and Stand-by after this "
+                 "many silent control periods (>= --sync-loss-periods)")->capture_default_str();
+  app.add_option("--lockstep-sensor-deadline", lockstepSensorDeadline_s, "lock-step: step without a PDO still "
+                 "missing this long after SYNC [s wall]; keep it below the plant's lockstep_timeout_s")
+      ->capture_default_str();
   app.add_option("--lockstep-sync-loss", lockstepSyncLoss_s, "lock-step: relaxed SYNC watchdog [s wall]")
       ->capture_default_str();
   app.add_option("--heartbeat-timeout", heartbeatTimeout_s, "sensor-node heartbeat consumer time [s bus]")
@@ -135,13 +146,17 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "adcs-fsw: bad clock '%s': expected realtime, scaled:K or lockstep\n", clock.c_str());
     return kExitUsage;
   }
-  if (!(sensorDeadline_s > 0.0 && sensorDeadline_s <= 0.1) || syncLossPeriods < 2 || !(lockstepSyncLoss_s > 0.0) ||
+  if (!(sensorDeadline_s > 0.0 && sensorDeadline_s <= 0.1) || syncLossPeriods < 2 ||
+      syncStandbyPeriods < syncLossPeriods || !(lockstepSyncLoss_s > 0.0) ||
+      !(lockstepSensorDeadline_s > 0.0 && lockstepSensorDeadline_s <= 60.0) ||
       !(heartbeatTimeout_s > 0.0)) {
     std::fprintf(stderr, "adcs-fsw: watchdog options out of range (see --help)\n");
     return kExitUsage;
   }
   eo.sensorDeadline_ns = static_cast<std::int64_t>(sensorDeadline_s * 1e9);
   eo.syncLossPeriods = syncLossPeriods;
+  eo.syncStandbyPeriods = syncStandbyPeriods;
+  eo.lockstepDeadline_ns = static_cast<std::int64_t>(lockstepSensorDeadline_s * 1e9);
   eo.lockstepSyncLoss_ns = static_cast<std::int64_t>(lockstepSyncLoss_s * 1e9);
   eo.heartbeatTimeout_ns = static_cast<std::int64_t>(heartbeatTimeout_s * 1e9);
 

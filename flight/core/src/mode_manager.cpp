@@ -21,19 +21,44 @@ void ModeManager::enter(Mode m) noexcept {
   rateHighTimer_s_ = 0.0;
   standbyRateTimer_s_ = 0.0;
   diagFailTimer_s_ = 0.0;
+  recoverTimer_s_ = 0.0;
+  healthyTimer_s_ = 0.0;
 }
+
+namespace {
+// One dwell timer step: condition measured true -> advance; measured false -> restart; not measured
+// this cycle (valid == false: the frame is missing or the estimate restarting) -> hold. A lost frame
+// is no evidence against the condition (docs/flight.md "Modes and triggers").
+double dwellStep(double timer, bool valid, bool condition, double dt) noexcept {
+  if (!valid) return timer;
+  return condition ? timer + dt : 0.0;
+}
+}  // namespace
 
 Mode ModeManager::update(const ModeInputs& in, const ModeParameters& p) noexcept {
   changed_ = false;
   const double dt = (in.dt > 0.0 && std::isfinite(in.dt)) ? in.dt : 0.0;
   // Dwell timers use >= dwell so that a zero dwell means "this cycle".
   const auto held = [](double timer, double dwell) { return timer >= dwell - 1e-9; };
+  // The OBC's word replaces any automatic recovery history.
+  if (in.request != ModeRequest::None) recoveries_ = 0;
 
   // (Detumbling / Stand-by / Nominal) -> Safe: battery below threshold, from any mode, immediately.
   if (in.batteryUsable && in.stateOfCharge < p.safeBatteryEnter) {
+    recoverPending_ = false;
     enter(Mode::Safe);
     return mode_;
   }
+  // Detumbling/Nominal -> Stand-by because the diagnostics failed: remember it for the recovery.
+  const auto fallBack = [&] {
+    recoverPending_ = recoveries_ < kAutoRecoveryLimit;
+    enter(Mode::Standby);
+  };
+  // Healthy operation in Detumbling/Nominal: after a long enough stretch the recovery count is forgotten.
+  const auto healthy = [&](bool ok) {
+    healthyTimer_s_ = ok ? healthyTimer_s_ + dt : 0.0;
+    if (held(healthyTimer_s_, kAutoRecoveryForget_s)) recoveries_ = 0;
+  };
   switch (mode_) {
     case Mode::Safe:
       if (in.batteryUsable && in.stateOfCharge > p.safeBatteryExit) enter(Mode::Standby);
@@ -41,11 +66,20 @@ Mode ModeManager::update(const ModeInputs& in, const ModeParameters& p) noexcept
 
     case Mode::Standby: {
       const bool high = in.rateMagnitudeValid && in.rateMagnitude_radps > p.standbyToDetumbleRate_radps;
-      standbyRateTimer_s_ = high ? standbyRateTimer_s_ + dt : 0.0;
+      standbyRateTimer_s_ = dwellStep(standbyRateTimer_s_, in.rateMagnitudeValid, high, dt);
       const bool commanded = in.request == ModeRequest::Detumbling || in.request == ModeRequest::Nominal;
       const bool automatic = p.autoDetumbleFromStandby && high && held(standbyRateTimer_s_, p.standbyToDetumbleDwell_s);
+      if (in.request == ModeRequest::Standby) recoverPending_ = false;  // the OBC wants Stand-by
+      // Automatic recovery: the sensors that failed have passed again for as long as it took to
+      // declare them failed (diagnosticsFailDwell).
+      recoverTimer_s_ = recoverPending_ && in.detumbleDiagnosticsOk ? recoverTimer_s_ + dt : 0.0;
+      const bool recovered = recoverPending_ && held(recoverTimer_s_, p.diagnosticsFailDwell_s);
       // "provided that no fault in detumbling mode has been detected"
-      if ((commanded || automatic) && in.detumbleDiagnosticsOk) enter(Mode::Detumbling);
+      if ((commanded || automatic || recovered) && in.detumbleDiagnosticsOk) {
+        if (recovered && !commanded && !automatic) ++recoveries_;
+        recoverPending_ = false;
+        enter(Mode::Detumbling);
+      }
       break;
     }
 
@@ -56,11 +90,12 @@ Mode ModeManager::update(const ModeInputs& in, const ModeParameters& p) noexcept
       }
       diagFailTimer_s_ = in.detumbleDiagnosticsOk ? 0.0 : diagFailTimer_s_ + dt;
       if (!in.detumbleDiagnosticsOk && held(diagFailTimer_s_, p.diagnosticsFailDwell_s)) {
-        enter(Mode::Standby);
+        fallBack();
         break;
       }
+      healthy(in.detumbleDiagnosticsOk);
       const bool low = in.bdotRateValid && in.bdotRate_B_radps.cwiseAbs().maxCoeff() < p.detumbleToNominalRate_radps;
-      rateLowTimer_s_ = low ? rateLowTimer_s_ + dt : 0.0;
+      rateLowTimer_s_ = dwellStep(rateLowTimer_s_, in.bdotRateValid, low, dt);
       // Diagnostic cross-check (docs/flight.md): eq. 3 sees only the rate normal to b, so a spin about
       // the field line would pass the B-dot test; the bias-corrected gyro (bias of eq. 20-23) must
       // agree that every axis is below the same 0.035 rad/s.
@@ -84,11 +119,12 @@ Mode ModeManager::update(const ModeInputs& in, const ModeParameters& p) noexcept
       }
       diagFailTimer_s_ = in.nominalDiagnosticsOk ? 0.0 : diagFailTimer_s_ + dt;
       if (!in.nominalDiagnosticsOk && held(diagFailTimer_s_, p.diagnosticsFailDwell_s)) {
-        enter(Mode::Standby);
+        fallBack();
         break;
       }
+      healthy(in.nominalDiagnosticsOk);
       const bool high = in.nominalRateValid && in.nominalRate_B_radps.cwiseAbs().maxCoeff() > p.nominalToDetumbleRate_radps;
-      rateHighTimer_s_ = high ? rateHighTimer_s_ + dt : 0.0;
+      rateHighTimer_s_ = dwellStep(rateHighTimer_s_, in.nominalRateValid, high, dt);
       if (high && held(rateHighTimer_s_, p.nominalToDetumbleDwell_s)) enter(Mode::Detumbling);
       break;
     }

@@ -28,6 +28,11 @@ class ObcScript {
 
   // Issues the commands due at sim time now_ns (and continues the running transfer). Appends frames.
   void poll(std::int64_t now_ns, std::vector<protocol::CanFrame>& out);
+  // The ADCS restarted (a boot-up heartbeat after it had been heard; the session has sent NMT start): as
+  // a CiA 302 configuration manager re-configures a booted node, the configuration the script gave it
+  // so far is sent again, in order, from now: every TLE upload and parameter write issued, then the last
+  // mode request (NMT commands are not repeated). Recorded as "... (after ADCS restart)".
+  void onAdcsRestart(std::int64_t now_ns, std::vector<protocol::CanFrame>& out);
   // An SDO response of the ADCS (0x590).
   void onSdoResponse(const protocol::CanFrame& frame, std::int64_t now_ns, std::vector<protocol::CanFrame>& out);
 

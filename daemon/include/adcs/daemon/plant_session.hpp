@@ -17,6 +17,7 @@
 
 #include "adcs/daemon/emulated_nodes.hpp"
 #include "adcs/daemon/obc_script.hpp"
+#include "adcs/daemon/plant_fault_log.hpp"
 #include "adcs/daemon/run_config.hpp"
 #include "adcs/daemon/truth_csv.hpp"
 #include "adcs/plant/plant.hpp"
@@ -30,7 +31,7 @@ struct SessionCounters {
   std::uint64_t decodeErrors = 0;     // frames that are not valid ICD frames
   std::uint64_t adcsEmcy = 0;         // EMCY frames from the ADCS
   std::uint64_t adcsHeartbeatLosses = 0;
-  std::uint64_t adcsRestarts = 0;     // boot-up heartbeats of an ADCS already seen, answered with NMT start
+  std::uint64_t adcsRestarts = 0;     // boot-up heartbeats of an ADCS already seen: NMT start + configuration again
   std::uint64_t lateCommands = 0;     // real time: received after the end of the period (applied next)
 };
 
@@ -77,11 +78,14 @@ class PlantSession {
   const AdcsView& adcs() const { return adcs_; }
   const ObcScript& obc() const { return obc_; }
   bool adcsHeartbeatLost() const { return adcsLost_; }
+  // The plant's sensor/actuator faults as start/end events in sim time (RUN_DIR/faults-plant.csv).
+  const PlantFaultLog& faultLog() const { return faultLog_; }
 
  private:
   void writeTruth();
 
   plant::Plant plant_;
+  PlantFaultLog faultLog_;  // after plant_: built from its configuration
   TruthCsvWriter* truth_;
   bool lockstep_;
   std::int64_t period_ns_;

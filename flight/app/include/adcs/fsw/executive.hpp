@@ -8,8 +8,10 @@
 //    second of bus time) and, last, the magnetorquer RPDO echoing k.
 //  - SDO server for the ADCS object dictionary (mode request, profile, TLE upload, parameters, time).
 //  - NMT: start/stop/pre-operational/reset node/reset communication.
-//  - Watchdogs: SYNC lost for N periods (relaxed to a fixed wall time in lock-step) -> magnetorquers
-//    off, EMCY, Stand-by requested; a sensor node's heartbeat lost -> its sensors invalid. Counted, logged.
+//  - Watchdogs: SYNC silent for N1 periods -> magnetorquers commanded off (nothing else; the next SYNC
+//    re-arms it); silent for N2 > N1 periods -> EMCY, Stand-by requested (both stages relaxed to one fixed
+//    wall time in lock-step). After a silence the next SYNC is adopted whatever its counter (a restarted
+//    time master counts from 1 again). A sensor node's heartbeat lost -> its sensors invalid. Counted, logged.
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -30,8 +32,12 @@ struct ExecutiveOptions {
   bool lockstep = false;
   std::int64_t period_ns = 100'000'000;
   std::int64_t sensorDeadline_ns = 50'000'000;   // real time; lock-step uses lockstepDeadline_ns
-  std::int64_t lockstepDeadline_ns = 2'000'000'000;
-  int syncLossPeriods = 5;
+  // Lock-step: the plant sends a cycle's PDOs right behind its SYNC, so a PDO still missing after this
+  // wall time was lost; well below the plant's [bus] lockstep_timeout_s (2 s), so one lost frame costs
+  // this much wall time and never aborts a lock-step run (docs/reliability.md).
+  std::int64_t lockstepDeadline_ns = 500'000'000;
+  int syncLossPeriods = 3;      // stage 1: coils off (issue 8: "within 3 periods")
+  int syncStandbyPeriods = 10;  // stage 2: EMCY + Stand-by (10 lost SYNCs in a row: p = 1e-10 at 10 % loss)
   double scale = 1.0;                            // scaled:K -> periods are period/K of wall time
   std::int64_t lockstepSyncLoss_ns = 10'000'000'000;
   std::int64_t heartbeatTimeout_ns = 3'000'000'000;  // bus time
@@ -41,7 +47,10 @@ struct ExecutiveCounters {
   std::uint64_t framesReceived = 0;
   std::uint64_t decodeErrors = 0;
   std::uint64_t syncErrors = 0;
-  std::uint64_t syncLosses = 0;
+  std::uint64_t syncSilences = 0;   // watchdog stage 1 (coils commanded off)
+  std::uint64_t syncLosses = 0;     // watchdog stage 2 (EMCY, Stand-by)
+  std::uint64_t syncResyncs = 0;    // SYNC counter adopted after a silence (restarted time master)
+  std::uint64_t timeAfterLostSync = 0;  // TIME frames whose own SYNC was lost (re-based, not a jump)
   std::uint64_t sensorHeartbeatLosses = 0;
   std::uint64_t emcySent = 0;
   std::uint64_t sdoAborts = 0;
@@ -74,7 +83,8 @@ class Executive {
   const flight::FlightCore& core() const { return core_; }
   flight::FlightCore& core() { return core_; }
   protocol::NmtState nmtState() const { return nmt_; }
-  bool syncLost() const { return syncWatchdog_.lost(); }
+  bool syncLost() const { return syncWatchdog_.lost(); }      // stage 2
+  bool syncSilent() const { return syncWatchdog_.silent(); }  // stage 1 (also true in stage 2)
   std::uint8_t lastSync() const { return lastSync_; }
   std::uint64_t cyclesStepped() const { return stepped_; }
 

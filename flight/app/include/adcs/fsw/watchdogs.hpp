@@ -1,45 +1,76 @@
 #pragma once
 // Wall-time and bus-time watchdogs of adcs-fsw (issue 6). They live only in the process, never in
 // flight/core (ARCHITECTURE.md "Time"). The caller passes times in.
-//  - SyncWatchdog: SYNC not seen for N expected periods (wall time) -> trips once; the executive then
-//    turns the magnetorquers off, sends EMCY and requests Stand-by. Re-arms on the next SYNC.
-//    In lock-step the plant may be paused, so the timeout is relaxed to a fixed wall time and says so.
+//  - SyncWatchdog: two stages on wall time. SYNC not seen for N1 expected periods -> the executive
+//    commands the magnetorquers off; for N2 > N1 periods -> EMCY and Stand-by requested. Each stage
+//    trips once per silence and re-arms on the next SYNC. In lock-step the plant may be paused, so both
+//    stages are relaxed to one fixed wall time and the executive says so.
 //  - HeartbeatMonitor: a sensor node's heartbeat (1 Hz) not seen for `timeout` of bus time -> that
 //    node's sensors are invalid until its heartbeat returns. Bus time is the SYNC-derived time
 //    (cycles x period), so lock-step runs are deterministic; in real time it tracks wall time.
 #include <array>
 #include <cstdint>
+#include <optional>
 
 namespace adcs::fsw {
 
 class SyncWatchdog {
  public:
-  explicit SyncWatchdog(std::int64_t timeout_ns) : timeout_ns_(timeout_ns) {}
+  // Two stages (docs/reliability.md "SYNC watchdog"): stage 1 ("silent") after coilsOff_ns without a
+  // SYNC: the magnetorquers are commanded off, nothing else changes, and the next SYNC re-arms it; stage 2
+  // ("lost") after lost_ns (>= coilsOff_ns): a real outage, EMCY and Stand-by. A single threshold cannot
+  // serve both: issue 8 wants the coils off within 3 periods, and under 10 % random loss two or three
+  // SYNCs in a row go missing every few hundred cycles, which must not cost the mode.
+  struct Events {
+    bool silent = false;  // transition into stage 1 this call
+    bool lost = false;    // transition into stage 2 this call
+  };
+  SyncWatchdog(std::int64_t coilsOff_ns, std::int64_t lost_ns)
+      : coilsOff_ns_(coilsOff_ns), lost_ns_(lost_ns < coilsOff_ns ? coilsOff_ns : lost_ns) {}
   void onSync(std::int64_t now_ns) {
     last_ns_ = now_ns;
     seen_ = true;
-    tripped_ = false;
+    silent_ = false;
+    lost_ = false;
   }
-  // Returns true exactly once per loss (the transition into "lost").
-  bool check(std::int64_t now_ns) {
-    if (!seen_ || tripped_) return false;
-    if (now_ns - last_ns_ > timeout_ns_) {
-      tripped_ = true;
-      ++trips_;
-      return true;
+  // Each transition is reported exactly once per silence (both in one call when the stages coincide).
+  Events check(std::int64_t now_ns) {
+    Events e;
+    if (!seen_) return e;
+    const std::int64_t quiet = now_ns - last_ns_;
+    if (!silent_ && quiet > coilsOff_ns_) {
+      silent_ = true;
+      ++silences_;
+      e.silent = true;
     }
-    return false;
+    if (!lost_ && quiet > lost_ns_) {
+      lost_ = true;
+      ++trips_;
+      e.lost = true;
+    }
+    return e;
   }
-  bool lost() const { return tripped_; }
+  bool silent() const { return silent_; }
+  bool lost() const { return lost_; }
+  std::uint64_t silences() const { return silences_; }
   std::uint64_t trips() const { return trips_; }
-  std::int64_t timeout_ns() const { return timeout_ns_; }
+  std::int64_t coilsOffTimeout_ns() const { return coilsOff_ns_; }
+  std::int64_t timeout_ns() const { return lost_ns_; }
   std::int64_t lastSync_ns() const { return last_ns_; }
+  // Wall time of the next transition (nullopt when none is pending).
+  std::optional<std::int64_t> nextCheck_ns() const {
+    if (!seen_ || lost_) return std::nullopt;
+    return last_ns_ + (silent_ ? lost_ns_ : coilsOff_ns_) + 1;
+  }
 
  private:
-  std::int64_t timeout_ns_;
+  std::int64_t coilsOff_ns_;
+  std::int64_t lost_ns_;
   std::int64_t last_ns_ = 0;
   bool seen_ = false;
-  bool tripped_ = false;
+  bool silent_ = false;
+  bool lost_ = false;
+  std::uint64_t silences_ = 0;
   std::uint64_t trips_ = 0;
 };
 

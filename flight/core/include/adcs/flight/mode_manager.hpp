@@ -9,6 +9,15 @@
 //                          and the nominal diagnostics pass (estimator initialised, gyro, orbit, and
 //                          the bias-corrected gyro below 0.035 rad/s on every axis too)
 //   Nominal -> Detumbling  any axis of omega > 0.087 rad/s for nominalToDetumbleDwell, or OBC request
+//   Stand-by -> Detumbling automatic recovery (ours, docs/flight.md): Stand-by entered because the
+//                          diagnostics failed returns to Detumbling once the detumbling diagnostics have
+//                          passed again for diagnosticsFailDwell; Nominal is then re-entered by its own
+//                          trigger. At most kAutoRecoveryLimit times in a row (an intermittent sensor
+//                          must not make the modes oscillate); an OBC request or kAutoRecoveryForget_s of
+//                          healthy operation resets the count. Not after an OBC Stand-by or Safe.
+// Dwell timers: a cycle that measures the condition false restarts the dwell; a cycle without the
+// measurement (frame missing, estimate not ready) holds it (neither advances nor restarts). A gap
+// longer than diagnosticsFailDwell ends in Stand-by anyway, which restarts every timer.
 // Commissioning starts in Stand-by (startInDetumbling = false).
 #include "adcs/flight/attitude.hpp"
 #include "adcs/flight/cycle_io.hpp"
@@ -32,6 +41,10 @@ struct ModeInputs {
   Vec3 nominalRate_B_radps{Vec3::Zero()};  // estimated omega_BI (Nominal -> Detumbling)
 };
 
+// Automatic recovery from a diagnostics fallback (see above).
+inline constexpr int kAutoRecoveryLimit = 3;
+inline constexpr double kAutoRecoveryForget_s = 60.0;
+
 class ModeManager {
  public:
   explicit ModeManager(Mode initial = Mode::Standby) noexcept : mode_(initial) {}
@@ -41,6 +54,10 @@ class ModeManager {
   [[nodiscard]] bool changed() const noexcept { return changed_; }
   /// True while the Detumbling -> Nominal rate condition currently holds (the estimator may start).
   [[nodiscard]] bool detumbleRateConditionMet() const noexcept { return rateLowTimer_s_ > 0.0; }
+  /// Stand-by after failed diagnostics, waiting for the sensors to pass again (automatic recovery).
+  [[nodiscard]] bool recoveryPending() const noexcept { return recoverPending_; }
+  /// Automatic recoveries since the last OBC request or long healthy period.
+  [[nodiscard]] int autoRecoveries() const noexcept { return recoveries_; }
   void reset(Mode initial) noexcept { *this = ModeManager(initial); }
 
  private:
@@ -51,6 +68,10 @@ class ModeManager {
   double rateHighTimer_s_{0.0};
   double standbyRateTimer_s_{0.0};
   double diagFailTimer_s_{0.0};
+  double recoverTimer_s_{0.0};   // Stand-by: detumbling diagnostics passing since
+  double healthyTimer_s_{0.0};   // Detumbling/Nominal: diagnostics passing since
+  bool recoverPending_{false};
+  int recoveries_{0};
 };
 
 const char* modeName(Mode m) noexcept;
