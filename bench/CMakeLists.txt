@@ -29,3 +29,4 @@ if(TARGET adcs_protocol_transport)
   adcs_set_warnings(adcs-obc)
 endif()
 add_subdirectory(campaign)   # adcs-bench campaign / tune (issue 7); links itself into adcs-bench
+add_subdirectory(conformance)  # adcs-bench conformance (issue 7); links itself into adcs-bench

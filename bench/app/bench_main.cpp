@@ -14,6 +14,7 @@
 #include "adcs/bench/run_metrics.hpp"
 #include "adcs/daemon/run_config.hpp"
 #include "adcs/bench/tools/subcommands.hpp"
+#include "adcs/bench/conformance/conformance_tool.hpp"
 #include "adcs/bench/campaign/subcommands.hpp"
 
 int main(int argc, char** argv) {
@@ -37,6 +38,8 @@ int main(int argc, char** argv) {
 
   // metrics, report, busload, replay, timing: one source file per tool in bench/tools.
   adcs::bench::tools::registerToolSubcommands(app);
+  // conformance: bench/conformance (docs/icd.md "Conformance rules").
+  const auto conformance = adcs::bench::conformance::addConformanceCommand(app);
   // campaign, tune: bench/campaign (docs/bench.md "campaign", "tune").
   adcs::bench::campaign::registerCampaignSubcommands(app);
 
@@ -77,6 +80,7 @@ int main(int argc, char** argv) {
       }
     }
   }
+  if (conformance.sub->parsed()) return conformance.run();
   if (auto rc = adcs::bench::tools::runToolSubcommands(app)) return *rc;
   if (auto rc = adcs::bench::campaign::runCampaignSubcommands(app)) return *rc;
   std::fprintf(stderr, "adcs-bench: no subcommand chosen (see --help)\n");

@@ -1,0 +1,59 @@
+#include "check_helpers.hpp"
+
+#include <fmt/format.h>
+
+namespace adcs::bench::conformance::detail {
+namespace p = adcs::protocol;
+
+std::optional<Window> window(const Trace& tr, std::string_view a, std::string_view b) {
+  const auto ta = tr.mark(a);
+  const auto tb = tr.mark(b);
+  if (!ta || !tb) return std::nullopt;
+  return Window{*ta, *tb};
+}
+
+bool isStandardData(const p::CanFrame& f) { return !f.extended && !f.rtr && !f.error; }
+bool isTarget(const TraceFrame& f) { return !f.fromTool; }
+
+std::vector<const TraceFrame*> targetFrames(const Trace& tr, std::uint32_t id) {
+  std::vector<const TraceFrame*> out;
+  for (const auto& f : tr.frames) {
+    if (isTarget(f) && isStandardData(f.frame) && f.frame.id == id) out.push_back(&f);
+  }
+  return out;
+}
+
+std::optional<p::Message> decodeOk(const TraceFrame& f) {
+  auto m = p::decode(f.frame);
+  if (!m) return std::nullopt;
+  return *m;
+}
+
+std::vector<Cycle> cycles(const Trace& tr, bool syncFromTool) {
+  std::vector<Cycle> out;
+  for (const auto& f : tr.frames) {
+    const bool isSync = isStandardData(f.frame) && f.frame.id == p::cob::kSync && f.frame.dlc == 1;
+    if (isSync && f.fromTool == syncFromTool) {
+      if (!out.empty()) out.back().end_ns = f.t_ns;
+      out.push_back(Cycle{f.t_ns, f.frame.data[0], {}, kFar});
+      continue;
+    }
+    if (!out.empty()) out.back().frames.push_back(&f);
+  }
+  return out;
+}
+
+std::vector<const Cycle*> cyclesIn(const std::vector<Cycle>& all, const Window& w) {
+  std::vector<const Cycle*> out;
+  for (const auto& c : all) {
+    if (w.contains(c.t_ns)) out.push_back(&c);
+  }
+  return out;
+}
+
+std::string hex3(std::uint32_t id) { return fmt::format("0x{:03X}", id); }
+std::string ms(std::int64_t ns) { return fmt::format("{:.1f} ms", static_cast<double>(ns) * 1e-6); }
+CheckResult pass(std::string detail) { return {true, std::move(detail)}; }
+CheckResult fail(std::string detail) { return {false, std::move(detail)}; }
+
+}  // namespace adcs::bench::conformance::detail

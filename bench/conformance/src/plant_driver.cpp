@@ -1,0 +1,196 @@
+// The plant suite: the tool plays the ADCS (node 0x10) and scripts
+//   boot-up + pre-operational heartbeats until the OBC's NMT start; operational cycles answered (telemetry,
+//   0x213 echoing SYNC); malformed frames; two SYNCs left unanswered (driver timeout); NMT stop/start of
+//   the BMX160 node; an ADCS restart (boot-up again: the OBC must start it).
+#include <cstdio>
+
+#include "adcs/bench/conformance/driver.hpp"
+#include "adcs/protocol/codec.hpp"
+#include "peer_loop.hpp"
+
+namespace adcs::bench::conformance {
+namespace p = adcs::protocol;
+using detail::PeerLoop;
+using detail::steadyNow_ns;
+
+namespace {
+class PlantDriver {
+ public:
+  PlantDriver(p::transport::Bus& bus, const DriverOptions& o) : o_(o), loop_(bus, trace_) {
+    trace_.target = Target::Plant;
+    trace_.options = o.checks;
+    loop_.tick = [this](std::int64_t now) { return tick(now); };
+    loop_.react = [this](const TraceFrame& f) { react(f); };
+  }
+  Trace run();
+
+ private:
+  std::int64_t tick(std::int64_t now) {
+    if (state_ == p::NmtState::Operational) return now + 1'000'000'000;
+    if (now - lastAnnounce_ >= 100'000'000) {  // like adcs-fsw before its first SYNC: every 100 ms
+      lastAnnounce_ = now;
+      loop_.send(p::encode(p::Heartbeat{p::NodeId::Adcs, state_}));
+    }
+    return lastAnnounce_ + 100'000'000;
+  }
+  void react(const TraceFrame& f);
+  void answer(std::uint8_t k);
+  void bootUp() {
+    loop_.send(p::encode(p::Heartbeat{p::NodeId::Adcs, p::NmtState::BootUp}));
+    state_ = p::NmtState::PreOperational;
+    lastAnnounce_ = steadyNow_ns();
+  }
+  void phase(const char* what) {
+    if (o_.verbose) std::fprintf(stderr, "conformance(plant): %s\n", what);
+  }
+
+  DriverOptions o_;
+  Trace trace_;
+  PeerLoop loop_;
+  p::NmtState state_ = p::NmtState::BootUp;
+  std::int64_t lastAnnounce_ = 0;
+  std::uint64_t syncs_ = 0;
+  int sinceTime_ = -1000;
+  bool skipArmed_ = false;
+  int skipping_ = 0;
+  bool skipDone_ = false;
+  std::uint8_t lastAnswered_ = 0;
+  std::uint8_t currentSync_ = 0;
+  bool badPending_ = false;
+};
+
+void PlantDriver::react(const TraceFrame& f) {
+  if (f.fromTool || f.frame.extended || f.frame.rtr) return;
+  if (f.frame.id == p::cob::kNmt && f.frame.dlc == 2) {
+    const std::uint8_t target = f.frame.data[1];
+    if (target != 0 && target != 0x10) return;
+    switch (f.frame.data[0]) {
+      case 0x01:
+        if (state_ != p::NmtState::Operational) loop_.mark("adcs.started");
+        state_ = p::NmtState::Operational;
+        break;
+      case 0x02: state_ = p::NmtState::Stopped; break;
+      case 0x80: state_ = p::NmtState::PreOperational; break;
+      default: break;
+    }
+    return;
+  }
+  if (f.frame.id == p::cob::kTime) {
+    sinceTime_ = 0;
+    return;
+  }
+  if (f.frame.id != p::cob::kSync || f.frame.dlc != 1) return;
+  ++syncs_;
+  ++sinceTime_;
+  currentSync_ = f.frame.data[0];
+  if (state_ != p::NmtState::Operational) return;
+  // Two unanswered SYNCs right before a whole-second cycle, so the next MTQ status reports the timeout.
+  if (skipArmed_ && skipping_ == 0 && sinceTime_ == 8) {
+    skipping_ = 2;
+    skipArmed_ = false;
+    trace_.values.emplace_back("mtq.lastAnswered", lastAnswered_);
+    trace_.marks.push_back(Mark{"mtq.skip.begin", f.t_ns});
+  }
+  if (skipping_ > 0) {
+    if (--skipping_ == 0) skipDone_ = true;
+    return;
+  }
+  if (skipDone_) {
+    skipDone_ = false;
+    trace_.marks.push_back(Mark{"mtq.skip.end", f.t_ns});
+  }
+  answer(currentSync_);
+}
+
+void PlantDriver::answer(std::uint8_t k) {
+  p::AdcsAttitudeEstimate att;
+  loop_.send(p::encode(att));
+  p::AdcsRateEstimate rate;
+  rate.syncCounter = k;
+  loop_.send(p::encode(rate));
+  p::AdcsGyroBias bias;
+  bias.syncCounter = k;
+  loop_.send(p::encode(bias));
+  p::AdcsAttitudeError err;
+  err.syncCounter = k;
+  loop_.send(p::encode(err));
+  if (syncs_ % 10 == 0) {
+    p::AdcsFaultCounters fc;
+    fc.syncCounter = k;
+    loop_.send(p::encode(fc));
+    loop_.send(p::encode(p::Heartbeat{p::NodeId::Adcs, state_}));
+  }
+  p::MtqCommand cmd;
+  cmd.syncCounter = k;
+  loop_.send(p::encode(cmd));
+  lastAnswered_ = k;
+  if (badPending_) {
+    badPending_ = false;
+    loop_.mark("bad.begin");
+    std::vector<p::CanFrame> bad;
+    p::CanFrame f{};
+    f.id = 0x7E5;
+    f.dlc = 8;
+    bad.push_back(f);
+    f = p::encode(cmd);
+    f.dlc = 7;  // short command
+    bad.push_back(f);
+    f = p::encode(cmd);
+    f.extended = true;  // 29-bit ID aliasing 0x213
+    bad.push_back(f);
+    f = p::encode(cmd);
+    f.rtr = true;
+    bad.push_back(f);
+    f = p::encode(cmd);
+    f.data[0] = 0x20;  // duty x raw 20000 > 10000: out_of_range
+    f.data[1] = 0x4E;
+    bad.push_back(f);
+    for (const auto& b : bad) loop_.send(b);
+    trace_.badFramesSent = static_cast<int>(bad.size());
+    loop_.mark("bad.end");
+  }
+}
+
+Trace PlantDriver::run() {
+  loop_.mark("begin");
+  phase("ADCS boot-up, waiting for the OBC's NMT start");
+  loop_.mark("adcs.bootup");
+  bootUp();
+  const bool started = loop_.runFor(static_cast<std::int64_t>(o_.wait_s * 1e9), [this](const TraceFrame&) { return state_ == p::NmtState::Operational; });
+  if (!started) {
+    trace_.abortReason = "no NMT start from the OBC (is adcs-plantd running on this bus, started after the tool?)";
+    return trace_;
+  }
+  phase("operational");
+  loop_.mark("op.begin");
+  loop_.runFor(1'500'000'000);
+  badPending_ = true;
+  loop_.runFor(1'200'000'000);
+  loop_.mark("op.end");
+  phase("two SYNCs unanswered");
+  skipArmed_ = true;
+  loop_.runFor(1'300'000'000, [this](const TraceFrame&) { return !skipArmed_ && skipping_ == 0 && !skipDone_; });
+  loop_.runFor(1'300'000'000);
+  phase("NMT stop / start of node 0x11");
+  loop_.send(p::encode(p::NmtCommand{p::NmtCommandSpecifier::Stop, 0x11}));
+  loop_.mark("nodes.stop");
+  loop_.runFor(1'300'000'000);
+  loop_.send(p::encode(p::NmtCommand{p::NmtCommandSpecifier::Start, 0x11}));
+  loop_.mark("nodes.start");
+  loop_.runFor(1'200'000'000);
+  phase("ADCS restart");
+  loop_.mark("adcs.restart");
+  bootUp();
+  loop_.runFor(1'000'000'000, [this](const TraceFrame&) { return state_ == p::NmtState::Operational; });
+  loop_.runFor(200'000'000);
+  loop_.mark("end");
+  return trace_;
+}
+}  // namespace
+
+Trace runPlantSuite(p::transport::Bus& bus, const DriverOptions& options) {
+  PlantDriver d(bus, options);
+  return d.run();
+}
+
+}  // namespace adcs::bench::conformance

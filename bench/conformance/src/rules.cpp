@@ -1,0 +1,115 @@
+// The rule table (stable IDs; docs/icd.md "Conformance rules" lists the same) and its evaluation.
+#include "adcs/bench/conformance/rules.hpp"
+
+#include <array>
+
+#include "checks.hpp"
+
+namespace adcs::bench::conformance {
+namespace c = checks;
+
+namespace {
+constexpr bool F = true, P = true, N = false;
+// clang-format off
+constexpr std::array kRules{
+    Rule{"ICD-001", F, P, "COB-IDs and DLCs", "COB-ID map; Conventions (fixed DLC, 11-bit data frames)", c::idsAndDlc},
+    Rule{"ICD-002", F, P, "value ranges and reserved codes", "Conventions (reserved values rejected); Messages", c::valueRanges},
+    Rule{"ICD-003", F, P, "heartbeat period", "Nodes (heartbeat 1000 ms = OD 0x1017)", c::heartbeatPeriod},
+    Rule{"ICD-004", F, P, "boot-up message", "Nodes (state 0x00 once after reset); CiA 301 boot-up", c::bootUp},
+    Rule{"ICD-005", F, P, "PDOs only in Operational", "Nodes (NMT); CiA 301 NMT state machine", c::pdosOnlyOperational},
+    Rule{"ICD-006", F, P, "heartbeat reports the NMT state", "Nodes (0x04 stopped, 0x05 operational, 0x7F pre-operational)", c::heartbeatState},
+    Rule{"ICD-007", F, P, "malformed and unknown frames ignored and counted", "Conventions; COB-ID map (unknown_id); OD 0x2210:6 canErrors", c::malformedIgnored},
+    Rule{"ICD-008", F, P, "NMT addressed to another node", "Nodes (NMT byte 1 = target node ID, 0 = all)", c::nmtAddressing},
+    Rule{"ICD-010", F, N, "magnetorquer command echoes SYNC", "Time base and cycle association; 0x213 byte 7", c::syncEcho},
+    Rule{"ICD-011", F, N, "telemetry carries the cycle's SYNC counter", "Time base and cycle association; 0x190 before 0x290", c::telemetryCycle},
+    Rule{"ICD-012", F, N, "response deadline after SYNC", "Time base; docs/running.md sensor deadline (50 ms)", c::responseDeadline},
+    Rule{"ICD-013", F, N, "telemetry periods (10 Hz, 1 Hz)", "Bus load table (rates)", c::telemetryPeriods},
+    Rule{"ICD-014", F, N, "EMCY on SYNC loss", "Emergency (0x8000, fault 0x01); docs/running.md watchdogs", c::emcySyncLoss},
+    Rule{"ICD-015", F, N, "SDO expedited upload", "SDO (expedited, CiA 301)", c::sdoProbes},
+    Rule{"ICD-016", F, N, "SDO expedited download", "SDO (expedited, CiA 301)", c::sdoProbes},
+    Rule{"ICD-017", F, N, "TLE upload accepted (segmented download)", "TLE upload (0x3100 sub 1, sub 3 epoch)", c::sdoProbes},
+    Rule{"ICD-018", F, N, "SDO segmented upload", "TLE upload (0x3100 sub 2 reads the active pair)", c::sdoProbes},
+    Rule{"ICD-019", F, N, "TLE upload rejected", "TLE upload (abort 0x06090030, active TLE untouched)", c::sdoProbes},
+    Rule{"ICD-020", F, N, "abort 0x06020000 object does not exist", "SDO abort codes", c::sdoProbes},
+    Rule{"ICD-021", F, N, "abort 0x06090011 sub-index does not exist", "SDO abort codes", c::sdoProbes},
+    Rule{"ICD-022", F, N, "abort 0x06010002 write to a read-only object", "SDO abort codes", c::sdoProbes},
+    Rule{"ICD-023", F, N, "abort 0x06010001 read of a write-only object", "SDO abort codes", c::sdoProbes},
+    Rule{"ICD-024", F, N, "abort 0x06070010 length mismatch", "SDO abort codes (> 4 bytes expedited)", c::sdoProbes},
+    Rule{"ICD-025", F, N, "abort 0x06070012 length too high", "SDO abort codes", c::sdoProbes},
+    Rule{"ICD-026", F, N, "abort 0x06070013 length too low", "SDO abort codes", c::sdoProbes},
+    Rule{"ICD-027", F, N, "abort 0x06090031 value too high", "SDO abort codes; Object dictionary ranges", c::sdoProbes},
+    Rule{"ICD-028", F, N, "abort 0x06090032 value too low", "SDO abort codes; Object dictionary ranges", c::sdoProbes},
+    Rule{"ICD-029", F, N, "abort 0x05040001 command specifier not valid", "SDO (block transfer not supported)", c::sdoProbes},
+    Rule{"ICD-030", F, N, "abort 0x05030000 toggle bit not alternated", "SDO abort codes", c::sdoProbes},
+    Rule{"ICD-031", F, N, "abort 0x05040000 SDO protocol timed out", "SDO (transfer timeout 1 s)", c::sdoProbes},
+    Rule{"ICD-032", F, N, "abort 0x08000022 mode request refused", "SDO abort codes; docs/running.md (Safe is the battery's decision)", c::sdoProbes},
+    Rule{"ICD-033", F, N, "SDO in Pre-operational, none in Stopped", "CiA 301 NMT state machine (SDO in pre-op/op only)", c::sdoProbes},
+    Rule{"ICD-034", F, N, "TLE epoch readable (0x3100:3)", "TLE upload (sub 3 its epoch); Object dictionary (ro)", c::sdoProbes},
+    Rule{"ICD-040", N, P, "SYNC counter sequence", "Time base (1..240, overflow 240, 0 never sent)", c::syncSequence},
+    Rule{"ICD-041", N, P, "SYNC period", "Time base (SYNC every 100 ms)", c::syncPeriod},
+    Rule{"ICD-042", N, P, "TIME once per second", "Time base (TIME once per second); docs/running.md frame order", c::timeOfDay},
+    Rule{"ICD-043", N, P, "sensor PDOs of every cycle", "Messages 0x191/0x291/0x391/0x192..0x392 (10 Hz, SYNC counter)", c::sensorPdos},
+    Rule{"ICD-044", N, P, "1 Hz PDOs (GNSS, battery, MTQ status)", "Messages 0x194..0x394, 0x492, 0x193 (1 Hz)", c::slowPdos},
+    Rule{"ICD-045", N, P, "NMT start for the booted ADCS", "Nodes (OBC is NMT master)", c::nmtStartAfterBootUp},
+    Rule{"ICD-046", N, P, "magnetorquer command timeout", "0x193 MtqStatus bit 3; Emergency 0x8250", c::mtqCommandTimeout},
+};
+// clang-format on
+}  // namespace
+
+std::string_view toString(Target t) { return t == Target::Fsw ? "fsw" : "plant"; }
+
+std::string_view toString(Verdict v) {
+  switch (v) {
+    case Verdict::Pass: return "PASS";
+    case Verdict::Fail: return "FAIL";
+    case Verdict::ExpectedFail: return "XFAIL";
+    case Verdict::UnexpectedPass: return "XPASS";
+  }
+  return "?";
+}
+bool isFailure(Verdict v) { return v == Verdict::Fail || v == Verdict::UnexpectedPass; }
+
+std::span<const Rule> allRules() { return kRules; }
+
+const Rule* findRule(std::string_view id) {
+  for (const auto& r : kRules) {
+    if (r.id == id) return &r;
+  }
+  return nullptr;
+}
+
+std::vector<const Rule*> rulesFor(Target t) {
+  std::vector<const Rule*> out;
+  for (const auto& r : kRules) {
+    if (t == Target::Fsw ? r.fsw : r.plant) out.push_back(&r);
+  }
+  return out;
+}
+
+std::optional<std::int64_t> Trace::mark(std::string_view name) const {
+  for (auto it = marks.rbegin(); it != marks.rend(); ++it) {
+    if (it->name == name) return it->t_ns;
+  }
+  return std::nullopt;
+}
+
+std::optional<std::int64_t> Trace::value(std::string_view name) const {
+  for (const auto& [k, v] : values) {
+    if (k == name) return v;
+  }
+  return std::nullopt;
+}
+
+std::vector<RuleResult> evaluate(const Trace& trace, const std::set<std::string, std::less<>>& expectedFailures) {
+  std::vector<RuleResult> out;
+  for (const Rule* r : rulesFor(trace.target)) {
+    CheckResult cr = r->check(trace, *r);
+    if (!cr.passed && !trace.abortReason.empty()) cr.detail += " [run incomplete: " + trace.abortReason + "]";
+    const bool xfail = expectedFailures.contains(r->id);
+    Verdict v = cr.passed ? (xfail ? Verdict::UnexpectedPass : Verdict::Pass) : (xfail ? Verdict::ExpectedFail : Verdict::Fail);
+    out.push_back(RuleResult{r, v, std::move(cr.detail)});
+  }
+  return out;
+}
+
+}  // namespace adcs::bench::conformance
