@@ -233,3 +233,19 @@ TEST(TuneTool, ShortTuneWritesAParameterFileAdcsFswAccepts) {
   EXPECT_NE(slurp(dir / "broken" / "fsw.log").find("control.kp"), std::string::npos) << slurp(dir / "broken" / "fsw.log");
   fs::remove_all(dir);
 }
+
+TEST(TuneTool, RefusesBadInputBeforeAnySimulation) {
+  const auto dir = tempDir("tunebad");
+  // pegasus-tipoff flies Lovera-Astolfi (control.law = 1): the PD gains would have no effect.
+  EXPECT_EQ(run(kBench + " tune " ADCS_SCENARIO_DIR "/pegasus-tipoff.toml --duration 100 --metrics-start 10 --out " + (dir / "a").string(),
+                dir / "a.txt"),
+            2);
+  EXPECT_NE(slurp(dir / "a.txt").find("control.law = 1"), std::string::npos) << slurp(dir / "a.txt");
+  // A shortened run whose evaluation window starts after its end.
+  EXPECT_EQ(run(kBench + " tune " ADCS_SCENARIO_DIR "/jnanam-nominal.toml --duration 100 --out " + (dir / "b").string(), dir / "b.txt"), 2);
+  EXPECT_NE(slurp(dir / "b.txt").find("--metrics-start"), std::string::npos) << slurp(dir / "b.txt");
+  EXPECT_EQ(run(kBench + " tune " ADCS_SCENARIO_DIR "/jnanam-nominal.toml --x0 600 --out " + (dir / "c").string(), dir / "c.txt"), 2);
+  EXPECT_NE(slurp(dir / "c.txt").find("outside [1, 500]"), std::string::npos) << slurp(dir / "c.txt");
+  EXPECT_FALSE(fs::exists(dir / "a" / "runs"));
+  fs::remove_all(dir);
+}

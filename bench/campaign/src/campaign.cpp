@@ -1,5 +1,6 @@
 #include "adcs/bench/campaign/campaign.hpp"
 
+#include <chrono>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
@@ -217,7 +218,7 @@ int runCampaign(const CampaignOptions& o) {
   }
   PoolOptions pool = o.pool;
   pool.progress = !o.quiet && ::isatty(STDERR_FILENO) == 1;
-  const double wall0 = static_cast<double>(std::time(nullptr));
+  const auto wall0 = std::chrono::steady_clock::now();
   const auto result = runJobs(jobs, pool, [&](std::size_t j, const JobOutcome& out) {
     RunRecord& r = records[jobRecord[j]];
     r.ran = true;
@@ -225,7 +226,7 @@ int runCampaign(const CampaignOptions& o) {
     classify(r, o, required);
     dropBulkFiles(r, o.keep);
   });
-  const double wall = static_cast<double>(std::time(nullptr)) - wall0;
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
 
   // Distributions over the runs that passed (a failed run's numbers would mix in a different case).
   std::size_t passed = 0;
@@ -363,7 +364,7 @@ int runCampaign(const CampaignOptions& o) {
   }
 
   if (!o.quiet) {
-    std::fprintf(stdout, "campaign %s: %zu runs, %zu passed, %zu failed; master seed %llu; %d jobs; %.0f s wall%s\n",
+    std::fprintf(stdout, "campaign %s: %zu runs, %zu passed, %zu failed; master seed %llu; %d jobs; %.1f s wall%s\n",
                  name.c_str(), runs, passed, runs - passed, static_cast<unsigned long long>(o.masterSeed), o.pool.jobs, wall,
                  result.interrupted ? " (interrupted)" : "");
     std::fprintf(stdout, "%-16s %5s %10s %10s %10s %10s %10s %10s\n", "metric", "n", "min", "p5", "p50", "p95", "max", "mean");

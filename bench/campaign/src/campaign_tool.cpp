@@ -13,13 +13,12 @@ std::function<int()> addCampaignCommand(CLI::App& app, CLI::App*& sub) {
   auto require = std::make_shared<std::string>("");
   auto duration = std::make_shared<double>(0.0);
   o->pool.jobs = static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
-  sub = app.add_subcommand(
-      "campaign",
-      "Monte Carlo campaign over the scenario's [dispersions]: each run is the base scenario with its draws applied "
-      "(DIR/scenarios/run-III.toml), run by `adcs-bench run` in lock-step on its own UDP bus, J at a time; writes "
-      "DIR/campaign.json and DIR/campaign.csv (distributions of detumble_end_s, nominal_entry_s, APE and AKE sunlit/eclipse; "
-      "failures with their seeds).");
+  sub = app.add_subcommand("campaign", "Monte Carlo campaign over the scenario's [dispersions]: runs in parallel, campaign.json/csv");
   sub->footer(
+      "Each run is the base scenario with its draws applied (DIR/scenarios/run-III.toml, plant seed = the run seed), run by\n"
+      "`adcs-bench run` on its own UDP bus, J at a time; DIR/campaign.json and DIR/campaign.csv hold every run, the\n"
+      "distributions (min/p5/p50/p95/max/mean) of detumble_end_s, nominal_entry_s, APE and AKE sunlit/eclipse, and the\n"
+      "failures (non-zero exit, missing metrics.json or --require metric) with their seeds.\n\n"
       "Examples:\n"
       "  adcs-bench campaign config/scenarios/jnanam-detumble.toml --runs 50 --jobs 2 --seed 7\n"
       "  adcs-bench campaign config/scenarios/jnanam-nominal.toml --runs 20 --duration 3000 --require ape_sunlit_deg\n"

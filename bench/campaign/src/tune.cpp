@@ -133,6 +133,22 @@ int runTune(const TuneOptions& o) {
     baseParams = pf.lexically_normal().string();
   }
 
+  // The gains tuned here are those of the JNANAM PD law (control.law = 0); another law ignores them.
+  {
+    double law = 0.0;
+    if (!baseParams.empty()) {
+      try {
+        law = toml::parse_file(baseParams)["control"]["law"].value_or(0.0);
+      } catch (const toml::parse_error&) {
+      }
+    }
+    if (const auto it = tables->flight.parameters.find("control.law"); it != tables->flight.parameters.end()) law = it->second;
+    if (law != 0.0) {
+      std::fprintf(stderr, "adcs-bench tune: the scenario flies control.law = %g, not the PD law (0): control.kp/kd have no "
+                   "effect there\n", law);
+      return 2;
+    }
+  }
   PoolOptions pool = o.pool;
   pool.progress = false;
   pool.label = "candidates";

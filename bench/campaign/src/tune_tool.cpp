@@ -36,13 +36,12 @@ std::function<int()> addTuneCommand(CLI::App& app, CLI::App*& sub) {
   };
   auto t = std::make_shared<Text>();
   o->pool.jobs = static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
-  sub = app.add_subcommand(
-      "tune",
-      "PD gain tuning (JNANAM \"Gain Tuning\"): Nelder-Mead over the six multipliers of Kp = kp_base diag(Kp_x, Kp_y, Kp_z), "
-      "Kd = kd_base diag(Kd_x, Kd_y, Kd_z) in [1, 500], minimising the mean sunlit APE of a run with every per-axis mean "
-      "APE <= 20 deg (penalty); the candidates of one simplex step run in parallel; writes the best gains as a flight "
-      "parameter file adcs-fsw loads.");
+  sub = app.add_subcommand("tune", "PD gain tuning (JNANAM \"Gain Tuning\"): Nelder-Mead over the Kp/Kd multipliers, writes an adcs-fsw parameter file");
   sub->footer(
+      "Minimises the mean sunlit APE of a run over the six multipliers of Kp = kp_base diag(Kp_x, Kp_y, Kp_z),\n"
+      "Kd = kd_base diag(Kd_x, Kd_y, Kd_z), each in [1, 500], with every per-axis mean APE <= 20 deg (penalty); the\n"
+      "candidates of one simplex step run in parallel; writes DIR/tuned-gains.toml (adcs-fsw --params),\n"
+      "DIR/tuned-scenario.toml, DIR/tune.json and DIR/tune.csv.\n\n"
       "Examples:\n"
       "  adcs-bench tune config/scenarios/jnanam-nominal.toml --jobs 2 --max-evals 80\n"
       "  adcs-bench tune config/scenarios/jnanam-nominal.toml --duration 3000 --metrics-start 1000 --max-evals 30\n"
