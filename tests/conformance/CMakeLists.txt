@@ -4,7 +4,8 @@
 #  - conformance_broken_*: each rule fails exactly when violated (two runs per target: the violated
 #    half fails, the other half passes, and the other way round).
 #  - conformance_real_*: adcs-bench conformance against the real adcs-fsw / adcs-plantd over UDP.
-#  Each runs alone (PROCESSORS 2): they check timing (deadline, periods) on a 2-core machine.
+#  The real_* runs are alone (PROCESSORS 2): they check the real programs' timing on a 2-core machine;
+#  the broken peer is light and its violations are far outside the tolerances.
 #  - vcan_conformance: both real targets over socketcan:vcan0 in the QEMU guest (scripts/vcan-run.sh).
 if(TARGET adcs_bench_conformance)
   add_executable(test_conformance_rules test_conformance_rules.cpp)
@@ -27,7 +28,7 @@ if(TARGET adcs_bench_conformance)
     string(REGEX REPLACE "_[ab]$" "" _target ${_t})
     add_test(NAME conformance_broken_${_t}
              COMMAND ${_run} broken ${_target} ${_bin} ${CMAKE_CURRENT_BINARY_DIR}/broken_${_t} "${_${_t}}")
-    set_tests_properties(conformance_broken_${_t} PROPERTIES LABELS integration TIMEOUT 120 PROCESSORS 2)
+    set_tests_properties(conformance_broken_${_t} PROPERTIES LABELS integration TIMEOUT 120)
   endforeach()
   foreach(_target fsw plant)
     add_test(NAME conformance_real_${_target}

@@ -298,7 +298,7 @@ class FakePlant final : public Peer {
     commanded_ = false;
     openCycle();
     next_ += 100'000'000;
-    if (v("ICD-041") && cycle_ == 25) next_ += 150'000'000;
+    if (v("ICD-041") && cycle_ >= 25 && cycle_ < 35) next_ += 70'000'000;  // ten 170 ms periods
     if (next_ <= now) next_ = now + 100'000'000;
     return next_;
   }

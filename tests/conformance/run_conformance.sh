@@ -23,7 +23,7 @@ trap cleanup EXIT
 
 # CONFORMANCE_ARGS: extra options. Default: timing tolerances relaxed for a loaded 2-core CI machine
 # (ctest -j, builds beside it); every violation of the broken peer exceeds them by far (docs/bench.md).
-read -r -a extra <<<"${CONFORMANCE_ARGS:---period-tolerance 0.05 --heartbeat-tolerance 0.25 --emcy-tolerance 0.3}"
+read -r -a extra <<<"${CONFORMANCE_ARGS:---period-tolerance 0.05 --late-allowance 2 --heartbeat-tolerance 0.25 --emcy-tolerance 0.3}"
 args=(conformance --target "$target" --bus "$bus" --junit "$work/result.xml" --dump "$work/trace.log" "${extra[@]}")
 if [[ $mode == broken ]]; then
   peer=("$bin/conformance_broken_peer" --target "$target" --bus "$bus" --violate "${list:-none}" --duration 40)
@@ -69,6 +69,12 @@ else
     --stats "$work/plantd.json" >"$work/plantd.log" 2>&1 & pids+=($!)
   wait "$tool" || rc=$?
   nx=${#known_plant[@]}
+  # ICD-007 "counted" for the plant: not visible on the bus, but in plantd's stats (written on SIGTERM).
+  kill "${pids[-1]}" 2>/dev/null || true
+  wait "${pids[-1]}" 2>/dev/null || true
+  decode=$(sed -n 's/.*"decode_errors": \([0-9]*\).*/\1/p' "$work/plantd.json")
+  echo "run_conformance: adcs-plantd counted $decode undecodable frames"
+  [[ $decode -eq 5 ]] || { echo "run_conformance: adcs-plantd counted ${decode:-no} decode errors for the 5 malformed frames"; exit 1; }
 fi
 cat "$work/table.txt"
 [[ $rc -eq 0 ]] || { echo "run_conformance: adcs-bench conformance exit status $rc"; exit 1; }

@@ -163,6 +163,13 @@ TEST(ConformanceRules, PlantSyncPeriodTolerance) {
   EXPECT_TRUE(check(b.t, "ICD-041").passed) << check(b.t, "ICD-041").detail;
   b.t.frames[15].t_ns += 40 * kMs;  // one SYNC 40 ms late: beyond the 30 ms tolerance
   EXPECT_FALSE(check(b.t, "ICD-041").passed);
+  b.t.options.lateAllowance = 2;  // two intervals (140 and 60 ms) beyond it may be allowed ...
+  EXPECT_TRUE(check(b.t, "ICD-041").passed) << check(b.t, "ICD-041").detail;
+  b.t.frames[25].t_ns += 40 * kMs;  // ... not four
+  EXPECT_FALSE(check(b.t, "ICD-041").passed);
+  b.t.frames[25].t_ns -= 40 * kMs;
+  b.t.frames[15].t_ns += 200 * kMs;  // and never one beyond 3 periods
+  EXPECT_FALSE(check(b.t, "ICD-041").passed);
 }
 
 TEST(ConformanceRules, HeartbeatPeriod) {

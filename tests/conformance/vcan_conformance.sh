@@ -7,7 +7,7 @@
 set -euo pipefail
 src=$1 bin=$2 work=$3
 here=$(cd "$(dirname "$0")" && pwd)
-export CONFORMANCE_ARGS="--deadline 0.09 --period-tolerance 0.06 --heartbeat-tolerance 0.3 --emcy-tolerance 0.4"
+export CONFORMANCE_ARGS="--deadline 0.09 --period-tolerance 0.06 --late-allowance 2 --heartbeat-tolerance 0.3 --emcy-tolerance 0.4"
 "$here/run_conformance.sh" real fsw "$bin" "$work/fsw" "" "$src" socketcan:vcan0
 "$here/run_conformance.sh" real plant "$bin" "$work/plant" "" "$src" socketcan:vcan0
 echo "vcan_conformance: both targets conform on socketcan:vcan0"

@@ -67,10 +67,16 @@ CheckResult syncPeriod(const Trace& tr, const Rule&) {
   if (syncs.size() < 10) return fail(fmt::format("{} SYNC from the target (need 10)", syncs.size()));
   const auto& o = tr.options;
   std::int64_t worst = 0;
+  int outside = 0;
+  std::string first;
   for (std::size_t i = 1; i < syncs.size(); ++i) {
     const std::int64_t d = syncs[i]->t_ns - syncs[i - 1]->t_ns;
     if (absNs(d - o.period_ns) > o.periodTolerance_ns) {
-      return fail(fmt::format("SYNC interval {} before SYNC {} (expected {} +- {})", ms(d), syncs[i]->frame.data[0], ms(o.period_ns), ms(o.periodTolerance_ns)));
+      if (first.empty()) first = fmt::format("{} before SYNC {}", ms(d), syncs[i]->frame.data[0]);
+      if (++outside > o.lateAllowance || d > 3 * o.period_ns) {
+        return fail(fmt::format("SYNC interval {} before SYNC {} (expected {} +- {}; {} outside, {} allowed, first {})", ms(d),
+                                syncs[i]->frame.data[0], ms(o.period_ns), ms(o.periodTolerance_ns), outside, o.lateAllowance, first));
+      }
     }
     worst = std::max(worst, absNs(d - o.period_ns));
   }
@@ -78,7 +84,8 @@ CheckResult syncPeriod(const Trace& tr, const Rule&) {
   if (std::abs(mean / static_cast<double>(o.period_ns) - 1.0) > o.meanPeriodTolerance) {
     return fail(fmt::format("mean SYNC interval {:.3f} ms (expected {} within {:.1f} %)", mean * 1e-6, ms(o.period_ns), o.meanPeriodTolerance * 100));
   }
-  return pass(fmt::format("{} intervals, mean {:.3f} ms, worst deviation {}", syncs.size() - 1, mean * 1e-6, ms(worst)));
+  return pass(fmt::format("{} intervals, mean {:.3f} ms, worst deviation {}{}", syncs.size() - 1, mean * 1e-6, ms(worst),
+                          outside ? fmt::format(" ({} beyond the tolerance, {} allowed)", outside, o.lateAllowance) : std::string()));
 }
 
 CheckResult timeOfDay(const Trace& tr, const Rule&) {

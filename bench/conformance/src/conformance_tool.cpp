@@ -32,6 +32,7 @@ struct Options {
   double emcyTolerance_s = 0.2;
   int syncLossPeriods = 5;
   int syncStandbyPeriods = 5;
+  int lateAllowance = 0;
   bool verbose = false;
   bool listRules = false;
 };
@@ -71,6 +72,7 @@ int runTool(const Options& o) {
   d.checks.heartbeatTolerance_ns = static_cast<std::int64_t>(o.heartbeatTolerance_s * 1e9);
   d.checks.emcyTolerance_ns = static_cast<std::int64_t>(o.emcyTolerance_s * 1e9);
   d.checks.syncLossPeriods = o.syncLossPeriods;
+  d.checks.lateAllowance = o.lateAllowance;
   d.checks.syncStandbyPeriods = std::max(o.syncStandbyPeriods, o.syncLossPeriods);
   const std::int64_t t0 = detail::steadyNow_ns();
   const Trace trace = target == Target::Fsw ? runFswSuite(**bus, d) : runPlantSuite(**bus, d);
@@ -115,6 +117,7 @@ ConformanceCommand addConformanceCommand(CLI::App& app) {
   sub->add_option("--wait", o->wait_s, "seconds to wait for the target to appear")->capture_default_str();
   sub->add_option("--deadline", o->deadline_s, "fsw: response deadline after SYNC [s]")->capture_default_str();
   sub->add_option("--period-tolerance", o->periodTolerance_s, "plant: one SYNC interval may deviate this much [s]")->capture_default_str();
+  sub->add_option("--late-allowance", o->lateAllowance, "plant: SYNC intervals allowed beyond --period-tolerance (none beyond 3 periods)")->capture_default_str();
   sub->add_option("--heartbeat-tolerance", o->heartbeatTolerance_s, "heartbeat / 1 Hz interval tolerance [s]")->capture_default_str();
   sub->add_option("--emcy-tolerance", o->emcyTolerance_s, "fsw: SYNC-loss EMCY allowance after the watchdog period [s]")->capture_default_str();
   sub->add_option("--sync-loss-periods", o->syncLossPeriods, "fsw: the target's --sync-loss-periods (magnetorquers off)")->capture_default_str();

@@ -48,6 +48,7 @@ struct CheckOptions {
   std::int64_t period_ns = 100'000'000;            // ICD control period (JNANAM "Sampling frequency" 10 Hz)
   std::int64_t periodTolerance_ns = 30'000'000;    // one SYNC interval may deviate this much
   double meanPeriodTolerance = 0.02;               // the mean SYNC interval within 2 %
+  int lateAllowance = 0;                           // SYNC intervals allowed beyond the tolerance (never > 3 periods)
   std::int64_t heartbeatPeriod_ns = 1'000'000'000; // OD 0x1017 default
   std::int64_t heartbeatTolerance_ns = 150'000'000;
   std::int64_t deadline_ns = 50'000'000;           // response deadline after SYNC (sensor deadline, docs/running.md)
