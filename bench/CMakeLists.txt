@@ -13,7 +13,8 @@ if(TARGET adcs_protocol_transport)
   add_library(adcs_bench_run STATIC
     src/run_files.cpp
     src/run_metrics.cpp
-    src/run_harness.cpp)
+    src/run_harness.cpp
+    src/run_attach.cpp)
   target_include_directories(adcs_bench_run PUBLIC include)
   target_link_libraries(adcs_bench_run PUBLIC adcs_bench_support adcs_run_config adcs_protocol_codec adcs_protocol_transport)
   adcs_set_warnings(adcs_bench_run)

@@ -1,5 +1,6 @@
 // adcs-bench: black-box tools over the bus. Subcommands:
 //   run SCENARIO.toml [--bus URI] [--clock C] [--out DIR]   run a scenario end to end (issue 6)
+//   run --attach SCENARIO.toml --bus URI [--plant-run DIR]   record already running processes instead
 //   metrics DIR      the harness's metrics recomputed from the files, then the full JNANAM error metric
 //   report DIR       figures + index.html (bench/tools, issue 7)
 //   busload, replay, timing                                  (bench/tools, issue 7; see docs/bench.md)
@@ -35,6 +36,12 @@ int main(int argc, char** argv) {
   run->add_option("--plantd", ro.plantdPath, "adcs-plantd executable (default: next to adcs-bench)");
   run->add_option("--fsw", ro.fswPath, "adcs-fsw executable (default: next to adcs-bench)");
   run->add_flag("--quiet", ro.quiet, "no progress line and no summary");
+  run->add_flag("--attach", ro.attach, "start nothing: record an already running adcs-plantd + adcs-fsw on --bus "
+                                       "(bus.log, progress, metrics.json); stops on SIGINT or when the plant's run ends");
+  run->add_option("--plant-run", ro.plantRunDir, "attach: the plant's output directory (truth.csv, plantd.json, fsw.json)");
+  run->add_option("--truth", ro.truthPath, "attach: the plant's truth.csv (default PLANT_RUN/truth.csv)");
+  run->add_option("--idle-timeout", ro.idleTimeout_s, "attach: end after this much bus silence [s]")->capture_default_str();
+  run->add_option("--wait", ro.attachWait_s, "attach: fail without a SYNC within this long [s]")->capture_default_str();
 
   // metrics, report, busload, replay, timing: one source file per tool in bench/tools.
   adcs::bench::tools::registerToolSubcommands(app);

@@ -15,6 +15,7 @@
 #include <unistd.h>
 
 #include "adcs/bench/child_process.hpp"
+#include "adcs/bench/run_attach.hpp"
 #include "adcs/bench/run_metrics.hpp"
 #include "adcs/daemon/run_config.hpp"
 #include "adcs/protocol/transport/open_bus.hpp"
@@ -118,6 +119,7 @@ std::string resolveRunBus(const std::string& uri, std::string& note) {
 }
 
 int runScenario(const RunOptions& o) {
+  if (o.attach) return runAttached(o);  // record running processes (run_attach.cpp)
   auto tables = daemon::loadScenarioTables(o.scenario);
   if (!tables) {
     std::fprintf(stderr, "adcs-bench: %s\n", tables.error().message.c_str());

@@ -6,3 +6,15 @@ add_test(NAME test_soak_processes_short
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/soak_processes.py --short
                  --bin-dir ${CMAKE_BINARY_DIR}/bin --out ${CMAKE_CURRENT_BINARY_DIR}/soak-processes-short)
 set_tests_properties(test_soak_processes_short PROPERTIES LABELS integration TIMEOUT 120)
+
+# adcs-bench run --attach against adcs-plantd + adcs-fsw started by hand (the source lives with the other
+# process tests in tests/integration; registered here, where the timing/soak work owns its CMake).
+if(TARGET adcs-bench AND TARGET adcs-plantd AND TARGET adcs-fsw)
+  add_executable(test_bench_attach ${PROJECT_SOURCE_DIR}/tests/integration/test_bench_attach.cpp)
+  target_link_libraries(test_bench_attach PRIVATE adcs_bench_run GTest::gtest_main)
+  target_compile_definitions(test_bench_attach PRIVATE ADCS_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/config/scenarios"
+                             ADCS_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+  add_dependencies(test_bench_attach adcs-bench adcs-plantd adcs-fsw)
+  adcs_set_warnings(test_bench_attach)
+  gtest_discover_tests(test_bench_attach PROPERTIES LABELS integration DISCOVERY_TIMEOUT 30)
+endif()

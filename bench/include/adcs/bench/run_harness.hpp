@@ -23,6 +23,13 @@ struct RunOptions {
   std::vector<std::string> fswArgs;
   bool quiet = false;
   double childGrace_s = 5.0;
+  // --attach: record an already running adcs-plantd + adcs-fsw instead of starting them
+  // (run_attach.hpp; docs/running.md "Attaching to running processes").
+  bool attach = false;
+  std::string truthPath;      // the plant's truth.csv (default PLANT_RUN/truth.csv)
+  std::string plantRunDir;    // where the plant writes truth.csv / plantd.json (and fsw.json, if there)
+  double idleTimeout_s = 5.0; // attach: the run ended when the bus is silent this long after a SYNC
+  double attachWait_s = 60.0; // attach: fail when no SYNC appears within this long
 };
 
 // Returns the process exit code: 0 the run completed, 1 the run failed (a child died, a lock-step
