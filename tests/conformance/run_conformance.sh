@@ -56,7 +56,8 @@ if [[ $target == fsw ]]; then
   else
     wd_fsw=(--sync-loss-periods 5) wd_tool=(--sync-loss-periods 5 --sync-standby-periods 5)
   fi
-  "$bin/adcs-fsw" --bus "$bus" --clock realtime --params "$src/config/flight/jnanam.toml" --stats "$work/fsw.json" \
+  # flight/core's default parameters: the protocol behaviour does not depend on the flight parameter files.
+  "$bin/adcs-fsw" --bus "$bus" --clock realtime --stats "$work/fsw.json" \
     "${wd_fsw[@]}" >"$work/fsw.log" 2>&1 & pids+=($!)
   sleep 0.3
   rc=0; "$bin/adcs-bench" "${args[@]}" "${wd_tool[@]}" "${xfail[@]}" >"$work/table.txt" 2>&1 || rc=$?
@@ -77,7 +78,11 @@ else
   [[ $decode -eq 5 ]] || { echo "run_conformance: adcs-plantd counted ${decode:-no} decode errors for the 5 malformed frames"; exit 1; }
 fi
 cat "$work/table.txt"
-[[ $rc -eq 0 ]] || { echo "run_conformance: adcs-bench conformance exit status $rc"; exit 1; }
+if [[ $rc -ne 0 ]]; then
+  echo "run_conformance: adcs-bench conformance exit status $rc; the target's log:"
+  tail -20 "$work"/fsw.log "$work"/plantd.log 2>/dev/null || true
+  exit 1
+fi
 n=$("$bin/adcs-bench" conformance --list | awk -v t="$target" '$2==t || $2=="both"' | wc -l)
 /usr/bin/python3 - "$work/result.xml" "$n" "$nx" <<'PY'
 import sys, xml.etree.ElementTree as ET

@@ -126,6 +126,20 @@ TEST(ConformanceRules, SyncEchoAndDeadline) {
   EXPECT_FALSE(check(missing, "ICD-010").passed);
 }
 
+TEST(ConformanceRules, EvaluationOrdersFramesByTimestamp) {
+  // The answer to SYNC 4 is read (recorded) after SYNC 5 was sent, but its timestamp is earlier.
+  auto t = fswCycles(5.0, [](std::uint8_t k) { return k; });
+  const auto s5 = std::find_if(t.frames.begin(), t.frames.end(), [](const c::TraceFrame& f) { return f.fromTool && f.frame.data[0] == 5; });
+  const auto a4 = std::find_if(t.frames.begin(), t.frames.end(), [](const c::TraceFrame& f) { return !f.fromTool && f.frame.id == 0x213 && f.frame.data[7] == 4; });
+  ASSERT_TRUE(s5 != t.frames.end() && a4 != t.frames.end());
+  std::rotate(a4, a4 + 1, s5 + 1);  // move the answer after SYNC 5 in record order
+  EXPECT_FALSE(check(t, "ICD-010").passed);  // the raw check sees the record order ...
+  const auto res = c::evaluate(t);           // ... evaluate() the bus order
+  const auto it = std::find_if(res.begin(), res.end(), [](const auto& r) { return r.rule->id == "ICD-010"; });
+  ASSERT_NE(it, res.end());
+  EXPECT_EQ(it->verdict, c::Verdict::Pass) << it->detail;
+}
+
 TEST(ConformanceRules, TelemetryOrderAndCounters) {
   const auto good = fswCycles(5.0, [](std::uint8_t k) { return k; });
   EXPECT_TRUE(check(good, "ICD-011").passed) << check(good, "ICD-011").detail;
@@ -198,7 +212,8 @@ TEST(ConformanceRules, EmcyOnSyncLossTiming) {
   };
   EXPECT_TRUE(check(make(510, 1), "ICD-014").passed) << check(make(510, 1), "ICD-014").detail;
   EXPECT_FALSE(check(make(900, 1), "ICD-014").passed);  // 5 periods + 200 ms exceeded
-  EXPECT_FALSE(check(make(200, 1), "ICD-014").passed);  // before 4 periods: not a 5-period watchdog
+  EXPECT_FALSE(check(make(300, 1), "ICD-014").passed);  // before 4 periods - 50 ms: not a 5-period watchdog
+  EXPECT_TRUE(check(make(420, 1), "ICD-014").passed);   // "within 5 periods" may fire after the 4th
   EXPECT_FALSE(check(make(510, 2), "ICD-014").passed);  // wrong fault code
 }
 

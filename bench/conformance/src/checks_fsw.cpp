@@ -22,9 +22,13 @@ std::vector<Cycle> operationalCycles(const Trace& tr, const std::vector<Cycle>& 
     if (!w) continue;
     for (const auto* c : cyclesIn(cs, *w)) {
       if (c->end_ns == kFar) continue;  // the last SYNC of the run: its cycle is not closed
-      Cycle k = *c;                     // only what came before the phase ended
-      std::erase_if(k.frames, [&](const TraceFrame* f) { return f->t_ns >= w->end; });
-      k.end_ns = std::min(k.end_ns, w->end);
+      // Only what came before the phase ended (+ half a period: the driver marks the end when it has read
+      // the cycle's answer, whose receive timestamp can lie a little after that in an emulated guest);
+      // the SYNC watchdog's all-off command after sync.pause comes periods later.
+      Cycle k = *c;
+      const std::int64_t cut = w->end + tr.options.period_ns / 2;
+      std::erase_if(k.frames, [&](const TraceFrame* f) { return f->t_ns >= cut; });
+      k.end_ns = std::min(k.end_ns, cut);
       out.push_back(std::move(k));
     }
   }
@@ -128,10 +132,19 @@ CheckResult telemetryPeriods(const Trace& tr, const Rule&) {
 CheckResult emcySyncLoss(const Trace& tr, const Rule&) {
   // Watchdog on SYNC (docs/running.md "Watchdogs"): magnetorquers commanded off after syncLossPeriods
   // silent periods, EMCY 0x8000 (fault 0x01) after syncStandbyPeriods (the same number when the target
-  // has a one-stage watchdog); neither earlier than one period before its time.
-  const auto pause = tr.mark("sync.pause");
+  // has a one-stage watchdog).
+  const auto pauseMark = tr.mark("sync.pause");
   const auto resume = tr.mark("sync.resume");
-  if (!pause || !resume) return fail("SYNC was not paused");
+  if (!pauseMark || !resume) return fail("SYNC was not paused");
+  // Times count from the last SYNC sent before the pause (the watchdog's own reference).
+  std::optional<std::int64_t> pause;
+  for (const auto& f : tr.frames) {
+    if (f.fromTool && isStandardData(f.frame) && f.frame.id == p::cob::kSync && f.t_ns <= *pauseMark) pause = f.t_ns;
+  }
+  if (!pause) return fail("no SYNC before the pause");
+  // "Within N periods" (docs/reliability.md): at most N periods + tolerance; a watchdog firing before
+  // N - 1 periods (- 50 ms) would not be the configured one.
+  constexpr std::int64_t kEarly_ns = 50'000'000;
   const auto& o = tr.options;
   const std::int64_t emcyDue = *pause + std::max(o.syncStandbyPeriods, o.syncLossPeriods) * o.period_ns;
   const std::int64_t offDue = *pause + o.syncLossPeriods * o.period_ns;
@@ -148,7 +161,7 @@ CheckResult emcySyncLoss(const Trace& tr, const Rule&) {
     if (!emcyAt) emcyAt = f->t_ns;
   }
   if (!emcyAt) return fail(fmt::format("no EMCY within {} of the last SYNC", ms(*resume - *pause)));
-  if (*emcyAt < emcyDue - o.period_ns || *emcyAt > emcyDue + o.emcyTolerance_ns) {
+  if (*emcyAt < emcyDue - o.period_ns - kEarly_ns || *emcyAt > emcyDue + o.emcyTolerance_ns) {
     return fail(fmt::format("EMCY {} after the last SYNC (expected {} + {})", ms(*emcyAt - *pause), ms(emcyDue - *pause), ms(o.emcyTolerance_ns)));
   }
   std::optional<std::int64_t> offAt;
@@ -159,7 +172,7 @@ CheckResult emcySyncLoss(const Trace& tr, const Rule&) {
     }
   }
   if (!offAt) return fail("no all-disabled magnetorquer command after SYNC stopped");
-  if (*offAt < offDue - o.period_ns || *offAt > offDue + o.emcyTolerance_ns) {
+  if (*offAt < offDue - o.period_ns - kEarly_ns || *offAt > offDue + o.emcyTolerance_ns) {
     return fail(fmt::format("magnetorquers commanded off {} after the last SYNC (expected {} + {})", ms(*offAt - *pause), ms(offDue - *pause), ms(o.emcyTolerance_ns)));
   }
   return pass(fmt::format("magnetorquers off {} and EMCY 0x8000 fault 0x01 {} after the last SYNC", ms(*offAt - *pause), ms(*emcyAt - *pause)));

@@ -1,6 +1,7 @@
 // The rule table (stable IDs; docs/icd.md "Conformance rules" lists the same) and its evaluation.
 #include "adcs/bench/conformance/rules.hpp"
 
+#include <algorithm>
 #include <array>
 
 #include "checks.hpp"
@@ -100,7 +101,11 @@ std::optional<std::int64_t> Trace::value(std::string_view name) const {
   return std::nullopt;
 }
 
-std::vector<RuleResult> evaluate(const Trace& trace, const std::set<std::string, std::less<>>& expectedFailures) {
+std::vector<RuleResult> evaluate(const Trace& recorded, const std::set<std::string, std::less<>>& expectedFailures) {
+  // The checks see the frames in time order: a frame is recorded when the driver reads it, which can be
+  // after a SYNC it sent in the meantime, but its receive timestamp says when it was on the bus.
+  Trace trace = recorded;
+  std::stable_sort(trace.frames.begin(), trace.frames.end(), [](const TraceFrame& a, const TraceFrame& b) { return a.t_ns < b.t_ns; });
   std::vector<RuleResult> out;
   for (const Rule* r : rulesFor(trace.target)) {
     CheckResult cr = r->check(trace, *r);
