@@ -23,8 +23,18 @@ std::int64_t monotonicNow_ns() {
   return static_cast<std::int64_t>(ts.tv_sec) * kNsPerS + static_cast<std::int64_t>(ts.tv_nsec);
 }
 
+std::int64_t DeadlinePacer::defaultSpin_ns(std::int64_t wallPeriod_ns) {
+  constexpr std::int64_t kMaxSpin_ns = 1'000'000;
+  return wallPeriod_ns / 100 < kMaxSpin_ns ? (wallPeriod_ns > 0 ? wallPeriod_ns / 100 : 0) : kMaxSpin_ns;
+}
+
 DeadlinePacer::DeadlinePacer(std::int64_t wallPeriod_ns, std::int64_t missThreshold_ns)
-    : wallPeriod_ns_(wallPeriod_ns > 0 ? wallPeriod_ns : 1), missThreshold_ns_(missThreshold_ns) {}
+    : DeadlinePacer(wallPeriod_ns, missThreshold_ns, defaultSpin_ns(wallPeriod_ns)) {}
+
+DeadlinePacer::DeadlinePacer(std::int64_t wallPeriod_ns, std::int64_t missThreshold_ns, std::int64_t spin_ns)
+    : wallPeriod_ns_(wallPeriod_ns > 0 ? wallPeriod_ns : 1),
+      missThreshold_ns_(missThreshold_ns),
+      spin_ns_(spin_ns > 0 ? spin_ns : 0) {}
 
 void DeadlinePacer::start() {
   start_ns_ = monotonicNow_ns();
@@ -34,13 +44,19 @@ void DeadlinePacer::start() {
 
 std::int64_t DeadlinePacer::waitNext() {
   const std::int64_t deadline = nextDeadline_ns();
-  const timespec ts = toTimespec(deadline);
-  // Absolute sleep; EINTR (a signal such as SIGINT) returns early: loop until the deadline or let the
-  // caller notice its stop flag after the cycle.
-  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
-    if (monotonicNow_ns() >= deadline) break;
+  const std::int64_t wake = deadline - spin_ns_;
+  const timespec ts = toTimespec(wake);
+  // Absolute sleep to the wake-up point; EINTR (a signal such as SIGINT) returns early: loop until the
+  // wake-up point or let the caller notice its stop flag after the cycle.
+  if (monotonicNow_ns() < wake) {
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+      if (monotonicNow_ns() >= wake) break;
+    }
   }
-  const std::int64_t lateness = monotonicNow_ns() - deadline;
+  // The last spin_ns: busy-wait on the clock (vDSO, no system call), already running at the deadline.
+  std::int64_t now = monotonicNow_ns();
+  while (now < deadline) now = monotonicNow_ns();
+  const std::int64_t lateness = now - deadline;
   const std::int64_t clamped = lateness > 0 ? lateness : 0;
   ++stats_.cycles;
   stats_.sumLateness_ns += static_cast<double>(clamped);

@@ -2,7 +2,9 @@
 // Wall-clock pacing for `--clock realtime` and `--clock scaled:K` (ARCHITECTURE.md "Time"): cycle k starts
 // at the absolute CLOCK_MONOTONIC deadline start + k * period / K, reached with
 // clock_nanosleep(TIMER_ABSTIME) -- never a relative sleep, so lateness never accumulates into drift.
-// Every cycle's lateness (wake-up time minus deadline) is measured; a cycle whose lateness exceeds the
+// The last spin_ns before each deadline are busy-waited (not slept), so the wake-up latency of the
+// kernel/hypervisor is paid before the deadline instead of after it. Every cycle's lateness (time the
+// pacer returns minus deadline) is measured; a cycle whose lateness exceeds the
 // miss threshold is a deadline miss. A late cycle is not skipped: the schedule stays absolute and the
 // next cycles run back to back until the plant has caught up with wall time (the sim time must stay
 // tied to wall time in a HIL run), and every one of them is counted.
@@ -23,8 +25,14 @@ std::int64_t monotonicNow_ns();
 class DeadlinePacer {
  public:
   // wallPeriod_ns: the sim period divided by the scale factor. missThreshold_ns: lateness that counts as
-  // a miss (default choice: 10 % of the wall period, docs/running.md).
+  // a miss (default choice: 10 % of the wall period, docs/running.md). spin_ns: the pacer sleeps until
+  // spin_ns before the deadline and busy-waits the rest, so it is already on the CPU at the deadline and
+  // pays no wake-up latency there (default defaultSpin_ns(): 1 ms at 10 Hz, 1 % of one core; 0 = off).
   DeadlinePacer(std::int64_t wallPeriod_ns, std::int64_t missThreshold_ns);
+  DeadlinePacer(std::int64_t wallPeriod_ns, std::int64_t missThreshold_ns, std::int64_t spin_ns);
+  // min(1 ms, wall period / 100): measured on this machine, docs/performance.md "Timing" (the wake-up
+  // latency of a SCHED_FIFO task on the shared VM has a broad 0.5..1 ms mode that the spin removes).
+  static std::int64_t defaultSpin_ns(std::int64_t wallPeriod_ns);
 
   // Sets cycle 0's deadline to now (call right before the first cycle).
   void start();
@@ -38,6 +46,7 @@ class DeadlinePacer {
  private:
   std::int64_t wallPeriod_ns_;
   std::int64_t missThreshold_ns_;
+  std::int64_t spin_ns_;
   std::int64_t start_ns_ = 0;
   std::uint64_t next_ = 0;
   LatenessStats stats_{};
