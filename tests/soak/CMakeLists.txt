@@ -18,3 +18,9 @@ if(TARGET adcs-bench AND TARGET adcs-plantd AND TARGET adcs-fsw)
   adcs_set_warnings(test_bench_attach)
   gtest_discover_tests(test_bench_attach PROPERTIES LABELS integration DISCOVERY_TIMEOUT 30)
 endif()
+
+# Scaling of the plant's cost (dynamics step, IGRF degree) for the performance record (perf-record.sh).
+if(ADCS_BUILD_BENCHMARKS)
+  adcs_executable(bench_perf_scaling bench_perf_scaling.cpp)
+  target_link_libraries(bench_perf_scaling PRIVATE adcs_plant adcs_plant_config adcs_astro benchmark::benchmark)
+endif()
