@@ -302,15 +302,26 @@ TEST(FaultsPlant, CorruptAndLateFramesInTheLoop) {
 TEST(FaultsPlant, SunSensorsSilentInSunlightMagnetometerOnly) {
   const double a = 100.0, b = 160.0;
   LoopSetup clean = makeSetup(kScenarios + "/jnanam-nominal.toml", 200.0);
+  // Estimator resets inside the outage window.
+  const auto run = [&](FaultLoop& l, std::vector<Step>& out) {
+    std::uint32_t atA = 0, atB = 0;
+    while (!l.session().finished()) {
+      const double t = static_cast<double>(l.session().t_ns()) * 1e-9;
+      if (std::abs(t - a) < 1e-6) atA = l.exec().core().outputs().faults.estimatorResets;
+      if (std::abs(t - b) < 1e-6) atB = l.exec().core().outputs().faults.estimatorResets;
+      out.push_back(l.cycle());
+    }
+    return atB - atA;
+  };
   FaultLoop ref(clean);
   std::vector<Step> vr;
-  while (!ref.session().finished()) vr.push_back(ref.cycle());
+  const auto resetsRef = run(ref, vr);
   LoopSetup s = clean;
   s.plantFaults.seed = 3;
   s.plantFaults.rules.push_back(*f::parseFaultSpec("silent:ids=0x192+0x292+0x392,start_s=100,end_s=160"));
   FaultLoop loop(s);
   std::vector<Step> v;
-  while (!loop.session().finished()) v.push_back(loop.cycle());
+  const auto resets = run(loop, v);
   double akeRef = 0, akeGot = 0;
   std::size_t sunlit = 0;
   for (std::size_t i = indexAt(v, a); i < indexAt(v, b); ++i) {
@@ -325,7 +336,7 @@ TEST(FaultsPlant, SunSensorsSilentInSunlightMagnetometerOnly) {
   EXPECT_EQ(sunlit, indexAt(v, b) - indexAt(v, a));  // the whole outage is in sunlight
   std::printf("sun sensors silent 100..160 s in sunlight: max AKE %.2f deg (fault-free %.2f deg)\n", akeGot, akeRef);
   EXPECT_LE(akeGot, 2.0 * akeRef + 2.0);
-  EXPECT_EQ(loop.exec().core().outputs().faults.estimatorResets, ref.exec().core().outputs().faults.estimatorResets);
+  EXPECT_EQ(resets, 0u) << "fault-free: " << resetsRef;  // the MEKF never restarted during the outage
 }
 
 }  // namespace

@@ -164,11 +164,14 @@ TEST(IntegrationProcesses, KillingThePlantIsReportedByTheFlightSoftware) {
     log = slurp(dir / "fsw.log");
   }
   EXPECT_NE(log.find("SYNC lost"), std::string::npos) << log;
-  EXPECT_NE(log.find("magnetorquers off, EMCY, Stand-by requested"), std::string::npos) << log;
+  // Both watchdog stages (in lock-step relaxed to the same wall time): coils off, then EMCY and Stand-by.
+  EXPECT_NE(log.find("magnetorquers commanded off"), std::string::npos) << log;
+  EXPECT_NE(log.find("EMCY, Stand-by requested"), std::string::npos) << log;
   EXPECT_TRUE(fsw->running()) << "the flight software keeps running without the plant";
   const auto st = fsw->stop(5000ms);
   EXPECT_TRUE(st.exited) << st.describe();
   EXPECT_NE(slurp(dir / "fsw.json").find("\"sync_losses\": 1"), std::string::npos);
+  EXPECT_NE(slurp(dir / "fsw.json").find("\"sync_silences\": 1"), std::string::npos);
 }
 
 TEST(IntegrationProcesses, ADeadChildFailsTheHarnessRunWithItsStatus) {
