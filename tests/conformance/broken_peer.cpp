@@ -160,6 +160,17 @@ class FakeFsw final : public Peer {
         send(p::encode(e));
       }
     }
+    // Heartbeat consumer of the GNSS node: 3 s without 0x714 after the first SYNC -> EMCY 0x8130 fault 0x02.
+    if (firstSync_ns_ != 0 && !gnssLost_ && now - std::max(firstSync_ns_, lastGnssHb_ns_) > 3'000'000'000) {
+      gnssLost_ = true;
+      if (!v("ICD-035")) {
+        p::Emergency e;
+        e.errorCode = p::emcy::kHeartbeatError;
+        e.errorRegister = 0x11;
+        e.manufacturer[0] = 0x02;
+        send(p::encode(e));
+      }
+    }
     std::int64_t next = std::min(nextHb_, now + 20'000'000);
     if (delayed_) next = std::min(next, delayedAt_);
     return next;
@@ -167,6 +178,7 @@ class FakeFsw final : public Peer {
   void onSync(std::uint8_t k) {
     od_.lastSync = k;
     lastSync_ns_ = nowNs();
+    if (firstSync_ns_ == 0) firstSync_ns_ = lastSync_ns_;
     lost_ = false;
     ++cycles_;
     const bool op = nmt_ == p::NmtState::Operational;
@@ -214,6 +226,11 @@ class FakeFsw final : public Peer {
       return;
     }
     if (const auto* s = std::get_if<p::Sync>(&*m)) return onSync(s->counter);
+    if (const auto* h = std::get_if<p::Heartbeat>(&*m); h && h->node == p::NodeId::Gnss) {
+      lastGnssHb_ns_ = nowNs();
+      gnssLost_ = false;
+      return;
+    }
     if (const auto* n = std::get_if<p::NmtCommand>(&*m)) {
       const bool ours = n->targetNode == 0 || n->targetNode == 0x10 || (v("ICD-008") && n->targetNode != 0x10);
       if (!ours) return;
@@ -246,6 +263,9 @@ class FakeFsw final : public Peer {
   p::NmtState nmt_ = p::NmtState::BootUp;
   std::int64_t nextHb_ = 0;
   std::int64_t lastSync_ns_ = 0;
+  std::int64_t firstSync_ns_ = 0;
+  std::int64_t lastGnssHb_ns_ = 0;
+  bool gnssLost_ = false;
   bool lost_ = false;
   int stoppedSyncs_ = 0;
   bool lastSegToggle_ = false;

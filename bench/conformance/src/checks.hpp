@@ -19,6 +19,7 @@ CheckResult telemetryCycle(const Trace&, const Rule&);
 CheckResult responseDeadline(const Trace&, const Rule&);
 CheckResult telemetryPeriods(const Trace&, const Rule&);
 CheckResult emcySyncLoss(const Trace&, const Rule&);
+CheckResult emcyHeartbeatLoss(const Trace&, const Rule&);
 CheckResult sdoProbes(const Trace&, const Rule&);  // every probe recorded for the rule meets its expectation
 // adcs-plantd (checks_plant.cpp)
 CheckResult syncSequence(const Trace&, const Rule&);

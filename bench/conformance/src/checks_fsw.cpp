@@ -152,7 +152,7 @@ CheckResult emcySyncLoss(const Trace& tr, const Rule&) {
   for (const auto* f : targetFrames(tr, 0x090)) {
     auto m = decodeOk(*f);
     const auto* e = m ? std::get_if<p::Emergency>(&*m) : nullptr;
-    if (!e) continue;
+    if (!e || e->errorCode == p::emcy::kHeartbeatError) continue;  // ICD-035's
     if (f->t_ns < *pause) return fail(fmt::format("EMCY 0x{:04X} before SYNC stopped", e->errorCode));
     if (f->t_ns > *resume) continue;
     if (e->errorCode != p::emcy::kMonitoring || e->manufacturer[0] != 0x01) {
@@ -176,6 +176,32 @@ CheckResult emcySyncLoss(const Trace& tr, const Rule&) {
     return fail(fmt::format("magnetorquers commanded off {} after the last SYNC (expected {} + {})", ms(*offAt - *pause), ms(offDue - *pause), ms(o.emcyTolerance_ns)));
   }
   return pass(fmt::format("magnetorquers off {} and EMCY 0x8000 fault 0x01 {} after the last SYNC", ms(*offAt - *pause), ms(*emcyAt - *pause)));
+}
+
+CheckResult emcyHeartbeatLoss(const Trace& tr, const Rule&) {
+  // The tool never sends the GNSS node's heartbeat (0x714): the ADCS's consumer must report it lost with
+  // EMCY 0x8130 (fault 0x02) once its timeout has passed after the first SYNC (docs/running.md; bus time =
+  // wall time here, the tool sends SYNC every 100 ms). Needs an adcs-fsw that has not heard 0x714 before.
+  std::optional<std::int64_t> firstSync;
+  for (const auto& f : tr.frames) {
+    if (f.fromTool && isStandardData(f.frame) && f.frame.id == p::cob::kSync) {
+      firstSync = f.t_ns;
+      break;
+    }
+  }
+  if (!firstSync) return fail("no SYNC was sent");
+  const auto& o = tr.options;
+  const std::int64_t due = *firstSync + o.heartbeatTimeout_ns;
+  for (const auto* f : targetFrames(tr, 0x090)) {
+    auto m = decodeOk(*f);
+    const auto* e = m ? std::get_if<p::Emergency>(&*m) : nullptr;
+    if (!e || e->errorCode != p::emcy::kHeartbeatError) continue;
+    if (e->manufacturer[0] != 0x02) return fail(fmt::format("EMCY 0x8130 with fault {} (expected 0x02)", e->manufacturer[0]));
+    if (f->t_ns < due - o.period_ns) return fail(fmt::format("EMCY 0x8130 {} after the first SYNC, before the {} consumer time", ms(f->t_ns - *firstSync), ms(o.heartbeatTimeout_ns)));
+    if (f->t_ns > due + 1'000'000'000 + o.emcyTolerance_ns) break;
+    return pass(fmt::format("EMCY 0x8130 fault 0x02 {} after the first SYNC (consumer time {}, no 0x714 heartbeat)", ms(f->t_ns - *firstSync), ms(o.heartbeatTimeout_ns)));
+  }
+  return fail(fmt::format("no EMCY 0x8130 within {} + 1 s of the first SYNC although node 0x14 never sent a heartbeat", ms(o.heartbeatTimeout_ns)));
 }
 
 CheckResult sdoProbes(const Trace& tr, const Rule& rule) {

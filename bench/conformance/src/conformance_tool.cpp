@@ -33,6 +33,7 @@ struct Options {
   int syncLossPeriods = 5;
   int syncStandbyPeriods = 0;  // 0: = syncLossPeriods (a one-stage watchdog)
   int lateAllowance = 0;
+  double heartbeatTimeout_s = 3.0;
   bool verbose = false;
   bool listRules = false;
 };
@@ -73,6 +74,7 @@ int runTool(const Options& o) {
   d.checks.emcyTolerance_ns = static_cast<std::int64_t>(o.emcyTolerance_s * 1e9);
   d.checks.syncLossPeriods = o.syncLossPeriods;
   d.checks.lateAllowance = o.lateAllowance;
+  d.checks.heartbeatTimeout_ns = static_cast<std::int64_t>(o.heartbeatTimeout_s * 1e9);
   d.checks.syncStandbyPeriods = o.syncStandbyPeriods == 0 ? o.syncLossPeriods : std::max(o.syncStandbyPeriods, o.syncLossPeriods);
   const std::int64_t t0 = detail::steadyNow_ns();
   const Trace trace = target == Target::Fsw ? runFswSuite(**bus, d) : runPlantSuite(**bus, d);
@@ -122,6 +124,7 @@ ConformanceCommand addConformanceCommand(CLI::App& app) {
   sub->add_option("--emcy-tolerance", o->emcyTolerance_s, "fsw: SYNC-loss EMCY allowance after the watchdog period [s]")->capture_default_str();
   sub->add_option("--sync-loss-periods", o->syncLossPeriods, "fsw: the target's --sync-loss-periods (magnetorquers off)")->capture_default_str();
   sub->add_option("--sync-standby-periods", o->syncStandbyPeriods, "fsw: the target's --sync-standby-periods (EMCY; 0 = --sync-loss-periods)")->capture_default_str();
+  sub->add_option("--heartbeat-timeout", o->heartbeatTimeout_s, "fsw: the target's --heartbeat-timeout (sensor-node heartbeat consumer) [s]")->capture_default_str();
   sub->add_option("--dump", o->dump, "write every frame of the run (candump -L, interfaces tool/target) and the phase marks here");
   sub->add_flag("--verbose", o->verbose, "print the phases to stderr");
   sub->add_flag("--list", o->listRules, "list the rules and exit");

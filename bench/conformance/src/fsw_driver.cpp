@@ -138,7 +138,8 @@ void FswDriver::sendCycle() {
   sun.syncCounter = counter_;
   for (const auto& f : p::encodeSunSensor(sun)) loop_.send(f);
   if (second) {
-    for (p::NodeId n : {p::NodeId::Obc, p::NodeId::Bmx160, p::NodeId::SunEps, p::NodeId::Mtq, p::NodeId::Gnss}) {
+    // Not the GNSS node's: ICD-035 expects the ADCS to report that heartbeat lost.
+    for (p::NodeId n : {p::NodeId::Obc, p::NodeId::Bmx160, p::NodeId::SunEps, p::NodeId::Mtq}) {
       loop_.send(p::encode(p::Heartbeat{n, p::NmtState::Operational}));
     }
   }

@@ -26,6 +26,7 @@ constexpr std::array kRules{
     Rule{"ICD-012", F, N, "response deadline after SYNC", "Time base; docs/running.md sensor deadline (50 ms)", c::responseDeadline},
     Rule{"ICD-013", F, N, "telemetry periods (10 Hz, 1 Hz)", "Bus load table (rates)", c::telemetryPeriods},
     Rule{"ICD-014", F, N, "EMCY on SYNC loss", "Emergency (0x8000, fault 0x01); docs/running.md watchdogs", c::emcySyncLoss},
+    Rule{"ICD-035", F, N, "EMCY on a lost sensor-node heartbeat", "Emergency (0x8130 heartbeat error, fault 0x02); docs/running.md watchdogs", c::emcyHeartbeatLoss},
     Rule{"ICD-015", F, N, "SDO expedited upload", "SDO (expedited, CiA 301)", c::sdoProbes},
     Rule{"ICD-016", F, N, "SDO expedited download", "SDO (expedited, CiA 301)", c::sdoProbes},
     Rule{"ICD-017", F, N, "TLE upload accepted (segmented download)", "TLE upload (0x3100 sub 1, sub 3 epoch)", c::sdoProbes},

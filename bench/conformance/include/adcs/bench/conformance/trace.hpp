@@ -55,6 +55,7 @@ struct CheckOptions {
   int syncLossPeriods = 5;                         // adcs-fsw --sync-loss-periods: magnetorquers off
   int syncStandbyPeriods = 5;                      // adcs-fsw --sync-standby-periods: EMCY (two-stage watchdog)
   std::int64_t emcyTolerance_ns = 200'000'000;     // allowance after the watchdog period
+  std::int64_t heartbeatTimeout_ns = 3'000'000'000; // adcs-fsw --heartbeat-timeout (consumer time, bus time)
 };
 
 struct Trace {
