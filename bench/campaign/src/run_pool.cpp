@@ -81,7 +81,9 @@ PoolResult runJobs(const std::vector<RunJob>& jobs, const PoolOptions& o,
                    const std::function<void(std::size_t, const JobOutcome&)>& onDone) {
   PoolResult result;
   result.outcomes.resize(jobs.size());
-  const std::string exe = o.benchExe.empty() ? selfExecutable() : o.benchExe;
+  // Default: this very executable through the kernel's link, so the runs use the same binary even when a
+  // rebuild replaces the file on disk during a long campaign (the link then reads ".../adcs-bench (deleted)").
+  const std::string exe = !o.benchExe.empty() ? o.benchExe : (::access("/proc/self/exe", X_OK) == 0 ? "/proc/self/exe" : selfExecutable());
   const std::size_t parallel = static_cast<std::size_t>(std::max(1, o.jobs));
 
   struct sigaction sa {}, oldInt{}, oldTerm{};
@@ -177,6 +179,7 @@ PoolResult runJobs(const std::vector<RunJob>& jobs, const PoolOptions& o,
     for (auto& r : running) {
       result.outcomes[r.index].status = r.child.stop(10000ms);
       result.outcomes[r.index].wall_s = monotonic_s() - r.start;
+      finish(r.index);
     }
     running.clear();
   }
