@@ -174,7 +174,7 @@ lines.append("")
 def summary(d, title):
     p = d / "summary.txt"
     if p.exists():
-        lines.append(f"{title} (`{p.relative_to(build) if p.is_relative_to(build) else p}`):")
+        lines.append(f"{title} (`{p.relative_to(build.parent) if p.is_relative_to(build.parent) else p}`):")
         lines.append("")
         lines.append("```")
         lines.extend(l.rstrip() for l in open(p) if l.strip())
