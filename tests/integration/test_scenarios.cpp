@@ -100,10 +100,33 @@ TEST(ScenarioDispatch, RejectsUnknownTablesAndBadValuesWithTheKey) {
       {"[run]\nduration_s = 10\n[[obc.command]]\nt_s = 11\naction = \"nmt\"\nvalue = \"start\"\n", "after the end"},
       {"[run]\nduration_s = 10\n[bus]\nlockstep_timeout_policy = \"retry\"\n", "bus.lockstep_timeout_policy"},
       {"[run]\nduration_s = 10\n[bus]\ncompute_latency_s = 0.2\n", "bus.compute_latency_s"},
+      {"[run]\nduration_s = 10\n[bus]\nsync_standby_periods = 2.5\n", "bus.sync_standby_periods: must be a whole"},
+      {"[run]\nduration_s = 10\n[bus]\nsync_loss_periods = 5\nsync_standby_periods = 4\n",
+       "bus.sync_standby_periods: must not be below bus.sync_loss_periods"},
+      {"[run]\nduration_s = 10\n[bus]\nlockstep_sensor_deadline_s = 0\n", "bus.lockstep_sensor_deadline_s"},
   };
   for (const auto& c : bad) {
     const auto r = parse(c.text);
     ASSERT_FALSE(r.has_value()) << c.text;
     EXPECT_NE(r.error().message.find(c.key), std::string::npos) << r.error().message;
   }
+}
+
+// The fsw watchdog keys of [bus] (docs/reliability.md "SYNC watchdog: two stages"): defaults 3 / 10
+// periods and 0.5 s, and stage 2 follows a larger stage 1 when it is not given.
+TEST(ScenarioDispatch, SyncWatchdogStagesAndLockstepDeadline) {
+  const auto parse = [](const std::string& text) { return d::parseScenarioTables(toml::parse(text), "x.toml"); };
+  const auto def = parse("[run]\nduration_s = 10\n");
+  ASSERT_TRUE(def.has_value());
+  EXPECT_EQ(def->bus.syncLossPeriods, 3);
+  EXPECT_EQ(def->bus.syncStandbyPeriods, 10);
+  EXPECT_DOUBLE_EQ(def->bus.lockstepSensorDeadline_s, 0.5);
+  EXPECT_LT(def->bus.lockstepSensorDeadline_s, def->bus.lockstepTimeout_s);  // a lost frame never aborts
+  const auto big = parse("[run]\nduration_s = 10\n[bus]\nsync_loss_periods = 20\n");
+  ASSERT_TRUE(big.has_value());
+  EXPECT_EQ(big->bus.syncStandbyPeriods, 20);
+  const auto set = parse("[run]\nduration_s = 10\n[bus]\nsync_standby_periods = 30\nlockstep_sensor_deadline_s = 0.2\n");
+  ASSERT_TRUE(set.has_value());
+  EXPECT_EQ(set->bus.syncStandbyPeriods, 30);
+  EXPECT_DOUBLE_EQ(set->bus.lockstepSensorDeadline_s, 0.2);
 }

@@ -228,8 +228,11 @@ tl::expected<void, ScenarioError> parseBus(const Ctx& c, const toml::table& t, B
       return Err(c.error("bus.sync_standby_periods", "must be a whole number in [2, 10000]"));
     b.syncStandbyPeriods = static_cast<int>(*standby);
   }
-  if (b.syncStandbyPeriods < b.syncLossPeriods)
-    return Err(c.error("bus.sync_standby_periods", "must not be below bus.sync_loss_periods"));
+  // Stage 2 never before stage 1: an explicit smaller value is an error, the default follows stage 1.
+  if (b.syncStandbyPeriods < b.syncLossPeriods) {
+    if (standby) return Err(c.error("bus.sync_standby_periods", "must not be below bus.sync_loss_periods"));
+    b.syncStandbyPeriods = b.syncLossPeriods;
+  }
   ADCS_TRY(pol, string(c, t, "bus.", "lockstep_timeout_policy"));
   if (pol) {
     if (*pol == "abort") {
