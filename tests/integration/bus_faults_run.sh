@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The fault decorator wired into the processes (issue 8): a scenario's [bus_faults] drops the plant's
 # magnetometer PDOs at random; the run completes, every injected drop is in faults-plantd.csv, and the
-# flight software closed exactly one cycle on its deadline per dropped frame. A misspelt [bus_faults]
-# key fails the scenario with one line naming it.
+# flight software closed exactly one cycle on its deadline per dropped frame; the scenario's plant
+# sensor fault is in faults-plant.csv with its start and end. A misspelt [bus_faults] key fails the
+# scenario with one line naming it.
 #   usage: bus_faults_run.sh BIN_DIR SOURCE_DIR
 set -euo pipefail
 bin=$1
@@ -17,6 +18,11 @@ closed=$(grep -o '"deadline_misses": [0-9]*' "$out/run/fsw.json" | grep -o '[0-9
 echo "bus_faults_run: $drops magnetometer frames dropped, $closed cycles closed on the deadline"
 [[ "$drops" -gt 0 ]]
 [[ "$drops" == "$closed" ]]
+# The plant's own fault, with the sim time it started and ended, in the same run directory.
+echo "bus_faults_run: faults-plant.csv:"; cat "$out/run/faults-plant.csv"
+grep -q '^t_s,cycle,event,target,kind,window_start_s,window_end_s,parameters$' "$out/run/faults-plant.csv"
+grep -q '^2.000,20,start,magnetometer,noise_scale,2.000,4.000,scale=10$' "$out/run/faults-plant.csv"
+grep -q '^4.000,40,end,magnetometer,noise_scale,2.000,4.000,scale=10$' "$out/run/faults-plant.csv"
 
 sed 's/^probability = /probabilty = /' "$src/tests/integration/data/jnanam-bus-faults.toml" >"$out/typo.toml"
 sed -i 's|"../../../config/flight/jnanam.toml"|"'"$src"'/config/flight/jnanam.toml"|' "$out/typo.toml"
