@@ -18,7 +18,15 @@ fi
 known_fsw=(ICD-006 ICD-034)
 known_plant=(ICD-008)
 pids=()
-cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; wait 2>/dev/null || true; }
+# The targets log to a local tmpfs folder, copied to WORK_DIR at exit: inside the vcan guest WORK_DIR is a
+# host folder, and a log line flushed there can stall the target for 100 ms (a timing fault not its own).
+logs=$(mktemp -d)
+cleanup() {
+  for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done
+  wait 2>/dev/null || true
+  cp "$logs"/* "$work"/ 2>/dev/null || true
+  rm -rf "$logs"
+}
 trap cleanup EXIT
 
 # CONFORMANCE_ARGS: extra options. Default: timing tolerances relaxed for a loaded 2-core CI machine
@@ -28,13 +36,13 @@ args=(conformance --target "$target" --bus "$bus" --junit "$work/result.xml" --d
 if [[ $mode == broken ]]; then
   peer=("$bin/conformance_broken_peer" --target "$target" --bus "$bus" --violate "${list:-none}" --duration 40)
   if [[ $target == fsw ]]; then
-    "${peer[@]}" >"$work/peer.log" 2>&1 & pids+=($!)
+    "${peer[@]}" >"$logs/peer.log" 2>&1 & pids+=($!)
     sleep 0.3
     rc=0; "$bin/adcs-bench" "${args[@]}" >"$work/table.txt" 2>&1 || rc=$?
   else
     rc=0; "$bin/adcs-bench" "${args[@]}" >"$work/table.txt" 2>&1 & tool=$!
     sleep 0.3
-    "${peer[@]}" >"$work/peer.log" 2>&1 & pids+=($!)
+    "${peer[@]}" >"$logs/peer.log" 2>&1 & pids+=($!)
     wait "$tool" || rc=$?
   fi
   cat "$work/table.txt"
@@ -57,8 +65,8 @@ if [[ $target == fsw ]]; then
     wd_fsw=(--sync-loss-periods 5) wd_tool=(--sync-loss-periods 5 --sync-standby-periods 5)
   fi
   # flight/core's default parameters: the protocol behaviour does not depend on the flight parameter files.
-  "$bin/adcs-fsw" --bus "$bus" --clock realtime --stats "$work/fsw.json" \
-    "${wd_fsw[@]}" >"$work/fsw.log" 2>&1 & pids+=($!)
+  "$bin/adcs-fsw" --bus "$bus" --clock realtime --stats "$logs/fsw.json" \
+    "${wd_fsw[@]}" >"$logs/fsw.log" 2>&1 & pids+=($!)
   sleep 0.3
   rc=0; "$bin/adcs-bench" "${args[@]}" "${wd_tool[@]}" "${xfail[@]}" >"$work/table.txt" 2>&1 || rc=$?
   nx=${#known_fsw[@]}
@@ -67,20 +75,20 @@ else
   rc=0; "$bin/adcs-bench" "${args[@]}" "${xfail[@]}" >"$work/table.txt" 2>&1 & tool=$!
   sleep 0.3
   "$bin/adcs-plantd" "$src/config/scenarios/jnanam-nominal.toml" --bus "$bus" --clock realtime --duration 40 \
-    --stats "$work/plantd.json" >"$work/plantd.log" 2>&1 & pids+=($!)
+    --stats "$logs/plantd.json" >"$logs/plantd.log" 2>&1 & pids+=($!)
   wait "$tool" || rc=$?
   nx=${#known_plant[@]}
   # ICD-007 "counted" for the plant: not visible on the bus, but in plantd's stats (written on SIGTERM).
   kill "${pids[-1]}" 2>/dev/null || true
   wait "${pids[-1]}" 2>/dev/null || true
-  decode=$(sed -n 's/.*"decode_errors": \([0-9]*\).*/\1/p' "$work/plantd.json")
+  decode=$(sed -n 's/.*"decode_errors": \([0-9]*\).*/\1/p' "$logs/plantd.json")
   echo "run_conformance: adcs-plantd counted $decode undecodable frames"
   [[ $decode -eq 5 ]] || { echo "run_conformance: adcs-plantd counted ${decode:-no} decode errors for the 5 malformed frames"; exit 1; }
 fi
 cat "$work/table.txt"
 if [[ $rc -ne 0 ]]; then
   echo "run_conformance: adcs-bench conformance exit status $rc; the target's log:"
-  tail -20 "$work"/fsw.log "$work"/plantd.log 2>/dev/null || true
+  tail -20 "$logs"/fsw.log "$logs"/plantd.log 2>/dev/null || true
   exit 1
 fi
 n=$("$bin/adcs-bench" conformance --list | awk -v t="$target" '$2==t || $2=="both"' | wc -l)
