@@ -19,7 +19,7 @@ known_fsw=(ICD-006 ICD-034)
 known_plant=(ICD-008)
 pids=()
 # The targets log to a local tmpfs folder, copied to WORK_DIR at exit: inside the vcan guest WORK_DIR is a
-# host folder, and a log line flushed there can stall the target for 100 ms (a timing fault not its own).
+# host folder; adcs-fsw once answered 124 ms late right after logging there (most likely the flush).
 logs=$(mktemp -d)
 cleanup() {
   for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done
