@@ -20,6 +20,7 @@
 #   --rt-cycles N          cycles of the short real-time run (default 600 = 60 s; 0 = skip)
 #   --campaign-runs N      runs per campaign throughput point (default 4, 300 s of jnanam-detumble each; 0 = skip)
 #   --no-doc               measure only, do not edit docs/performance.md
+#   --doc-only             only regenerate the section from the results already in BUILD/perf
 # Full real-time figures (2 x 1000 s): scripts/stress.sh --bin-dir BUILD/bin --out BUILD/stress
 # 24 h process soak (2 x ~5 min): scripts/soak.sh --processes --bin-dir BUILD/bin --out BUILD/soak-processes
 set -euo pipefail
@@ -31,6 +32,7 @@ mintime=0.5
 doc=1
 rtcycles=600
 campruns=4
+doconly=0
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --build) build="$2"; shift 2 ;;
@@ -40,10 +42,13 @@ while [[ $# -gt 0 ]]; do
     --rt-cycles) rtcycles="$2"; shift 2 ;;
     --campaign-runs) campruns="$2"; shift 2 ;;
     --no-doc) doc=0; shift ;;
-    -h|--help) sed -n '2,27p' "$0"; exit 0 ;;
+    --doc-only) doconly=1; shift ;;
+    -h|--help) sed -n '2,28p' "$0"; exit 0 ;;
     *) echo "perf-record.sh: unknown argument $1" >&2; exit 2 ;;
   esac
 done
+perf="$build/perf"
+if [[ "$doconly" == 0 ]]; then
 cmake -S "$here" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DADCS_BUILD_BENCHMARKS=ON -DADCS_BUILD_TESTS=ON >/dev/null
 available=$(cmake --build "$build" --target help | sed -n 's/^\([A-Za-z0-9_-]*\): .*/\1/p')
 targets=()
@@ -89,6 +94,7 @@ if [[ "$rtcycles" -gt 0 && -x "$build/bin/adcs-plantd" ]]; then
   bash "$here/scripts/stress.sh" --only idle --cycles "$rtcycles" --bin-dir "$build/bin" --out "$perf/realtime-short" \
     >"$perf/realtime-short.log" 2>&1 || true
 fi
+fi  # doconly
 [[ "$doc" == 1 ]] || exit 0
 /usr/bin/python3 - "$perf" "$here/docs/performance.md" "$bus" "${lsdur:-11336}" "$build" <<'PY'
 import json, pathlib, sys, datetime, os, platform
@@ -182,7 +188,8 @@ def summary(d, title):
         lines.append("")
 summary(perf / "realtime-short", "Short real-time run of this record")
 summary(build / "stress", "Last full 10^4-cycle runs, idle and stressed")
-summary(build / "stress-spin", "Last full 10^4-cycle idle run after the pacer's 1 ms spin")
+summary(build / "stress-spin", "Last full 10^4-cycle idle run with a 1 ms pacer spin (measured, then turned off)")
+summary(build / "stress-tmpfs", "Last full 10^4-cycle idle run with the run directory on tmpfs (/dev/shm)")
 sp = build / "soak-processes" / "soak-processes.json"
 if sp.exists():
     v = json.load(open(sp))

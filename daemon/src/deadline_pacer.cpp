@@ -24,8 +24,12 @@ std::int64_t monotonicNow_ns() {
 }
 
 std::int64_t DeadlinePacer::defaultSpin_ns(std::int64_t wallPeriod_ns) {
-  constexpr std::int64_t kMaxSpin_ns = 1'000'000;
-  return wallPeriod_ns / 100 < kMaxSpin_ns ? (wallPeriod_ns > 0 ? wallPeriod_ns / 100 : 0) : kMaxSpin_ns;
+  // Off: a 1 ms spin (period/100) was measured over 10^4 real-time cycles on the development VM and did
+  // not change the lateness distribution (docs/performance.md "Timing"); the late wake-ups there are
+  // 10-150 ms stalls of the whole vCPU, which a spin before the deadline cannot absorb. The spin stays
+  // available through the three-argument constructor for a machine whose wake-up latency is the limit.
+  (void)wallPeriod_ns;
+  return 0;
 }
 
 DeadlinePacer::DeadlinePacer(std::int64_t wallPeriod_ns, std::int64_t missThreshold_ns)

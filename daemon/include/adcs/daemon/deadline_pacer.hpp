@@ -27,11 +27,11 @@ class DeadlinePacer {
   // wallPeriod_ns: the sim period divided by the scale factor. missThreshold_ns: lateness that counts as
   // a miss (default choice: 10 % of the wall period, docs/running.md). spin_ns: the pacer sleeps until
   // spin_ns before the deadline and busy-waits the rest, so it is already on the CPU at the deadline and
-  // pays no wake-up latency there (default defaultSpin_ns(): 1 ms at 10 Hz, 1 % of one core; 0 = off).
+  // pays no wake-up latency there (0 = off; the two-argument form uses defaultSpin_ns()).
   DeadlinePacer(std::int64_t wallPeriod_ns, std::int64_t missThreshold_ns);
   DeadlinePacer(std::int64_t wallPeriod_ns, std::int64_t missThreshold_ns, std::int64_t spin_ns);
-  // min(1 ms, wall period / 100): measured on this machine, docs/performance.md "Timing" (the wake-up
-  // latency of a SCHED_FIFO task on the shared VM has a broad 0.5..1 ms mode that the spin removes).
+  // 0 (off): a 1 ms spin was measured and gave no improvement on the development VM, docs/performance.md
+  // "Timing".
   static std::int64_t defaultSpin_ns(std::int64_t wallPeriod_ns);
 
   // Sets cycle 0's deadline to now (call right before the first cycle).
