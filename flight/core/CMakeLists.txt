@@ -8,9 +8,11 @@ set(ADCS_FLIGHT_CORE_SOURCES
   src/ephemeris.cpp
   src/flight_core.cpp
   src/guidance.cpp
+  src/gyro_thermal.cpp
   src/mekf.cpp
   src/mode_manager.cpp
   src/parameter_table.cpp
+  src/residual_dipole.cpp
   src/sensor_processing.cpp
   src/wahba.cpp
 )

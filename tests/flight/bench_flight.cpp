@@ -7,6 +7,7 @@
 
 #include <vector>
 
+#include "adcs/flight/allocation.hpp"
 #include "adcs/flight/flight_core.hpp"
 #include "adcs/flight/mekf.hpp"
 #include "adcs/flight/wahba.hpp"
@@ -44,7 +45,7 @@ const Recording& recording() {
       const CycleOutputs& out = core->step(in);
       if (out.mode == Mode::Nominal && r.nominalFrom == 0) r.nominalFrom = static_cast<std::size_t>(k) + 10;
       Vec3 m;
-      for (int i = 0; i < 3; ++i) m[i] = out.dutyFraction[static_cast<std::size_t>(i)] * p.actuator.maxDipole_Am2[i];
+      for (int i = 0; i < 3; ++i) m[i] = out.dutyFraction[static_cast<std::size_t>(i)] * fullDutyDipole(p.actuator)[i];  // eq. 87, 89
       sim.advance(t, 0.1, m);
     }
     return r;

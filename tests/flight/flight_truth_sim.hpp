@@ -55,7 +55,9 @@ struct SimOptions {
   double gyroNoise{3.8e-4};     // rad/s per 0.1 s sample (0.007 deg/s/sqrt(Hz) -> 1.2e-4/sqrt(0.1))
   double magNoise_T{0.3e-6};
   double cssNoise{0.01};        // 1 % (eq. 80)
-  double cssFullSun_A{1e-3};
+  double cssFullSun_A{1.2862e-4};  // 1361 W/m^2 x 0.27 mm^2 x 0.35 A/W (the plant's photodiode)
+  double cssCosFov{0.5};         // +-60 deg field of view ("Coarse Sun Sensor" table), as the plant
+  double albedo{0.3};            // Earth reflectivity seen by a nadir-facing diode, as the plant
   Vec3 residualDipole{0.048, 0.051, 0.047};
   Mat3 inertia{Vec3(2.2e-3, 2.3e-3, 2.1e-3).asDiagonal()};
   unsigned seed{42};
@@ -124,8 +126,14 @@ class TruthSim {
     in.sunSensor.status = {true, false};
     const Vec3 s_B = rotate(q_, s_I_);
     const auto& normals = photodiodeNormals_B();
+    // The plant's photodiode model (eq. 76-80): the sun within the field of view, plus albedo from
+    // nadir, 0.3 cos(solar zenith of the sub-satellite point) (Re / r)^2 (docs/plant.md).
+    const Vec3 nadir_B = rotate(q_, Vec3(-r_.normalized()));
+    const double ratio = 6371.2e3 / r_.norm();
+    const double albedo = o_.albedo * std::max(0.0, s_I_.dot(r_.normalized())) * ratio * ratio;
     for (std::size_t f = 0; f < 6; ++f) {
-      const double c = std::max(0.0, normals[f].dot(s_B)) * sunFraction_;
+      const double cs = normals[f].dot(s_B), cn = normals[f].dot(nadir_B);
+      const double c = (cs >= o_.cssCosFov ? cs * sunFraction_ : 0.0) + (cn >= o_.cssCosFov ? albedo * cn : 0.0);
       in.sunSensor.current_A[f] = o_.cssFullSun_A * c * (1.0 + o_.cssNoise * n(rng_));
     }
     in.gnss.status = {true, false};

@@ -86,13 +86,20 @@ TEST(FlightAllocation, CoilCurrentAndPowerEq87To90) {
 }
 
 TEST(FlightAllocation, PwmDutyAndWindow) {
-  ActuatorParameters p;  // window 0.8
-  const PwmCommand c = pwmFromDipole(Vec3(0.12, -0.3, 0.0), p);
-  EXPECT_DOUBLE_EQ(c.dutyFraction[0], 0.4);
-  EXPECT_EQ(c.dutyPermille[0], 400);
-  EXPECT_DOUBLE_EQ(c.dutyFraction[1], -0.8);  // limited to the actuation window
+  ActuatorParameters p;  // window 0.8, JNANAM coils at 3.3 V
+  // Full-duty dipoles by hand from eq. 87 and 89 (m = mu_t N A V / R), the Variables Table values:
+  const double mxFull = 2.6944 * 700.0 * 0.000151 * 3.3 / 2.7;  // 0.34808 A m^2, above the 0.3 rating
+  const double mzFull = 1.0 * 325.0 * 0.0085 * 3.3 / 12.9;      // 0.70669 A m^2, above the 0.33 rating
+  EXPECT_NEAR(fullDutyDipole(p).x(), mxFull, 1e-12);
+  EXPECT_NEAR(fullDutyDipole(p).z(), mzFull, 1e-12);
+  const PwmCommand c = pwmFromDipole(Vec3(0.12, -0.3, 0.2), p);
+  EXPECT_NEAR(c.dutyFraction[0], 0.12 / mxFull, 1e-12);  // 0.345, not 0.12 / 0.3
+  EXPECT_EQ(c.dutyPermille[0], 345);
+  EXPECT_DOUBLE_EQ(c.dutyFraction[1], -0.8);  // -0.862 limited to the actuation window
   EXPECT_EQ(c.dutyPermille[1], -800);
-  EXPECT_EQ(c.dutyPermille[2], 0);
-  EXPECT_EQ(c.enableMask, 0b011);
-  EXPECT_NEAR(effectiveDipoleLimit(p).z(), 0.264, 1e-15);
+  EXPECT_EQ(c.dutyPermille[2], 283);  // 0.2 / 0.70669
+  EXPECT_EQ(c.enableMask, 0b111);
+  // The usable dipole: the rating or the window's share of full duty, whichever is lower.
+  EXPECT_NEAR(effectiveDipoleLimit(p).x(), 0.8 * mxFull, 1e-12);
+  EXPECT_NEAR(effectiveDipoleLimit(p).z(), 0.33, 1e-15);
 }

@@ -2,6 +2,7 @@
 // in Safe/Stand-by, NaN handling, time jumps, PWM/telemetry consistency.
 #include <gtest/gtest.h>
 
+#include "adcs/flight/allocation.hpp"
 #include "adcs/flight/flight_core.hpp"
 #include "flight_truth_sim.hpp"
 
@@ -77,7 +78,7 @@ TEST(FlightCore, DetumblingCommandsOpposeBdotAndPwmMatchesDipole) {
       EXPECT_LT(out.dipoleCommand_B_Am2.dot(out.bdot_B_Tps), 0.0);
       for (int i = 0; i < 3; ++i) {
         EXPECT_NEAR(out.dutyFraction[static_cast<std::size_t>(i)],
-                    out.dipoleCommand_B_Am2[i] / core->parameters().actuator.maxDipole_Am2[i], 1e-12);
+                    out.dipoleCommand_B_Am2[i] / fullDutyDipole(core->parameters().actuator)[i], 1e-12);
       }
       EXPECT_LT(out.omegaBdot_B_radps.norm(), 1.0);
     }

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "adcs/flight/allocation.hpp"
 #include "adcs/flight/flight_core.hpp"
 #include "flight_truth_sim.hpp"
 
@@ -85,7 +86,7 @@ TEST(FlightNoAlloc, StepNeverAllocates) {
     sawNominal = sawNominal || out.mode == Mode::Nominal;
     sawEclipse = sawEclipse || out.eclipse;
     Vec3 m;
-    for (int i = 0; i < 3; ++i) m[i] = out.dutyFraction[static_cast<std::size_t>(i)] * core->parameters().actuator.maxDipole_Am2[i];
+    for (int i = 0; i < 3; ++i) m[i] = out.dutyFraction[static_cast<std::size_t>(i)] * fullDutyDipole(core->parameters().actuator)[i];  // eq. 87, 89
     sim.advance(t, 0.1, m);
   }
   EXPECT_TRUE(sawDetumbling);

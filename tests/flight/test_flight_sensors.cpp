@@ -62,6 +62,7 @@ TEST(FlightSensors, SunVectorEq81RecoversDirection) {
 TEST(FlightSensors, MaxIntensityRuleReducesAlbedoError) {
   // With albedo from nadir, eq. 2.38 keeps the sunlit face and discards the dimmer reflected one.
   SensorParameters p;
+  p.cssFullSunCurrent_A = 1e-3;
   const Vec3 s = Vec3(1, 0, 0.2).normalized();
   const Vec3 nadir(-1, 0, 0);  // albedo onto the -X face, opposite to the sun
   const auto c = currents(s, 1e-3, nadir, 0.3);
@@ -75,6 +76,7 @@ TEST(FlightSensors, MaxIntensityRuleReducesAlbedoError) {
 
 TEST(FlightSensors, EclipseByTotalIntensity) {
   SensorParameters p;
+  p.cssFullSunCurrent_A = 1e-3;
   EXPECT_FALSE(sunVectorFromCurrents(currents(Vec3(0, 1, 0), 1e-3 * 0.1), p).lit);  // 10 % light
   EXPECT_TRUE(sunVectorFromCurrents(currents(Vec3(0, 1, 0), 1e-3 * 0.5), p).lit);
   EXPECT_FALSE(sunVectorFromCurrents(std::array<double, 6>{}, p).lit);

@@ -3,6 +3,7 @@
 // loop runs (every cycle answered, no lock-step timeout), that the flight software detumbles the
 // JNANAM case (the true rate falls) and that two runs with the same seed give identical frame payload
 // sequences.
+#include <cstdio>
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -20,6 +21,14 @@
 #include "adcs/protocol/transport/mem_bus.hpp"
 
 namespace {
+
+// %.17g, not std::to_string: std::to_string prints "%f", which turned every gain below 5e-7 into 0.
+inline std::string exactDecimal(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
 namespace d = adcs::daemon;
 namespace p = adcs::protocol;
 namespace t = adcs::protocol::transport;
@@ -57,7 +66,7 @@ LoopResult runLockstep(const std::string& scenario, double duration_s) {
     EXPECT_TRUE(r.has_value()) << (r ? "" : r.error());
   }
   for (const auto& [name, value] : tables->flight.parameters) {
-    auto r = adcs::fsw::applyParameterAssignment(fp, name + "=" + std::to_string(value));
+    auto r = adcs::fsw::applyParameterAssignment(fp, name + "=" + exactDecimal(value));
     EXPECT_TRUE(r.has_value()) << (r ? "" : r.error());
   }
   auto core = adcs::flight::FlightCore::create(fp);

@@ -48,7 +48,20 @@ bool scaleToLimits(Vec3& m, const Vec3& max) noexcept {
   return false;
 }
 
-Vec3 effectiveDipoleLimit(const ActuatorParameters& p) noexcept { return p.maxDipole_Am2 * p.actuationWindow; }
+Vec3 fullDutyDipole(const ActuatorParameters& p) noexcept {
+  Vec3 m;
+  for (int i = 0; i < 3; ++i) {
+    // eq. 87 with the steady on-current of eq. 89 (I = V / R): the average dipole of a PWM duty d is
+    // d times this (the coils' L/R time constant is far below the PWM period).
+    m[i] = p.coreFactor[i] * p.turns[i] * p.area_m2[i] * p.supplyVoltage_V / p.resistance_Ohm[i];
+  }
+  return m;
+}
+
+// The rating (maxDipole) and the most the duty clamp (|d| <= actuationWindow) can reach, whichever is lower.
+Vec3 effectiveDipoleLimit(const ActuatorParameters& p) noexcept {
+  return p.maxDipole_Am2.cwiseMin(fullDutyDipole(p) * p.actuationWindow);
+}
 
 CoilTelemetry coilTelemetry(const Vec3& m, const ActuatorParameters& p) noexcept {
   CoilTelemetry t;
@@ -63,9 +76,10 @@ CoilTelemetry coilTelemetry(const Vec3& m, const ActuatorParameters& p) noexcept
 
 PwmCommand pwmFromDipole(const Vec3& m, const ActuatorParameters& p) noexcept {
   PwmCommand c;
+  const Vec3 mFull = fullDutyDipole(p);
   for (int i = 0; i < 3; ++i) {
     const auto ui = static_cast<std::size_t>(i);
-    double d = m[i] / p.maxDipole_Am2[i];
+    double d = m[i] / mFull[i];
     if (!std::isfinite(d)) d = 0.0;
     d = std::clamp(d, -p.actuationWindow, p.actuationWindow);
     c.dutyFraction[ui] = d;

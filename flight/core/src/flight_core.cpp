@@ -10,8 +10,10 @@
 #include "adcs/flight/detumbling.hpp"
 #include "adcs/flight/ephemeris.hpp"
 #include "adcs/flight/guidance.hpp"
+#include "adcs/flight/gyro_thermal.hpp"
 #include "adcs/flight/mekf.hpp"
 #include "adcs/flight/mode_manager.hpp"
+#include "adcs/flight/residual_dipole.hpp"
 #include "adcs/flight/sensor_processing.hpp"
 #include "adcs/flight/wahba.hpp"
 
@@ -28,6 +30,12 @@ class FlightCoreImpl {
     bdot_.reset();
     bias_.reset();
     mekf_.reset();
+    residual_.reset();
+    thermal_.reset();
+    haveLastTemp_ = false;
+    magGap_s_ = 0.0;
+    gyroGap_s_ = 0.0;
+    haveLastGyro_ = false;
     guidance_.reset();
     ephemeris_.invalidate();
     haveTime_ = false;
@@ -50,6 +58,16 @@ class FlightCoreImpl {
   BdotEstimator bdot_{};
   InitialBiasEstimator bias_{};
   Mekf mekf_{};
+  ResidualDipoleEstimator residual_{};
+  GyroThermalModel thermal_{};
+  double magGap_s_{0.0};
+  double gyroGap_s_{0.0};
+  Vec3 lastGyro_B_radps_{Vec3::Zero()};
+  bool haveLastGyro_{false};
+  bool haveLastTemp_{false};
+  double lastTemp_K_{0.0};
+  double time_s_{0.0};  // timeline seconds of the current cycle (thermal sampling)
+  Vec3 residualBias_B_radps_{Vec3::Zero()};  // the MEKF bias the residual filter's rate state was built on
   Guidance guidance_{};
   ProfileCommand profile_{};
   bool haveTime_{false};
@@ -58,6 +76,9 @@ class FlightCoreImpl {
 };
 
 namespace {
+
+// Earth radius of the JNANAM Variables Table (Re), for the albedo irradiance factor (Re / r)^2.
+constexpr double kEarthRadiusAlbedo_m = 6371200.0;
 bool finiteOutputs(const CycleOutputs& o) noexcept {
   return o.dipoleCommand_B_Am2.allFinite() && o.torqueCommand_B_Nm.allFinite() && isFinite(o.q_BI) &&
          o.omega_BI_B_radps.allFinite();
@@ -71,10 +92,20 @@ void FlightCoreImpl::runEstimator(const ProcessedSensors& s, const EphemerisStat
   if (!mekf_.initialised()) {
     // Initialisation: Wahba solutions (Algorithm 3) spaced in time, then the bias of eq. 20-23.
     out_.estimatorState = EstimatorState::Collecting;
+    // Gaps of up to ~0.35 s (a few lost gyro frames) are bridged with the last sample instead of
+    // restarting the eq. 20-23 collection (docs/reliability.md finding 6).
     if (!s.gyroUsable) {
-      bias_.reset();
+      gyroGap_s_ += dt;
+      if (gyroGap_s_ > 0.35 || !haveLastGyro_) {
+        bias_.reset();
+        return;
+      }
+      bias_.addGyro(lastGyro_B_radps_, dt);
       return;
     }
+    gyroGap_s_ = 0.0;
+    lastGyro_B_radps_ = s.omega_B_radps;
+    haveLastGyro_ = true;
     bias_.addGyro(s.omega_B_radps, dt);
     const double spacing = 2.0;  // s between solutions: Wahba noise / spacing sets the bias error
     if (refsOk && sunForEstimator && eph.sunValid && bias_.wantsSolution(spacing)) {
@@ -109,6 +140,12 @@ void FlightCoreImpl::runEstimator(const ProcessedSensors& s, const EphemerisStat
     sigmaV2 *= e.eclipseQScale;  // "Q Variance during eclipse"
     sigmaU2 *= e.eclipseQScale;
   }
+  // The learned thermal drift of the bias since the last cycle (gyro_thermal.hpp), then Algorithm 4.
+  if (s.temperatureUsable) {
+    if (haveLastTemp_) mekf_.shiftBias(thermal_.coefficient(e.thermal) * (s.temperature_K - lastTemp_K_));
+    lastTemp_K_ = s.temperature_K;
+    haveLastTemp_ = true;
+  }
   mekf_.propagate(omegaMeas, dt, sigmaV2, sigmaU2, e.discretisation);
   out_.estimatorState = EstimatorState::Running;
 
@@ -132,18 +169,23 @@ void FlightCoreImpl::runEstimator(const ProcessedSensors& s, const EphemerisStat
       const Quat& q = mekf_.attitude();
       const Vec3 s_B = rotate(q, eph.sun_I);
       const Vec3 nadir_B = rotate(q, Vec3(-eph.r_I_m.normalized()));
-      const double aEff = e.albedoFactor * std::max(0.0, eph.sun_I.dot(eph.r_I_m.normalized()));
+      // Albedo irradiance of a nadir-facing plate: reflectivity x cos(sub-satellite solar zenith) x
+      // (Re / r)^2, the Lambertian-sphere far-field factor (JNANAM "Albedo effect"; docs/flight.md).
+      const double rN = eph.r_I_m.norm();
+      const double earthRatio = kEarthRadiusAlbedo_m / rN;
+      const double aEff = e.albedoFactor * std::max(0.0, eph.sun_I.dot(eph.r_I_m / rN)) * earthRatio * earthRatio;
+      const double cosFov = std::cos(e.cssFovHalfAngle_rad);
       std::array<double, 6> c{};
       Eigen::Matrix<double, 6, 3> dc = Eigen::Matrix<double, 6, 3>::Zero();
       const auto& normals = photodiodeNormals_B();
       for (std::size_t f = 0; f < 6; ++f) {
         const Vec3& n = normals[f];
         const double cs = n.dot(s_B), cn = n.dot(nadir_B);
-        if (cs > 0.0) {
+        if (cs >= cosFov) {
           c[f] += cs;
           dc.row(static_cast<Eigen::Index>(f)) += s_B.cross(n).transpose();
         }
-        if (cn > 0.0) {
+        if (cn >= cosFov) {
           c[f] += aEff * cn;
           dc.row(static_cast<Eigen::Index>(f)) += aEff * nadir_B.cross(n).transpose();
         }
@@ -174,6 +216,10 @@ void FlightCoreImpl::runEstimator(const ProcessedSensors& s, const EphemerisStat
       out_.diagnostics |= kDiagSunGated;
       rejected = true;
     }
+  }
+  // Learn the thermal coefficient only while the sun and the field both hold the bias.
+  if (!pegasus && e.thermal.enabled && s.temperatureUsable && sunForEstimator && eph.sunValid && refsOk && !rejected) {
+    thermal_.offer(time_s_, s.temperature_K, mekf_.bias(), e.thermal);
   }
   consecutiveRejects_ = rejected ? consecutiveRejects_ + 1 : 0;
   if (!mekf_.healthy() || consecutiveRejects_ >= e.divergenceRejectCount) {
@@ -216,6 +262,7 @@ const CycleOutputs& FlightCoreImpl::step(const CycleInputs& in) noexcept {
   }
   haveTime_ = true;
   lastTime_s_ = t;
+  time_s_ = t;
 
   if (in.commands.profileValid) profile_ = in.commands.profile;
 
@@ -245,10 +292,15 @@ const CycleOutputs& FlightCoreImpl::step(const CycleInputs& in) noexcept {
   if (!eph.orbitValid) out_.diagnostics |= kDiagNoOrbit;
 
   // B-dot estimator (eq. 32, eq. 3).
+  // A missing sample does not restart the difference: the gap is bridged (the estimator itself
+  // restarts after more than 1 s), so 10 % random frame loss keeps the eq. 3 rate estimate alive
+  // (docs/reliability.md finding 6).
   if (!safe && s.magUsable) {
-    bdot_.update(s.magField_B_T, dt, p.detumble.bdotFilterTimeConstant_s, p.detumble.rateFilterTimeConstant_s);
+    bdot_.update(s.magField_B_T, dt + magGap_s_, p.detumble.bdotFilterTimeConstant_s, p.detumble.rateFilterTimeConstant_s);
+    magGap_s_ = 0.0;
   } else if (!s.magUsable) {
-    bdot_.reset();
+    magGap_s_ += dt;
+    if (magGap_s_ > 1.0) bdot_.reset();
   }
 
   // Sun and eclipse.
@@ -314,6 +366,23 @@ const CycleOutputs& FlightCoreImpl::step(const CycleInputs& in) noexcept {
     out_.diagnostics |= kDiagEstimatorNotConverged;
   }
 
+  // Residual dipole (residual_dipole.hpp): the rate filter runs on the gyro with the MEKF bias removed,
+  // with the dipole commanded last cycle (still in the coils: out_ holds it until below).
+  const ResidualDipoleParameters& rp = p.actuator.residualEstimator;
+  if (rp.enabled && !safe && s.magUsable && s.gyroUsable) {
+    const Vec3 bias = mekf_.initialised() ? mekf_.bias() : Vec3::Zero();
+    // A bias jump (MEKF start or reset) would look like an angular acceleration: restart the rate state.
+    if ((bias - residualBias_B_radps_).cwiseAbs().maxCoeff() > 10.0 * rp.gyroSigma_radps) residual_.resetRate();
+    residualBias_B_radps_ = bias;
+    residual_.update(s.omega_B_radps - bias, s.magField_B_T, out_.dipoleCommand_B_Am2, p.actuator.residualDipole_Am2,
+                     p.control.inertiaDiag_kgm2, dt, rp);
+  } else if (!s.gyroUsable || !s.magUsable) {
+    residual_.resetRate();
+  }
+  ActuatorParameters actuator = p.actuator;  // eq. 86 with the online estimate in place of m_hat
+  if (rp.enabled && residual_.initialised()) actuator.residualDipole_Am2 = residual_.dipole_B();
+  out_.residualDipoleEstimate_B_Am2 = actuator.residualDipole_Am2;
+
   // Guidance (always computed when the orbit is known, for telemetry).
   const TargetAttitude target = guidance_.update(profile_, eph, p.guidance, dt);
   out_.profile = profile_.profile;
@@ -340,13 +409,16 @@ const CycleOutputs& FlightCoreImpl::step(const CycleInputs& in) noexcept {
       mRaw = gyroDetumbleDipole(s.omega_B_radps - biasNow, s.magField_B_T, effectiveDipoleLimit(p.actuator),
                                 p.detumble.gyroGain_Nms);  // eq. 3.4-3.6
     }
-    const AllocationResult a = saturateDipole(mRaw, p.actuator);  // Algorithm 6 / eq. 83
+    // eq. 86 in Detumbling too: uncompensated, JNANAM's 0.085 A m^2 residual dipole torques the
+    // spacecraft at ~5e-4 rad/s^2, more than B-dot removes near the Nominal trigger (docs/flight.md).
+    if (actuator.residualCompensation) mRaw -= actuator.residualDipole_Am2;
+    const AllocationResult a = saturateDipole(mRaw, actuator);  // Algorithm 6 / eq. 83
     dipole = a.dipole_B_Am2;
     saturated = a.saturated;
   } else if (mode == Mode::Nominal && s.magUsable && target.ok && mekf_.initialised()) {
     const Quat dq = errorQuaternion(out_.q_BI, target.q_TI);  // eq. 34
     torque = attitudeTorque(dq, out_.omega_BT_B_radps, p.control, eclipse);  // eq. 35 / 3.41
-    const AllocationResult a = allocateTorque(torque, s.magField_B_T, p.actuator);  // eq. 38, 82, 86, Alg. 6
+    const AllocationResult a = allocateTorque(torque, s.magField_B_T, actuator);  // eq. 38, 82, 86, Alg. 6
     dipole = a.dipole_B_Am2;
     saturated = a.saturated;
   }

@@ -99,6 +99,7 @@ ProcessedSensors processSensors(const CycleInputs& in, const SensorParameters& p
     }
   }
   out.temperatureUsable = in.temperature.status.usable() && std::isfinite(in.temperature.temperature_K);
+  if (out.temperatureUsable) out.temperature_K = in.temperature.temperature_K;
   // Sun sensor.
   if (in.sunSensor.status.usable()) {
     bool finite = true;

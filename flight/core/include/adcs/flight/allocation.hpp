@@ -34,12 +34,14 @@ struct PwmCommand {
   std::uint8_t enableMask{0};
 };
 
-/// Average-dipole PWM: duty_i = m_i / maxDipole_i, limited to +-actuationWindow (the coils are off for
-/// the rest of the period, which contains the magnetometer sampling instant).
+/// Average-dipole PWM: duty_i = m_i / fullDutyDipole_i, limited to +-actuationWindow (the coils are off
+/// for the rest of the period, which contains the magnetometer sampling instant).
 PwmCommand pwmFromDipole(const Vec3& m_Am2, const ActuatorParameters& p) noexcept;
 
-/// The dipole limits actually available per axis: maxDipole * actuationWindow.
+/// The dipole limits actually available per axis: min(maxDipole, fullDutyDipole * actuationWindow).
 Vec3 effectiveDipoleLimit(const ActuatorParameters& p) noexcept;
+/// Average dipole of each coil at duty 1: mu_t N A V / R (eq. 87, 89) [A m^2].
+Vec3 fullDutyDipole(const ActuatorParameters& p) noexcept;
 
 struct AllocationResult {
   Vec3 dipole_B_Am2{Vec3::Zero()};

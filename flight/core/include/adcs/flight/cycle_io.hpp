@@ -160,6 +160,7 @@ struct CycleOutputs {
 
   // Actuation (body frame).
   Vec3 dipoleCommand_B_Am2{Vec3::Zero()};  // after allocation, compensation and saturation
+  Vec3 residualDipoleEstimate_B_Am2{Vec3::Zero()};  // what eq. 86 subtracted: online estimate or m_hat
   /// Signed duty per axis, fraction of the control period in [-actuationWindow, +actuationWindow];
   /// the average dipole over the period is dutyFraction * maxDipole (docs/flight.md "PWM").
   std::array<double, 3> dutyFraction{0.0, 0.0, 0.0};

@@ -65,6 +65,8 @@ class Mekf {
 
   [[nodiscard]] const Quat& attitude() const noexcept { return q_; }
   [[nodiscard]] const Vec3& bias() const noexcept { return bias_; }
+  /// A known change of the gyro bias (the thermal model's k dT): moves the state, not the covariance.
+  void shiftBias(const Vec3& delta_B_radps) noexcept { bias_ += delta_B_radps; }
   [[nodiscard]] const Mat6& covariance() const noexcept { return P_; }
   [[nodiscard]] Vec3 omegaEstimate(const Vec3& omegaMeas_B) const noexcept { return omegaMeas_B - bias_; }
   [[nodiscard]] bool healthy() const noexcept;  // finite, symmetric, positive diagonal

@@ -9,6 +9,8 @@
 #include <tl/expected.hpp>
 
 #include "adcs/flight/attitude.hpp"
+#include "adcs/flight/gyro_thermal.hpp"
+#include "adcs/flight/residual_dipole.hpp"
 
 namespace adcs::flight {
 
@@ -71,7 +73,7 @@ struct SensorParameters {
   bool useMedian{false};           // median of the samples in a cycle ("Sensor processing algorithms")
   std::array<double, 6> cssScale{1, 1, 1, 1, 1, 1};           // face order +X,-X,+Y,-Y,+Z,-Z
   std::array<double, 6> cssDarkCurrent_A{0, 0, 0, 0, 0, 0};
-  double cssFullSunCurrent_A{1.0e-3};   // current of one face under normal full sun (I_s, eq. 76)
+  double cssFullSunCurrent_A{1.2862e-4};  // one face under normal full sun (I_s, eq. 76): 1361 W/m^2 x 0.27 mm^2 x 0.35 A/W
   double cssSunThreshold{0.3};          // sum of |opposite differences| / I_s below this = no sun
   SunVectorMethod sunVectorMethod{SunVectorMethod::OppositeFaceDifference};
 };
@@ -105,8 +107,13 @@ struct EstimatorParameters {
   double initAttitudeSigma_rad{0.1};
   double initBiasSigma_radps{0.01};
   int divergenceRejectCount{50};         // consecutive gated rejections -> reset to Wahba
-  bool albedoEnabled{false};
+  bool albedoEnabled{true};  // model-based sun update: +-60 deg FOV cut and Earth albedo (docs/flight.md)
   double albedoFactor{0.3};              // Earth albedo fraction seen by a nadir-facing diode
+  // Photodiode half field of view: a face reads nothing beyond it ("Coarse Sun Sensor" table, +-60 deg).
+  // The model-based sun update (albedoEnabled) applies the same cut, so a dark face carries no
+  // false cosine into the predicted sun vector (docs/flight.md "Sun measurement model").
+  double cssFovHalfAngle_rad{60.0 * 3.14159265358979323846 / 180.0};
+  GyroThermalParameters thermal{};  // learned zero-rate-offset temperature coefficient (gyro_thermal.hpp)
   int wahbaSamples{5};                   // n of eq. 20-23
   double pegasusKSigma{5.0e3};           // table 4.7
   double pegasusKQ{10.0};                // table 4.7
@@ -143,6 +150,12 @@ struct ActuatorParameters {
   Vec3 coreFactor{2.6944, 2.6944, 1.0};          // mu_t = 0.3 (60/13.89)^1.5 for rods, 1 air coil
   double actuationWindow{0.8};                   // fraction of the period the coils may be on
   double controlPeriod_s{0.1};                   // nominal cycle (10 Hz)
+  // Coil drive voltage: a duty of 1 drives I = V / R (eq. 89), so the dipole at full duty is
+  // mu_t N A V / R (eq. 87). The duty law divides by that, not by maxDipole: JNANAM's coils reach
+  // 0.348 / 0.348 / 0.707 A m^2 at full duty, above the 0.3 / 0.3 / 0.33 A m^2 rating (docs/flight.md).
+  double supplyVoltage_V{3.3};
+  // Online residual-dipole estimate (residual_dipole.hpp); when enabled it replaces m_hat in eq. 86.
+  ResidualDipoleParameters residualEstimator{};
 };
 
 struct GuidanceParameters {

@@ -43,6 +43,7 @@ struct ProcessedSensors {
   SunVectorResult sun{};
   bool gnssUsable{false};
   bool temperatureUsable{false};
+  double temperature_K{0.0};          // IMU board temperature when usable
   bool batteryUsable{false};
   bool nanInInputs{false};
 };

@@ -1,0 +1,56 @@
+#pragma once
+// Online estimate of the spacecraft's residual magnetic dipole (JNANAM "Residual Magnetic Torque",
+// eq. 61-63) from the gyroscope, the magnetometer and the dipole the flight software commanded.
+//
+// Why: eq. 86 subtracts a fixed estimate m_hat of the constant part. The variable part (eq. 63,
+// up to m_const / 9 = 0.005 A m^2 per axis for JNANAM) still torques the spacecraft with ~1e-7 N m,
+// which is 20x what a magnetic PD slow enough to converge (bandwidth ~2 orbit rates, docs/flight.md
+// "Pointing control") can hold at 1.66 deg. The torque m_res x B is always normal to B, so once it is
+// known it can be cancelled exactly by commanding -m_res. It is observable: the body's angular
+// acceleration is J^-1 ((m_cmd + m_res) x B - omega x J omega), and B turns in the body over an orbit.
+//
+// A 6-state Kalman filter, x = [omega_B (rad/s); m_res_B (A m^2)], measurement = the gyro rate with
+// the MEKF's bias removed. The residual dipole is a random walk (the eq. 63 variable part drifts over
+// minutes); unmodelled torques enter as process noise on omega. Fixed-size Eigen, no allocation.
+#include "adcs/flight/attitude.hpp"
+
+namespace adcs::flight {
+
+struct ResidualDipoleParameters {
+  bool enabled{false};
+  double gyroSigma_radps{4e-4};        // per-sample gyro noise (BMX160 0.007 deg/s/sqrt(Hz) at 10 Hz, x1.5)
+  double torqueSigma_Nm{2e-9};         // unmodelled torque (aero, SRP, gravity gradient mismatch, noise)
+  double dipoleRandomWalk_Am2PerRtS{2e-5};  // m_var drift: ~0.005 A m^2 over ~600 s (plant's Gauss-Markov)
+  double initSigma_Am2{0.02};          // about m_hat of eq. 86 at start
+  double maxDipole_Am2{0.5};           // estimates are clamped to this (a runaway filter never saturates the coils)
+};
+
+class ResidualDipoleEstimator {
+ public:
+  void reset() noexcept { initialised_ = false; }
+  /// Forget the rate state only (the gyro bias removed from the measurement has changed).
+  void resetRate() noexcept { rateValid_ = false; }
+
+  /// One cycle. omega_B: gyro minus bias [rad/s]; b_B: measured field [T]; mCmd_B: the dipole commanded
+  /// by the previous cycle, in effect since then [A m^2]; m0_B: the prior (eq. 86 m_hat); J: inertia
+  /// diagonal [kg m^2]. Returns false (and does nothing) when an input is not finite.
+  bool update(const Vec3& omega_B, const Vec3& b_B, const Vec3& mCmd_B, const Vec3& m0_B, const Vec3& J,
+              double dt, const ResidualDipoleParameters& p) noexcept;
+
+  bool initialised() const noexcept { return initialised_; }
+  const Vec3& dipole_B() const noexcept { return m_; }
+  Vec3 dipoleSigma_B() const noexcept;
+  int rejected() const noexcept { return rejected_; }
+
+ private:
+  bool initialised_{false};
+  bool rateValid_{false};
+  Vec3 w_{Vec3::Zero()};
+  Vec3 m_{Vec3::Zero()};
+  Vec3 lastB_{Vec3::Zero()};
+  Vec3 lastCmd_{Vec3::Zero()};
+  Eigen::Matrix<double, 6, 6> P_{Eigen::Matrix<double, 6, 6>::Zero()};
+  int rejected_{0};
+};
+
+}  // namespace adcs::flight
