@@ -18,7 +18,7 @@
 #   --lockstep-duration S  simulated seconds of the lock-step run (default: the whole jnanam-nominal, 11336 s)
 #   --min-time S           --benchmark_min_time per benchmark (default 0.5)
 #   --rt-cycles N          cycles of the short real-time run (default 600 = 60 s; 0 = skip)
-#   --campaign-runs N      runs per campaign throughput point (default 4, 300 s of jnanam-detumble each; 0 = skip)
+#   --campaign-runs N      runs per campaign throughput point (default 4, 3000 s of jnanam-detumble each; 0 = skip)
 #   --no-doc               measure only, do not edit docs/performance.md
 #   --doc-only             only regenerate the section from the results already in BUILD/perf
 # Full real-time figures (2 x 1000 s): scripts/stress.sh --bin-dir BUILD/bin --out BUILD/stress
@@ -32,6 +32,7 @@ mintime=0.5
 doc=1
 rtcycles=600
 campruns=4
+campdur=3000
 doconly=0
 while [[ $# -gt 0 ]]; do
   case "$1" in
@@ -78,14 +79,14 @@ if [[ -x "$build/bin/adcs-bench" ]]; then
     "${durarg[@]}" --out "$perf/lockstep" >"$perf/lockstep.log" 2>&1 || echo "perf-record: lock-step run failed (see $perf/lockstep.log)"
   if [[ "$campruns" -gt 0 ]] && "$build/bin/adcs-bench" campaign --help >/dev/null 2>&1; then
     for j in 1 2; do
-      echo "perf-record: campaign throughput, --jobs $j ($campruns runs of 300 s jnanam-detumble)"
+      echo "perf-record: campaign throughput, --jobs $j ($campruns runs of $campdur s jnanam-detumble)"
       rm -rf "$perf/campaign-j$j"
       cut -d' ' -f1 /proc/loadavg >"$perf/campaign-j$j.load"
       s=$(date +%s.%N)
       "$build/bin/adcs-bench" campaign "$here/config/scenarios/jnanam-detumble.toml" --runs "$campruns" --jobs "$j" \
-        --duration 300 --seed 7 --keep none --quiet --out "$perf/campaign-j$j" >"$perf/campaign-j$j.log" 2>&1 || true
+        --duration "$campdur" --seed 7 --keep none --quiet --out "$perf/campaign-j$j" >"$perf/campaign-j$j.log" 2>&1 || true
       e=$(date +%s.%N)
-      awk "BEGIN{printf \"{\\\"jobs\\\": $j, \\\"runs\\\": $campruns, \\\"sim_s_each\\\": 300, \\\"wall_s\\\": %.3f}\n\", $e - $s}" >"$perf/campaign-j$j.json"
+      awk "BEGIN{printf \"{\\\"jobs\\\": $j, \\\"runs\\\": $campruns, \\\"sim_s_each\\\": $campdur, \\\"wall_s\\\": %.3f}\n\", $e - $s}" >"$perf/campaign-j$j.json"
     done
   fi
 fi
@@ -162,13 +163,13 @@ if scaling:
 camp = [json.load(open(perf / f"campaign-j{j}.json")) for j in (1, 2) if (perf / f"campaign-j{j}.json").exists()]
 if camp:
     lines.append("Campaign throughput against the job count (`adcs-bench campaign jnanam-detumble.toml --runs N --jobs J "
-                 "--duration 300 --seed 7 --keep none`, lock-step; each job is two processes):")
+                 "--duration S --seed 7 --keep none`, lock-step; each job is two processes):")
     lines.append("")
-    lines.append("| jobs | runs | wall | runs per minute | simulated s per wall s | load average at start |")
+    lines.append("| jobs | runs x sim s | wall | runs per minute | simulated s per wall s | load average at start |")
     lines.append("|---|---|---|---|---|---|")
     for c in camp:
         ok = "" if (perf / f"campaign-j{c['jobs']}" / "campaign.json").exists() else " (no campaign.json: see the log)"
-        lines.append(f"| {c['jobs']} | {c['runs']} | {c['wall_s']:.1f} s{ok} | {60*c['runs']/c['wall_s']:.1f} | "
+        lines.append(f"| {c['jobs']} | {c['runs']} x {c['sim_s_each']} | {c['wall_s']:.1f} s{ok} | {60*c['runs']/c['wall_s']:.1f} | "
                      f"{c['runs']*c['sim_s_each']/c['wall_s']:.0f} | {load('campaign-j%d.load' % c['jobs'])} |")
     lines.append("")
 else:
