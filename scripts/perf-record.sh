@@ -44,7 +44,7 @@ while [[ $# -gt 0 ]]; do
     --campaign-runs) campruns="$2"; shift 2 ;;
     --no-doc) doc=0; shift ;;
     --doc-only) doconly=1; shift ;;
-    -h|--help) sed -n '2,28p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,25p' "$0"; exit 0 ;;
     *) echo "perf-record.sh: unknown argument $1" >&2; exit 2 ;;
   esac
 done
