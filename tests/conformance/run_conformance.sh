@@ -15,7 +15,7 @@ if [[ -z $bus ]]; then
   bus="udp:$((20000 + ($$ % 2000) * 16))"
 fi
 # Known non-conformances of the real programs (docs/icd.md "Conformance rules", known failures).
-known_fsw=(ICD-006 ICD-034)
+known_fsw=()
 known_plant=(ICD-008)
 pids=()
 # The targets log to a local tmpfs folder, copied to WORK_DIR at exit: inside the vcan guest WORK_DIR is a

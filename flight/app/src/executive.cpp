@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <optional>
 #include <fmt/format.h>
 
+#include "adcs/astro/tle.hpp"
 #include "adcs/flight/parameter_table.hpp"
 #include "adcs/protocol/codec.hpp"
 #include "adcs/protocol/object_dictionary.hpp"
@@ -92,6 +94,11 @@ class AdcsOdHandler final : public p::OdHandler {
       auto r = exec_.core().uploadTle(l1, l2);
       if (!r) return tl::make_unexpected(p::SdoAbortCode::CannotStore);
       activeTle_ = l1 + "\n" + l2 + "\n";
+      // 0x3100:3 tleEpoch (ICD-034): the accepted TLE's epoch, UTC ms since 1970 (JD 2440587.5).
+      if (auto tle = adcs::astro::parseTle(l1, l2)) {
+        const double days = (tle->epochUtc.day - 2440587.5) + tle->epochUtc.fraction;
+        tleEpoch_ms_ = static_cast<std::int64_t>(std::llround(days * 86'400'000.0));
+      }
       return {};
     }
     auto raw = p::odRawFromBytes(e, value);
@@ -173,6 +180,10 @@ class AdcsOdHandler final : public p::OdHandler {
       if (e.subindex >= 1 && e.subindex <= 7) return v[e.subindex - 1];
     }
     if (e.name == "sensorTimeout") return fromPhys(static_cast<double>(exec_.sensorDeadline_ns()) * 1e-9);
+    if (a == p::od::kTleEpoch) {
+      if (!tleEpoch_ms_) return tl::make_unexpected(p::SdoAbortCode::GeneralError);  // no TLE uploaded yet
+      return *tleEpoch_ms_;
+    }
     if (const OdBinding* b = bindingFor(e.name)) {
       const f::ParamInfo* info = f::findParameter(b->flightName);
       if (info == nullptr) return tl::make_unexpected(p::SdoAbortCode::GeneralError);
@@ -209,6 +220,7 @@ class AdcsOdHandler final : public p::OdHandler {
 
   Executive& exec_;
   std::string activeTle_;
+  std::optional<std::int64_t> tleEpoch_ms_;
   int profileId_ = 2;
   int profileApplied_ = 2;
   std::array<double, 4> q_RO_{1.0, 0.0, 0.0, 0.0};
@@ -365,6 +377,13 @@ void Executive::onSync(std::uint8_t counter, std::int64_t now_ns, std::vector<p:
   collector_.setExpectedMask(expected);
   if (nmt_ != p::NmtState::Operational) {
     ++counters_.notOperationalSyncs;
+    // CiA 301: the heartbeat producer runs in Pre-operational and Stopped too (ICD-006), on the same
+    // bus-time schedule as in Operational, reporting the state.
+    const std::int64_t hbCycles =
+        heartbeatPeriod_ms_ == 0 ? 0 : std::max<std::int64_t>(1, heartbeatPeriod_ms_ * 1'000'000LL / options_.period_ns);
+    if (hbCycles > 0 && static_cast<std::int64_t>(cycleIndex_) % hbCycles == 0) {
+      out.push_back(p::encode(p::Heartbeat{p::NodeId::Adcs, nmt_}));
+    }
     return;
   }
   if (auto previous = collector_.onSync(counter, now_ns)) {
