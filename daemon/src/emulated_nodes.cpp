@@ -55,17 +55,18 @@ void EmulatedNodes::bootFrames(std::vector<p::CanFrame>& out) {
 }
 
 void EmulatedNodes::onNmt(const p::NmtCommand& nmt) {
-  // Our emulated nodes all share one state (they boot and are commanded together in every scenario).
+  // Each emulated node follows the NMT commands addressed to it or to all (node 0).
   const std::uint8_t t = nmt.targetNode;
-  const bool ours = t == 0 || t == p::toRaw(p::NodeId::Bmx160) || t == p::toRaw(p::NodeId::SunEps) ||
-                    t == p::toRaw(p::NodeId::Mtq) || t == p::toRaw(p::NodeId::Gnss);
-  if (!ours) return;
-  switch (nmt.command) {
-    case p::NmtCommandSpecifier::Start: state_ = p::NmtState::Operational; break;
-    case p::NmtCommandSpecifier::Stop: state_ = p::NmtState::Stopped; break;
-    case p::NmtCommandSpecifier::EnterPreOperational: state_ = p::NmtState::PreOperational; break;
-    case p::NmtCommandSpecifier::ResetNode:
-    case p::NmtCommandSpecifier::ResetCommunication: state_ = p::NmtState::PreOperational; break;
+  for (p::NodeId n : {p::NodeId::Bmx160, p::NodeId::SunEps, p::NodeId::Mtq, p::NodeId::Gnss}) {
+    if (t != 0 && t != p::toRaw(n)) continue;
+    p::NmtState& st = state_[slot(n)];
+    switch (nmt.command) {
+      case p::NmtCommandSpecifier::Start: st = p::NmtState::Operational; break;
+      case p::NmtCommandSpecifier::Stop: st = p::NmtState::Stopped; break;
+      case p::NmtCommandSpecifier::EnterPreOperational: st = p::NmtState::PreOperational; break;
+      case p::NmtCommandSpecifier::ResetNode:
+      case p::NmtCommandSpecifier::ResetCommunication: st = p::NmtState::PreOperational; break;
+    }
   }
 }
 
@@ -80,8 +81,7 @@ std::uint8_t EmulatedNodes::openCycle(std::uint64_t k, std::int64_t t_ns, const 
   out.push_back(p::encode(p::Sync{sync_}));
   if (wholeSecond) out.push_back(p::encode(p::timeOfDayFromUnix_ns(epochUnix_ns_ + t_ns)));
   const plant::SensorReadings& s = plant.sensors();
-  const bool pdoOn = state_ == p::NmtState::Operational;
-  if (pdoOn && wholeSecond) {
+  if (on(p::NodeId::Gnss) && wholeSecond) {
     p::GnssFix fix;
     for (int i = 0; i < 3; ++i) {
       fix.r_E[static_cast<std::size_t>(i)] = s.gnss.r_E[i];
@@ -91,6 +91,8 @@ std::uint8_t EmulatedNodes::openCycle(std::uint64_t k, std::int64_t t_ns, const 
     fix.fixSequence = gnssSequence_;
     gnssSequence_ = static_cast<std::uint8_t>((gnssSequence_ + 1) & 0x0F);
     for (const auto& f : p::encodeGnssFix(fix)) out.push_back(f);
+  }
+  if (on(p::NodeId::SunEps) && wholeSecond) {
     p::BatteryState bat;
     // The plant models the state of charge only; voltage/current carry 0 and the temperature the board's.
     bat.stateOfCharge = s.battery.stateOfCharge;
@@ -99,7 +101,7 @@ std::uint8_t EmulatedNodes::openCycle(std::uint64_t k, std::int64_t t_ns, const 
     bat.syncCounter = sync_;
     out.push_back(p::encode(bat));
   }
-  if (pdoOn) {
+  if (on(p::NodeId::Bmx160)) {
     p::MagnetometerSample mag;
     for (int i = 0; i < 3; ++i) mag.magField_S[static_cast<std::size_t>(i)] = s.magnetometer.field_T[i];
     mag.status.valid = s.magnetometer.valid;
@@ -120,7 +122,8 @@ std::uint8_t EmulatedNodes::openCycle(std::uint64_t k, std::int64_t t_ns, const 
     temp.status.valid = s.temperature.valid;
     temp.syncCounter = sync_;
     out.push_back(p::encode(temp));
-
+  }
+  if (on(p::NodeId::SunEps)) {
     p::SunSensorSample sun;
     bool anyValid = false;
     const int diodes = std::min(s.sunSensor.diodesPerPanel, 2);
@@ -142,9 +145,9 @@ std::uint8_t EmulatedNodes::openCycle(std::uint64_t k, std::int64_t t_ns, const 
   if (wholeSecond) {
     out.push_back(p::encode(p::Heartbeat{p::NodeId::Obc, p::NmtState::Operational}));
     for (p::NodeId n : {p::NodeId::Bmx160, p::NodeId::SunEps, p::NodeId::Mtq, p::NodeId::Gnss}) {
-      out.push_back(p::encode(p::Heartbeat{n, state_}));
+      out.push_back(p::encode(p::Heartbeat{n, state_[slot(n)]}));
     }
-    if (pdoOn) {
+    if (on(p::NodeId::Mtq)) {
       p::MtqStatus st;
       const plant::Truth& tr = plant.truth();
       const auto& coils = plant.config().spacecraft.actuators.coils;
@@ -173,7 +176,7 @@ std::optional<plant::MtqCommand> EmulatedNodes::onMtqCommand(const p::MtqCommand
   out.duty = cmd.duty;
   out.enableMask = static_cast<std::uint8_t>((cmd.enabled[0] ? 1u : 0u) | (cmd.enabled[1] ? 2u : 0u) |
                                              (cmd.enabled[2] ? 4u : 0u));
-  if (state_ != p::NmtState::Operational) out.enableMask = 0;  // a stopped driver drives nothing
+  if (!on(p::NodeId::Mtq)) out.enableMask = 0;  // a stopped driver drives nothing
   return out;
 }
 

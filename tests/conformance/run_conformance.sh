@@ -16,7 +16,7 @@ if [[ -z $bus ]]; then
 fi
 # Known non-conformances of the real programs (docs/icd.md "Conformance rules", known failures).
 known_fsw=()
-known_plant=(ICD-008)
+known_plant=()
 pids=()
 # The targets log to a local tmpfs folder, copied to WORK_DIR at exit: inside the vcan guest WORK_DIR is a
 # host folder; adcs-fsw once answered 124 ms late right after logging there (most likely the flush).

@@ -10,6 +10,7 @@
 //   sun groups 0..2, [heartbeats, MTQ status: at whole seconds], [EMCY when something happened].
 // The 1 Hz data go before the 10 Hz sensor set so the executive, which steps as soon as the 10 Hz set is
 // complete, always has the fix of the same instant.
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -53,7 +54,11 @@ class EmulatedNodes {
 
   std::uint8_t currentSync() const { return sync_; }
   const NodeCounters& counters() const { return counters_; }
-  bool operational() const { return state_ == protocol::NmtState::Operational; }
+  bool operational() const {
+    for (auto s : state_) if (s != protocol::NmtState::Operational) return false;
+    return true;
+  }
+  protocol::NmtState state(protocol::NodeId node) const { return state_[slot(node)]; }
 
  private:
   std::int64_t epochUnix_ns_;
@@ -63,7 +68,19 @@ class EmulatedNodes {
   bool inTimeout_ = false;
   std::uint8_t lastAppliedSync_ = 0;
   std::uint8_t gnssSequence_ = 0;
-  protocol::NmtState state_ = protocol::NmtState::PreOperational;
+  // One NMT state per emulated node (CiA 301: NMT addresses nodes one by one; ICD-008): BMX160, sun/EPS,
+  // magnetorquer driver, GNSS.
+  static std::size_t slot(protocol::NodeId node) {
+    switch (node) {
+      case protocol::NodeId::Bmx160: return 0;
+      case protocol::NodeId::SunEps: return 1;
+      case protocol::NodeId::Mtq: return 2;
+      default: return 3;  // Gnss
+    }
+  }
+  bool on(protocol::NodeId node) const { return state_[slot(node)] == protocol::NmtState::Operational; }
+  std::array<protocol::NmtState, 4> state_{protocol::NmtState::PreOperational, protocol::NmtState::PreOperational,
+                                           protocol::NmtState::PreOperational, protocol::NmtState::PreOperational};
   NodeCounters counters_{};
 };
 
