@@ -182,6 +182,8 @@ int runScenario(const RunOptions& o) {
   }
   fswArgs.insert(fswArgs.end(), {"--sensor-deadline", fmt::format("{}", tables->bus.sensorDeadline_s),
                                  "--sync-loss-periods", fmt::format("{}", tables->bus.syncLossPeriods),
+                                 "--sync-standby-periods", fmt::format("{}", tables->bus.syncStandbyPeriods),
+                                 "--lockstep-sensor-deadline", fmt::format("{}", tables->bus.lockstepSensorDeadline_s),
                                  "--lockstep-sync-loss", fmt::format("{}", tables->bus.lockstepSyncLoss_s),
                                  "--heartbeat-timeout", fmt::format("{}", tables->bus.heartbeatTimeout_s)});
   fswArgs.insert(fswArgs.end(), o.fswArgs.begin(), o.fswArgs.end());

@@ -92,7 +92,7 @@ TEST(BenchErrorMetric, SunlitAndEclipseWindowsUseTheirOwnSamples) {
 
 TEST(BenchErrorMetric, RelativeErrorIsTheDeviationFromItsWindowMean) {
   // eq. (15)/(16): e = level_k + 0.5 sin(2 pi t / 50) -> RPE_x = 0.5 sin(...) exactly.
-  const double level[] = {2.0, -1.0};
+  const double level[] = {2.0, -1.0, 0.5};  // [1000, 1100) reads the third (ASan: it was past the end)
   auto f = [&](double ts) { return level[static_cast<int>(ts) / 500] + 0.5 * std::sin(2.0 * std::numbers::pi * ts / 50.0); };
   const auto s = series(1100, f, always);
   const auto r = t::relativeErrors(s, {500.0, 0.0, 1e300, 0.5});
