@@ -3,6 +3,7 @@
 # No dependency on other modules: child processes of the harness, metric definitions.
 add_library(adcs_bench_support STATIC
   src/child_process.cpp
+  src/host.cpp
   src/metrics.cpp)
 target_include_directories(adcs_bench_support PUBLIC include)
 target_link_libraries(adcs_bench_support PUBLIC tl::expected spdlog::spdlog)

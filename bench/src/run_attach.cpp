@@ -17,6 +17,7 @@
 #include "adcs/protocol/ids.hpp"
 #include "adcs/protocol/transport/candump_log.hpp"
 #include "adcs/protocol/transport/open_bus.hpp"
+#include "adcs/bench/host.hpp"
 #include "adcs/protocol/transport/udp_bus.hpp"
 
 namespace adcs::bench {
@@ -27,12 +28,6 @@ namespace t = adcs::protocol::transport;
 namespace {
 std::atomic<int> gAttachSignal{0};
 void onAttachSignal(int sig) { gAttachSignal.store(sig); }
-
-double monotonicNow_s() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
-}
 
 // `auto` / `udp` for an attach mean the bus the processes chose by themselves: `auto` resolves as in
 // every program (vcan0, else udp:47400), `udp` is the default block. The free-block search of a normal
@@ -168,7 +163,7 @@ int runAttached(const RunOptions& o) {
   const auto statsAtStart = plantStats.empty() ? std::nullopt : mtimeOf(plantStats);
   const double period_s = static_cast<double>(p::kControlPeriod_ns) * 1e-9;
   const bool tty = !o.quiet && ::isatty(STDERR_FILENO) == 1;
-  const double t0 = monotonicNow_s();
+  const double t0 = monotonic_s();
   double firstSync = -1.0, lastFrame = t0, lastPrint = 0.0, lastFlush = t0, lastProgress = 0.0, lastStatCheck = 0.0;
   std::uint64_t frames = 0, syncs = 0;
   bool nmtStartSeen = false, fromStart = false;
@@ -180,7 +175,7 @@ int runAttached(const RunOptions& o) {
     const auto& f = rf.frame;
     writer.write(rf.timestamp_ns, iface, f);
     ++frames;
-    lastFrame = monotonicNow_s();
+    lastFrame = monotonic_s();
     if (!f.extended && f.id == 0x000) {
       if (auto msg = p::decode(f); msg && std::holds_alternative<p::NmtCommand>(*msg)) {
         if (std::get<p::NmtCommand>(*msg).command == p::NmtCommandSpecifier::Start) nmtStartSeen = true;
@@ -208,7 +203,7 @@ int runAttached(const RunOptions& o) {
       reason = fmt::format("stopped by signal {}", gAttachSignal.load());
       break;
     }
-    const double now = monotonicNow_s();
+    const double now = monotonic_s();
     if (syncs == 0 && now - t0 > o.attachWait_s) {
       reason = fmt::format("no SYNC on {} within {:.0f} s (are adcs-plantd and adcs-fsw running on this bus?)", uri,
                            o.attachWait_s);
@@ -241,7 +236,7 @@ int runAttached(const RunOptions& o) {
       break;
     }
     if (*rx) record(**rx);
-    const double after = monotonicNow_s();
+    const double after = monotonic_s();
     if (after - lastFlush > 0.25) {
       logFile.flush();
       lastFlush = after;
@@ -264,7 +259,7 @@ int runAttached(const RunOptions& o) {
   if (tty) std::fprintf(stderr, "\n");
   logFile.flush();
   logFile.close();
-  const double wall = monotonicNow_s() - t0;
+  const double wall = monotonic_s() - t0;
   const auto counters = (*bus)->counters();
   bus->reset();
   if (!o.quiet || rc != 0) std::fprintf(stderr, "adcs-bench: %s\n", reason.c_str());

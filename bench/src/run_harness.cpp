@@ -1,5 +1,7 @@
 #include "adcs/bench/run_harness.hpp"
 
+#include "adcs/bench/host.hpp"
+
 #include <arpa/inet.h>
 #include <atomic>
 #include <chrono>
@@ -28,42 +30,6 @@ using namespace std::chrono_literals;
 namespace {
 std::atomic<int> gSignal{0};
 void onSignal(int sig) { gSignal.store(sig); }
-
-double monotonic_s() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
-}
-
-std::string utcStamp() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y%m%dT%H%M%SZ", &tm);
-  return buf;
-}
-
-std::string selfDir() {
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  return ec ? std::string(".") : exe.parent_path().string();
-}
-
-bool udpBlockFree(std::uint16_t base) {
-  for (int i = 0; i < 16; ++i) {
-    const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
-    if (fd < 0) return false;
-    sockaddr_in a{};
-    a.sin_family = AF_INET;
-    a.sin_port = htons(static_cast<std::uint16_t>(base + i));
-    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    const bool ok = ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0;  // POSIX sockaddr cast
-    ::close(fd);
-    if (!ok) return false;
-  }
-  return true;
-}
 
 const char* modeName(int code) {
   switch (code) {
@@ -141,8 +107,10 @@ int runScenario(const RunOptions& o) {
                  "socketcan:IFACE, udp[:PORT] or auto\n", o.bus.c_str());
     return 2;
   }
-  const std::string plantd = o.plantdPath.empty() ? selfDir() + "/adcs-plantd" : o.plantdPath;
-  const std::string fsw = o.fswPath.empty() ? selfDir() + "/adcs-fsw" : o.fswPath;
+  const fs::path self = selfExecutable("");
+  const std::string binDir = self.empty() ? std::string(".") : self.parent_path().string();  // next to adcs-bench
+  const std::string plantd = o.plantdPath.empty() ? binDir + "/adcs-plantd" : o.plantdPath;
+  const std::string fsw = o.fswPath.empty() ? binDir + "/adcs-fsw" : o.fswPath;
   for (const auto& exe : {plantd, fsw}) {
     if (::access(exe.c_str(), X_OK) != 0) {
       std::fprintf(stderr, "adcs-bench: %s is not an executable (build the project first)\n", exe.c_str());

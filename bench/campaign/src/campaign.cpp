@@ -1,5 +1,7 @@
 #include "adcs/bench/campaign/campaign.hpp"
 
+#include "adcs/bench/host.hpp"
+
 #include <chrono>
 #include <cstdio>
 #include <ctime>
@@ -24,15 +26,6 @@ namespace fs = std::filesystem;
 std::string spacecraftDirectory() { return ADCS_SPACECRAFT_DIR; }
 
 namespace {
-
-std::string utcStamp() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y%m%dT%H%M%SZ", &tm);
-  return buf;
-}
 
 struct RunRecord {
   std::size_t index = 0;

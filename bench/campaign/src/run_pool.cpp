@@ -1,5 +1,7 @@
 #include "adcs/bench/campaign/run_pool.hpp"
 
+#include "adcs/bench/host.hpp"
+
 #include <arpa/inet.h>
 #include <atomic>
 #include <chrono>
@@ -23,11 +25,6 @@ namespace {
 std::atomic<int> gSignal{0};
 void onSignal(int sig) { gSignal.store(sig); }
 
-double monotonic_s() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
-}
 
 std::string duration(double s) {
   if (!(s >= 0.0) || s > 1e7) return "--";
@@ -49,26 +46,6 @@ void drawBar(const std::string& label, std::size_t done, std::size_t total, std:
 }
 }  // namespace
 
-std::string selfExecutable() {
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  return ec ? std::string("adcs-bench") : exe.string();
-}
-
-bool udpBlockFree(std::uint16_t base) {
-  for (int i = 0; i < 16; ++i) {
-    const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
-    if (fd < 0) return false;
-    sockaddr_in a{};
-    a.sin_family = AF_INET;
-    a.sin_port = htons(static_cast<std::uint16_t>(base + i));
-    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    const bool ok = ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0;  // POSIX sockaddr cast
-    ::close(fd);
-    if (!ok) return false;
-  }
-  return true;
-}
 
 std::vector<std::string> runArguments(const RunJob& job, const PoolOptions& o, const std::string& bus) {
   std::vector<std::string> a{"run", job.scenario, "--bus", bus, "--clock", o.clock, "--out", job.outDir, "--quiet"};
@@ -83,7 +60,7 @@ PoolResult runJobs(const std::vector<RunJob>& jobs, const PoolOptions& o,
   result.outcomes.resize(jobs.size());
   // Default: this very executable through the kernel's link, so the runs use the same binary even when a
   // rebuild replaces the file on disk during a long campaign (the link then reads ".../adcs-bench (deleted)").
-  const std::string exe = !o.benchExe.empty() ? o.benchExe : (::access("/proc/self/exe", X_OK) == 0 ? "/proc/self/exe" : selfExecutable());
+  const std::string exe = !o.benchExe.empty() ? o.benchExe : (::access("/proc/self/exe", X_OK) == 0 ? "/proc/self/exe" : selfExecutable("adcs-bench"));
   const std::size_t parallel = static_cast<std::size_t>(std::max(1, o.jobs));
 
   struct sigaction sa {}, oldInt{}, oldTerm{};

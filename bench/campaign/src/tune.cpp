@@ -1,5 +1,7 @@
 #include "adcs/bench/campaign/tune.hpp"
 
+#include "adcs/bench/host.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <ctime>
@@ -57,15 +59,6 @@ tl::expected<void, std::string> writeGainParameterFile(const std::string& path, 
 }
 
 namespace {
-
-std::string utcStamp() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y%m%dT%H%M%SZ", &tm);
-  return buf;
-}
 
 struct Evaluation {
   int index = 0;

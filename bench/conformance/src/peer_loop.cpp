@@ -64,46 +64,33 @@ bool isSdoResponse(const TraceFrame& f) {
 }  // namespace
 
 SdoProbe& SdoProber::upload(std::string rule, std::string what, p::SdoAddress a, std::int64_t timeout_ns) {
+  p::SdoClient client(p::NodeId::Adcs);
+  return transfer(std::move(rule), std::move(what), client, client.startUpload(a, steadyNow_ns()), true, timeout_ns);
+}
+
+SdoProbe& SdoProber::download(std::string rule, std::string what, p::SdoAddress a, std::span<const std::uint8_t> bytes) {
+  p::SdoClient client(p::NodeId::Adcs);
+  return transfer(std::move(rule), std::move(what), client, client.startDownload(a, bytes, steadyNow_ns()), false,
+                  1'500'000'000);
+}
+
+// Runs one client transfer to its end (completed, aborted, or the timeout) and records the probe.
+SdoProbe& SdoProber::transfer(std::string rule, std::string what, p::SdoClient& client,
+                              const tl::expected<p::CanFrame, p::SdoClientErrc>& first, bool upload, std::int64_t timeout_ns) {
   SdoProbe pr;
   pr.rule = std::move(rule);
   pr.what = std::move(what);
-  p::SdoClient client(p::NodeId::Adcs);
-  auto f = client.startUpload(a, steadyNow_ns());
-  if (f) loop_.send(*f);
+  if (first) loop_.send(*first);
   loop_.runFor(timeout_ns, [&](const TraceFrame& tf) {
     if (!isSdoResponse(tf)) return false;
     const auto st = client.onFrame(tf.frame, steadyNow_ns());
     if (st.toSend) loop_.send(*st.toSend);
     if (st.state == p::SdoTransferState::Completed) {
       pr.outcome = SdoOutcome::Completed;
-      const auto d = client.uploadedData();
-      pr.data.assign(d.begin(), d.end());
-      return true;
-    }
-    if (st.state == p::SdoTransferState::Aborted) {
-      pr.outcome = SdoOutcome::Aborted;
-      pr.abortCode = st.abortCode.value_or(0);
-      if (!st.abortedByServer) pr.what += " (aborted by the client: bad server response)";
-      return true;
-    }
-    return false;
-  });
-  return record(std::move(pr));
-}
-
-SdoProbe& SdoProber::download(std::string rule, std::string what, p::SdoAddress a, std::span<const std::uint8_t> bytes) {
-  SdoProbe pr;
-  pr.rule = std::move(rule);
-  pr.what = std::move(what);
-  p::SdoClient client(p::NodeId::Adcs);
-  auto f = client.startDownload(a, bytes, steadyNow_ns());
-  if (f) loop_.send(*f);
-  loop_.runFor(1'500'000'000, [&](const TraceFrame& tf) {
-    if (!isSdoResponse(tf)) return false;
-    const auto st = client.onFrame(tf.frame, steadyNow_ns());
-    if (st.toSend) loop_.send(*st.toSend);
-    if (st.state == p::SdoTransferState::Completed) {
-      pr.outcome = SdoOutcome::Completed;
+      if (upload) {
+        const auto d = client.uploadedData();
+        pr.data.assign(d.begin(), d.end());
+      }
       return true;
     }
     if (st.state == p::SdoTransferState::Aborted) {

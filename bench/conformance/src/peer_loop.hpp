@@ -8,6 +8,7 @@
 
 #include "adcs/bench/conformance/trace.hpp"
 #include "adcs/protocol/sdo.hpp"
+#include "adcs/protocol/sdo_client.hpp"
 #include "adcs/protocol/transport/bus.hpp"
 
 namespace adcs::bench::conformance::detail {
@@ -46,6 +47,8 @@ class SdoProber {
   SdoProbe& wait(std::string rule, std::string what, std::int64_t timeout_ns);
 
  private:
+  SdoProbe& transfer(std::string rule, std::string what, protocol::SdoClient& client,
+                     const tl::expected<protocol::CanFrame, protocol::SdoClientErrc>& first, bool upload, std::int64_t timeout_ns);
   SdoProbe& record(SdoProbe p);
   SdoProbe awaitResponse(std::int64_t timeout_ns);
   PeerLoop& loop_;

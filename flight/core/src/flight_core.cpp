@@ -379,8 +379,14 @@ const CycleOutputs& FlightCoreImpl::step(const CycleInputs& in) noexcept {
   } else if (!s.gyroUsable || !s.magUsable) {
     residual_.resetRate();
   }
-  ActuatorParameters actuator = p.actuator;  // eq. 86 with the online estimate in place of m_hat
-  if (rp.enabled && residual_.initialised()) actuator.residualDipole_Am2 = residual_.dipole_B();
+  // eq. 86 with the online estimate in place of m_hat (a copy of the actuator set only when it is used).
+  ActuatorParameters withEstimate;
+  const bool useEstimate = rp.enabled && residual_.initialised();
+  if (useEstimate) {
+    withEstimate = p.actuator;
+    withEstimate.residualDipole_Am2 = residual_.dipole_B();
+  }
+  const ActuatorParameters& actuator = useEstimate ? withEstimate : p.actuator;
   out_.residualDipoleEstimate_B_Am2 = actuator.residualDipole_Am2;
 
   // Guidance (always computed when the orbit is known, for telemetry).

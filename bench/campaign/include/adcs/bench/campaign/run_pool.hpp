@@ -52,8 +52,4 @@ PoolResult runJobs(const std::vector<RunJob>& jobs, const PoolOptions& options,
 // The adcs-bench argument vector of one job (without the executable), for the reproduce line.
 std::vector<std::string> runArguments(const RunJob& job, const PoolOptions& options, const std::string& bus);
 
-std::string selfExecutable();
-// True when every port of the 16-port block is free on 127.0.0.1 now.
-bool udpBlockFree(std::uint16_t base);
-
 }  // namespace adcs::bench::campaign
