@@ -27,6 +27,22 @@ TEST(ProtocolTle, PublishedExampleIsValid) {
   EXPECT_TRUE(validateTlePair(kIss1 + "\r\n" + kIss2).has_value());
 }
 
+// Fuzz regression (fuzz_protocol_text, CI of fd5036c): a doubled CR before the LF. The pair validator
+// once stripped one CR itself and let the line validator strip the second, returning a 70-character
+// line. One CR per line is a CRLF terminator; a second is part of the line and fails its length.
+TEST(ProtocolTle, DoubledCarriageReturnIsWrongLengthNotAValidLine) {
+  const auto crcr2 = validateTlePair(kIss1 + "\n" + kIss2 + "\r\r\n");
+  ASSERT_FALSE(crcr2.has_value());
+  EXPECT_EQ(crcr2.error(), (TleError{TleErrc::WrongLength, 2, 0}));
+  const auto crcr1 = validateTlePair(kIss1 + "\r\r\n" + kIss2);
+  ASSERT_FALSE(crcr1.has_value());
+  EXPECT_EQ(crcr1.error(), (TleError{TleErrc::WrongLength, 1, 0}));
+  const auto crlf = validateTlePair(kIss1 + "\r\n" + kIss2 + "\r\n");
+  ASSERT_TRUE(crlf.has_value());
+  EXPECT_EQ(crlf->line1.size(), 69U);
+  EXPECT_EQ(crlf->line2.size(), 69U);
+}
+
 TEST(ProtocolTle, Sgp4VerificationSetValidExceptItsHandEditedCases) {
   // Vallado et al. 2006 SGP4-VER.TLE (tests/data/sgp4): columns 1..69 are standard TLE lines; the
   // file appends start/stop/step after column 69, which we cut. Four cases of that file are edited

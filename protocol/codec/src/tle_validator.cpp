@@ -156,8 +156,8 @@ int tleChecksum(std::string_view line) {
   return sum % 10;
 }
 
-tl::expected<void, TleError> validateTleLine(std::string_view line, int lineNumber) {
-  if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+// The line exactly as given: no terminator stripped (a stray CR makes it 70 characters long).
+static tl::expected<void, TleError> validateExactLine(std::string_view line, int lineNumber) {
   if (line.size() != 69) return bad(TleErrc::WrongLength, lineNumber, 0);
   if (lineNumber != 1 && lineNumber != 2) return bad(TleErrc::BadLineNumber, lineNumber, 1);
   if (at(line, 1) != static_cast<char>('0' + lineNumber)) return bad(TleErrc::BadLineNumber, lineNumber, 1);
@@ -171,6 +171,12 @@ tl::expected<void, TleError> validateTleLine(std::string_view line, int lineNumb
   return {};
 }
 
+tl::expected<void, TleError> validateTleLine(std::string_view line, int lineNumber) {
+  // One CR of a CRLF terminator is tolerated; a second one is part of the line and fails its length.
+  if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+  return validateExactLine(line, lineNumber);
+}
+
 tl::expected<TleLines, TleError> validateTlePair(std::string_view text) {
   const auto nl = text.find('\n');
   if (nl == std::string_view::npos) return bad(TleErrc::BadSeparator, 0, 0);
@@ -180,8 +186,10 @@ tl::expected<TleLines, TleError> validateTlePair(std::string_view text) {
   if (rest.find('\n') != std::string_view::npos) return bad(TleErrc::BadSeparator, 0, 0);
   if (!l1.empty() && l1.back() == '\r') l1.remove_suffix(1);
   if (!rest.empty() && rest.back() == '\r') rest.remove_suffix(1);
-  if (auto r = validateTleLine(l1, 1); !r) return tl::unexpected(r.error());
-  if (auto r = validateTleLine(rest, 2); !r) return tl::unexpected(r.error());
+  // The CRs were stripped above, once per line: the returned lines are the validated 69 characters
+  // (fuzz finding: "...\r\r\n" once returned a 70-character line 2).
+  if (auto r = validateExactLine(l1, 1); !r) return tl::unexpected(r.error());
+  if (auto r = validateExactLine(rest, 2); !r) return tl::unexpected(r.error());
   if (l1.substr(2, 5) != rest.substr(2, 5)) return bad(TleErrc::CatalogMismatch, 2, 3);
   return TleLines{l1, rest};
 }
