@@ -8,6 +8,7 @@ set(ADCS_FLIGHT_CORE_SOURCES
   src/ephemeris.cpp
   src/flight_core.cpp
   src/guidance.cpp
+  src/magnetic_lqr.cpp
   src/gyro_thermal.cpp
   src/mekf.cpp
   src/mode_manager.cpp

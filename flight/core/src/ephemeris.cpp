@@ -121,4 +121,20 @@ const EphemerisState& OnboardEphemeris::update(double day, double frac, bool gns
   return state_;
 }
 
+std::optional<PredictedOrbit> OnboardEphemeris::predict(double day, double frac) const noexcept {
+  if (!sgp4_ || !coeffs_) return std::nullopt;
+  const astro::JulianDate jd = split(day, frac);
+  const auto st = sgp4_->propagateTo(jd);
+  if (!st) return std::nullopt;
+  PredictedOrbit o;
+  o.r_I_m = st->r_I;
+  o.v_I_mps = st->v_I;
+  const double gmst = astro::gmstRad(jd.total());
+  const auto bE = coeffs_->fieldEcef(astro::ecefFromTemePosition(o.r_I_m, gmst));
+  if (!bE) return std::nullopt;
+  o.magField_I_T = astro::dcmEcefFromTeme(gmst).transpose() * *bE;
+  if (!o.r_I_m.allFinite() || !o.v_I_mps.allFinite() || !o.magField_I_T.allFinite()) return std::nullopt;
+  return o;
+}
+
 }  // namespace adcs::flight

@@ -6,6 +6,7 @@
 #include "adcs/astro/sgp4.hpp"
 #include "adcs/astro/tle.hpp"
 #include "adcs/flight/allocation.hpp"
+#include "adcs/flight/magnetic_lqr.hpp"
 #include "adcs/flight/control.hpp"
 #include "adcs/flight/detumbling.hpp"
 #include "adcs/flight/ephemeris.hpp"
@@ -37,6 +38,7 @@ class FlightCoreImpl {
     gyroGap_s_ = 0.0;
     haveLastGyro_ = false;
     guidance_.reset();
+    lqr_.reset();
     ephemeris_.invalidate();
     haveTime_ = false;
     consecutiveRejects_ = 0;
@@ -69,6 +71,7 @@ class FlightCoreImpl {
   double time_s_{0.0};  // timeline seconds of the current cycle (thermal sampling)
   Vec3 residualBias_B_radps_{Vec3::Zero()};  // the MEKF bias the residual filter's rate state was built on
   Guidance guidance_{};
+  MagneticLqr lqr_{};
   ProfileCommand profile_{};
   bool haveTime_{false};
   double lastTime_s_{0.0};
@@ -222,6 +225,10 @@ void FlightCoreImpl::runEstimator(const ProcessedSensors& s, const EphemerisStat
     thermal_.offer(time_s_, s.temperature_K, mekf_.bias(), e.thermal);
   }
   consecutiveRejects_ = rejected ? consecutiveRejects_ + 1 : 0;
+  if (e.rejectInflateSigma_rad > 0.0 && consecutiveRejects_ == std::max(1, e.divergenceRejectCount / 2)) {
+    mekf_.inflateAttitude(e.rejectInflateSigma_rad);
+    ++out_.faults.estimatorInflations;
+  }
   if (!mekf_.healthy() || consecutiveRejects_ >= e.divergenceRejectCount) {
     // Divergence: back to Wahba.
     mekf_.reset();
@@ -258,13 +265,17 @@ const CycleOutputs& FlightCoreImpl::step(const CycleInputs& in) noexcept {
     out_.diagnostics |= kDiagTimeJump;
     bdot_.reset();
     guidance_.reset();
+    lqr_.reset();
     ephemeris_.invalidate();
   }
   haveTime_ = true;
   lastTime_s_ = t;
   time_s_ = t;
 
-  if (in.commands.profileValid) profile_ = in.commands.profile;
+  if (in.commands.profileValid) {
+    if (in.commands.profile.profile != profile_.profile) lqr_.reset();  // the held target offset changes
+    profile_ = in.commands.profile;
+  }
 
   // Sensors.
   const ProcessedSensors s = processSensors(in, p.sensor);
@@ -403,6 +414,19 @@ const CycleOutputs& FlightCoreImpl::step(const CycleInputs& in) noexcept {
     out_.omega_BT_B_radps.setZero();
   }
 
+  // The LQR's gain tables are computed in the background whenever the orbit and the target are known
+  // (not only in Nominal), so that a table is ready when the Nominal trigger fires.
+  const bool lqrLaw = p.control.law == AttitudeLaw::MagneticLqr;
+  if (lqrLaw && !safe && target.ok && eph.orbitValid && ephemeris_.hasPropagator()) {
+    const OrbitFrameState of = jnanamOrbitFrame(eph.r_I_m, eph.v_I_mps);
+    if (of.ok) {
+      lqr_.advance(in.time.epochJdUtcDay, jdFraction, p.actuator.controlPeriod_s, ephemeris_,
+                   multiply(target.q_TI, conjugate(of.q_OI)), p.control);
+    }
+  }
+  out_.faults.lqrSweeps = lqr_.counters().sweepsCompleted;
+  out_.faults.lqrPredictionFailures = lqr_.counters().predictionFailures;
+
   // Control and allocation.
   Vec3 dipole = Vec3::Zero();
   Vec3 torque = Vec3::Zero();
@@ -423,8 +447,30 @@ const CycleOutputs& FlightCoreImpl::step(const CycleInputs& in) noexcept {
     saturated = a.saturated;
   } else if (mode == Mode::Nominal && s.magUsable && target.ok && mekf_.initialised()) {
     const Quat dq = errorQuaternion(out_.q_BI, target.q_TI);  // eq. 34
-    torque = attitudeTorque(dq, out_.omega_BT_B_radps, p.control, eclipse);  // eq. 35 / 3.41
-    const AllocationResult a = allocateTorque(torque, s.magField_B_T, actuator);  // eq. 38, 82, 86, Alg. 6
+    if (lqrLaw && lqr_.ready(t)) {
+      // Magnetic LQR: the dipole directly, eq. 86 compensation, then eq. 83 scaling (the plan's
+      // direction matters more than any one axis; per-axis clipping turned it and lost the 20 deg
+      // capture in the prototype, docs/flight.md "Magnetic LQR").
+      Vec3 mRaw = lqr_.dipole_B(t, dq, out_.omega_BT_B_radps);
+      if (actuator.residualCompensation) mRaw -= actuator.residualDipole_Am2;
+      ActuatorParameters scaled = actuator;
+      scaled.saturation = SaturationMethod::DirectionPreserving;
+      const AllocationResult a = saturateDipole(mRaw, scaled);
+      dipole = a.dipole_B_Am2;
+      saturated = a.saturated;
+      torque = dipole.cross(s.magField_B_T);
+    } else {
+      if (lqrLaw) ++out_.faults.lqrFallbackCycles;  // no gain table yet: the PD holds meanwhile
+      torque = attitudeTorque(dq, out_.omega_BT_B_radps, p.control, eclipse);  // eq. 35 / 3.41
+      const AllocationResult a = allocateTorque(torque, s.magField_B_T, actuator);  // eq. 38, 82, 86, Alg. 6
+      dipole = a.dipole_B_Am2;
+      saturated = a.saturated;
+    }
+  } else if (mode == Mode::Nominal && actuator.residualCompensation) {
+    // No attitude control this cycle (estimator re-initialising, no field or target): eq. 86 alone.
+    // Zero would leave JNANAM's 0.085 A m^2 residual dipole free to spin the spacecraft up at
+    // ~5e-4 rad/s^2 while Wahba collects (seen after an estimator reset, docs/flight.md).
+    const AllocationResult a = saturateDipole(Vec3(-actuator.residualDipole_Am2), actuator);
     dipole = a.dipole_B_Am2;
     saturated = a.saturated;
   }

@@ -136,4 +136,12 @@ bool Mekf::healthy() const noexcept {
   return true;
 }
 
+void Mekf::inflateAttitude(double sigma_rad) noexcept {
+  const double target = sigma_rad * sigma_rad;
+  for (int i = 0; i < 3; ++i) {
+    const double add = target - P_(i, i);
+    if (add > 0.0) P_(i, i) += add;  // a positive diagonal addition keeps P positive definite
+  }
+}
+
 }  // namespace adcs::flight

@@ -1,4 +1,5 @@
 #include "adcs/flight/parameter_table.hpp"
+#include "adcs/flight/magnetic_lqr.hpp"
 
 #include <algorithm>
 #include <array>
@@ -112,8 +113,9 @@ const std::array kTable = {
     ADCS_REAL(0x0519, "estimator.thermalSamplePeriod", "s", 0.1, 1000.0, estimator.thermal.samplePeriod_s),
     ADCS_REAL(0x051A, "estimator.thermalForgetTime", "s", 100.0, 1e7, estimator.thermal.forgetTime_s),
     ADCS_REAL(0x051B, "estimator.thermalMinSpan", "K", 0.1, 100.0, estimator.thermal.minSpan_K),
+    ADCS_REAL(0x051C, "estimator.rejectInflateSigma", "rad", 0.0, 3.2, estimator.rejectInflateSigma_rad),
     // 0x06 control
-    ADCS_ENUM(0x0601, "control.law", 0.0, 1.0, control.law, AttitudeLaw),
+    ADCS_ENUM(0x0601, "control.law", 0.0, 2.0, control.law, AttitudeLaw),
     ADCS_VEC(0x0602, "control.kp", "N m", 0.0, 1.0, control.kp),
     ADCS_VEC(0x0605, "control.kd", "N m s", 0.0, 1.0, control.kd),
     ADCS_REAL(0x0608, "control.eclipseKpScale", "-", 0.0, 100.0, control.eclipseKpScale),
@@ -122,6 +124,12 @@ const std::array kTable = {
     ADCS_REAL(0x060B, "control.laKq", "-", 0.0, 1e9, control.laKq),
     ADCS_REAL(0x060C, "control.laKw", "-", 0.0, 1e9, control.laKw),
     ADCS_VEC(0x060D, "control.inertiaDiag", "kg m^2", 1e-6, 10.0, control.inertiaDiag_kgm2),
+    ADCS_REAL(0x0610, "control.lqrAttitudeWeight", "1/rad^2", 1e-9, 1e12, control.lqrAttitudeWeight),
+    ADCS_REAL(0x0611, "control.lqrRateWeight", "s^2/rad^2", 1e-9, 1e15, control.lqrRateWeight),
+    ADCS_REAL(0x0612, "control.lqrDipoleWeight", "1/(A m^2)^2", 1e-6, 1e12, control.lqrDipoleWeight),
+    ADCS_REAL(0x0613, "control.lqrHorizon", "s", 60.0, 20000.0, control.lqrHorizon_s),
+    ADCS_REAL(0x0614, "control.lqrGridStep", "s", 0.5, 60.0, control.lqrGridStep_s),
+    ADCS_INT(0x0615, "control.lqrStepsPerCycle", 1.0, 64.0, control.lqrStepsPerCycle),
     // 0x07 actuators
     ADCS_VEC(0x0701, "actuator.maxDipole", "A m^2", 1e-4, 100.0, actuator.maxDipole_Am2),
     ADCS_ENUM(0x0704, "actuator.saturation", 0.0, 1.0, actuator.saturation, SaturationMethod),
@@ -250,6 +258,14 @@ tl::expected<void, ParamError> validate(const FlightParameters& p) noexcept {
     return fail(ParamErrorCode::Inconsistent, findParameter(std::uint16_t{0x0105}), p.mode.nominalToDetumbleRate_radps);
   if (p.sensor.magMaxNorm_T <= p.sensor.magMinNorm_T)
     return fail(ParamErrorCode::Inconsistent, findParameter(std::uint16_t{0x0221}), p.sensor.magMaxNorm_T);
+  // The LQR's next gain table must be ready before the active one (kStoredGains steps) runs out.
+  {
+    const double steps = std::ceil(p.control.lqrHorizon_s / p.control.lqrGridStep_s);
+    const double lead_s = std::ceil(steps / p.control.lqrStepsPerCycle) * p.actuator.controlPeriod_s +
+                          p.control.lqrGridStep_s;
+    if (lead_s > 0.8 * (MagneticLqr::kStoredGains - 1) * p.control.lqrGridStep_s)
+      return fail(ParamErrorCode::Inconsistent, findParameter(std::uint16_t{0x0613}), p.control.lqrHorizon_s);
+  }
   return {};
 }
 

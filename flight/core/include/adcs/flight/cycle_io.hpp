@@ -145,11 +145,15 @@ struct FaultCounters {
   std::uint32_t magGated{0};        // MEKF innovation-gate rejections
   std::uint32_t sunGated{0};
   std::uint32_t estimatorResets{0};  // resets to Wahba on divergence
+  std::uint32_t estimatorInflations{0};  // attitude covariance inflated after repeated gating
   std::uint32_t ephemerisErrors{0};
   std::uint32_t dipoleSaturatedCycles{0};  // cycles with at least one axis at its limit
   std::uint32_t timeJumps{0};
   std::uint32_t modeTransitions{0};
   std::uint32_t cycles{0};
+  std::uint32_t lqrFallbackCycles{0};      // Nominal cycles on the PD while the LQR had no gain table
+  std::uint32_t lqrSweeps{0};              // LQR gain tables computed (magnetic_lqr.hpp)
+  std::uint32_t lqrPredictionFailures{0};  // LQR sweeps abandoned: the ephemeris could not predict
 };
 
 enum class EstimatorState : std::uint8_t { Off = 0, Collecting = 1, Running = 2, Holding = 3 };

@@ -29,6 +29,13 @@ struct EphemerisState {
   bool error{false};            // an astro call failed this cycle (counted by the caller)
 };
 
+/// The orbit and the model field at a future time, for the control law's look-ahead (magnetic_lqr.hpp).
+struct PredictedOrbit {
+  Vec3 r_I_m{Vec3::Zero()};        // TEME
+  Vec3 v_I_mps{Vec3::Zero()};
+  Vec3 magField_I_T{Vec3::Zero()};  // IGRF at the coefficients of the last full evaluation
+};
+
 class OnboardEphemeris {
  public:
   explicit OnboardEphemeris(const astro::IgrfModel& model) noexcept : model_(&model) {}
@@ -41,6 +48,11 @@ class OnboardEphemeris {
   const EphemerisState& update(double jdUtcDay, double jdUtcFraction, bool gnssUsable, const Vec3& gnssR_E,
                                const Vec3& gnssV_E, const EphemerisParameters& p) noexcept;
   [[nodiscard]] const EphemerisState& state() const noexcept { return state_; }
+
+  /// SGP4 on the uploaded TLE and IGRF at a UTC Julian date (split), without touching the cycle's
+  /// state. Empty without a TLE, before the first full evaluation (no coefficients) or on an astro
+  /// error. GNSS is not used: a fix says nothing about the future orbit.
+  [[nodiscard]] std::optional<PredictedOrbit> predict(double jdUtcDay, double jdUtcFraction) const noexcept;
 
  private:
   void full(double day, double frac, bool gnssUsable, const Vec3& rE, const Vec3& vE, const EphemerisParameters& p) noexcept;

@@ -60,6 +60,10 @@ class Mekf {
   /// Same with a caller-given prediction h and Jacobian H (e.g. the albedo sun model).
   UpdateResult updateGeneric(const Vec3& z, const Vec3& h, const Mat36& H, double sigma, double gateChi2) noexcept;
 
+  /// Raise the attitude-error variance to at least sigma^2 per axis (cross terms kept consistent by
+  /// adding, not replacing): used before a divergence reset when the updates keep being gated.
+  void inflateAttitude(double sigma_rad) noexcept;
+
   /// Set the state directly (tests, Pegasus "assume on target" hold).
   void setAttitude(const Quat& q_BI) noexcept { q_ = normalized(q_BI); }
 

@@ -21,6 +21,7 @@ enum class DetumbleLaw : int {
 enum class AttitudeLaw : int {
   JnanamPd = 0,       // JNANAM eq. 34-35
   LoveraAstolfi = 1,  // Pegasus eq. 3.41, table 4.8 gains
+  MagneticLqr = 2,    // time-varying LQR on the predicted field (magnetic_lqr.hpp; our addition, docs/flight.md)
 };
 enum class SaturationMethod : int {
   PerAxisClip = 0,          // JNANAM Algorithm 6
@@ -107,6 +108,11 @@ struct EstimatorParameters {
   double initAttitudeSigma_rad{0.1};
   double initBiasSigma_radps{0.01};
   int divergenceRejectCount{50};         // consecutive gated rejections -> reset to Wahba
+  // At half that count the attitude covariance is first inflated to this sigma: an honest error the
+  // filter had become overconfident about (eclipse exit, ~8 deg after magnetometer-only propagation)
+  // is then accepted instead of forcing a Wahba reset, which left the controller without an estimate
+  // and once re-initialised 45 deg off from a low sun (docs/flight.md "Magnetic LQR"). 0 disables.
+  double rejectInflateSigma_rad{0.25};
   bool albedoEnabled{true};  // model-based sun update: +-60 deg FOV cut and Earth albedo (docs/flight.md)
   double albedoFactor{0.3};              // Earth albedo fraction seen by a nadir-facing diode
   // Photodiode half field of view: a face reads nothing beyond it ("Coarse Sun Sensor" table, +-60 deg).
@@ -124,7 +130,7 @@ struct EstimatorParameters {
 };
 
 struct ControlParameters {
-  AttitudeLaw law{AttitudeLaw::JnanamPd};
+  AttitudeLaw law{AttitudeLaw::MagneticLqr};  // docs/flight.md "Magnetic LQR": the PD (eq. 35) misses the floors
   // The seed's "Analyses" gains Kp = 1e-5 diag(17,161,139), Kd = 1e-4 diag(152,117,142) keep their
   // axis ratios but are scaled by 3e-5 and 3e-4: the seed values demand 1e3-1e4 times the 0.3 A m^2
   // the coils can give and, projected normal to b, lock the residual rate onto the field line
@@ -136,7 +142,16 @@ struct ControlParameters {
   double laEpsilon{1.0e-5};    // Pegasus table 4.8
   double laKq{100.0};
   double laKw{250.0};
-  Vec3 inertiaDiag_kgm2{2.2e-3, 2.2e-3, 2.2e-3};  // J_B for eq. 3.41 (1.3 kg 1U, docs)
+  Vec3 inertiaDiag_kgm2{2.2e-3, 2.2e-3, 2.2e-3};  // J_B for eq. 3.41 and the LQR model (1.3 kg 1U, docs)
+  // Magnetic LQR (docs/flight.md "Magnetic LQR"): cost x'Qx + m'Rm per grid step, Q = diag(qθ I, qω I),
+  // R = r I; Bryson-like: 0.3 rad, 3e-3 rad/s and 0.1 A m^2 weigh about alike. Chosen in the prototype
+  // sweep recorded there (20 deg / 0.01 rad/s start, eq. 63 disturbance).
+  double lqrAttitudeWeight{10.0};   // 1/rad^2
+  double lqrRateWeight{1.0e5};      // 1/(rad/s)^2
+  double lqrDipoleWeight{100.0};    // 1/(A m^2)^2
+  double lqrHorizon_s{5670.0};      // one orbit: shorter horizons with terminal cost Q lost the along-b error
+  double lqrGridStep_s{5.0};        // s between gains
+  int lqrStepsPerCycle{2};          // Riccati steps per control cycle (cycle cost ~1.5 us each)
 };
 
 struct ActuatorParameters {

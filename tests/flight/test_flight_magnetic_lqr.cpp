@@ -1,0 +1,193 @@
+// Magnetic LQR (magnetic_lqr.hpp): the background sweep's timing, the look-ahead ephemeris, the sign
+// of the law, and a closed loop on a rigid body whose field is the on-board model itself, with the
+// eq. 63 residual-dipole disturbance (Gauss-Markov, as the plant, docs/plant.md).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "adcs/astro/igrf.hpp"
+#include "adcs/astro/sgp4.hpp"
+#include "adcs/astro/tle.hpp"
+#include "adcs/flight/allocation.hpp"
+#include "adcs/flight/control.hpp"
+#include "adcs/flight/guidance.hpp"
+#include "adcs/flight/magnetic_lqr.hpp"
+#include "adcs/flight/parameter_table.hpp"
+
+namespace adcs::flight {
+namespace {
+
+// The JNANAM SSO TLE of config/spacecraft/jnanam.toml (epoch 2023-07-02 00:00 UTC).
+constexpr const char* kLine1 = "1 69696U 16025E   23183.00000000  .00002000  00000-0  49111-4 0  6963";
+constexpr const char* kLine2 = "2 69696  97.3759 191.5890 0001000   0.0000   0.0000 15.24261762696964";
+constexpr double kPeriod_s = 0.1;
+
+struct Rig {
+  Rig() : eph(astro::IgrfModel::builtin()) {
+    const auto tle = astro::parseTle(kLine1, kLine2);
+    EXPECT_TRUE(tle.has_value());
+    eph.setPropagator(*astro::Sgp4::create(*tle));
+    day = tle->epochUtc.day;
+    frac0 = tle->epochUtc.fraction;
+  }
+  const EphemerisState& at(double t_s) { return eph.update(day, frac0 + t_s / 86400.0, false, Vec3::Zero(), Vec3::Zero(), ep); }
+  double timeline(double t_s) const { return timelineSeconds(day, frac0 + t_s / 86400.0); }
+  OnboardEphemeris eph;
+  EphemerisParameters ep{};
+  double day{0.0};
+  double frac0{0.0};
+};
+
+TEST(FlightMagneticLqr, PredictionEqualsTheCycleEphemerisAtTheSameTime) {
+  Rig rig;
+  EXPECT_FALSE(rig.eph.predict(rig.day, rig.frac0).has_value());  // no coefficients before a full evaluation
+  rig.at(0.0);
+  for (double t : {0.0, 1000.0, 5000.0}) {
+    OnboardEphemeris fresh(astro::IgrfModel::builtin());
+    fresh.setPropagator(*astro::Sgp4::create(*astro::parseTle(kLine1, kLine2)));
+    const EphemerisState& s = fresh.update(rig.day, rig.frac0 + t / 86400.0, false, Vec3::Zero(), Vec3::Zero(), rig.ep);
+    const auto p = rig.eph.predict(rig.day, rig.frac0 + t / 86400.0);
+    ASSERT_TRUE(p.has_value());
+    EXPECT_LT((p->r_I_m - s.r_I_m).norm(), 1e-6);
+    EXPECT_LT((p->magField_I_T - s.magField_I_T).norm(), 1e-6 * s.magField_I_T.norm());
+  }
+}
+
+TEST(FlightMagneticLqr, FirstTableIsReadyAtItsStartAndTablesKeepComing) {
+  Rig rig;
+  ControlParameters p;
+  MagneticLqr lqr;
+  const int steps = static_cast<int>(std::ceil(p.lqrHorizon_s / p.lqrGridStep_s));
+  const double lead_s = std::ceil(static_cast<double>(steps) / p.lqrStepsPerCycle) * kPeriod_s + p.lqrGridStep_s;
+  double firstReady = -1.0;
+  for (int k = 0; k < 6000; ++k) {  // 600 s
+    const double t = k * kPeriod_s;
+    rig.at(t);
+    lqr.advance(rig.day, rig.frac0 + t / 86400.0, kPeriod_s, rig.eph, Quat::identity(), p);
+    if (lqr.ready(rig.timeline(t))) {
+      if (firstReady < 0.0) firstReady = t;
+    } else if (firstReady >= 0.0) {
+      ADD_FAILURE() << "gap in the gain tables at t = " << t;
+      break;
+    }
+  }
+  EXPECT_NEAR(firstReady, lead_s, kPeriod_s + 1e-9);
+  // 600 s with one table every lead_s.
+  EXPECT_GE(lqr.counters().sweepsCompleted, static_cast<std::uint32_t>(600.0 / lead_s) - 1);
+  EXPECT_EQ(lqr.counters().predictionFailures, 0U);
+  lqr.reset();
+  EXPECT_FALSE(lqr.ready(rig.timeline(600.0)));
+}
+
+TEST(FlightMagneticLqr, NoPropagatorMeansNoTableAndCountedFailures) {
+  OnboardEphemeris eph(astro::IgrfModel::builtin());
+  MagneticLqr lqr;
+  ControlParameters p;
+  for (int k = 0; k < 100; ++k) lqr.advance(2460127.5, k * kPeriod_s / 86400.0, kPeriod_s, eph, Quat::identity(), p);
+  EXPECT_FALSE(lqr.ready(timelineSeconds(2460127.5, 0.0) + 100.0));
+  EXPECT_EQ(lqr.counters().predictionFailures, 100U);
+  EXPECT_EQ(lqr.counters().sweepsCompleted, 0U);
+}
+
+// The law restores: over a table, a small attitude error with no rate gets a torque whose mean
+// component along the error is negative (the field turns, so single instants may not), and the
+// rate part damps the same way. Sign conventions as eq. 35 (q_TB, omega_BT_B).
+TEST(FlightMagneticLqr, TorqueOpposesErrorAndRateOnAverage) {
+  Rig rig;
+  ControlParameters p;
+  MagneticLqr lqr;
+  double t = 0.0;
+  for (; !lqr.ready(rig.timeline(t)); t += kPeriod_s) {
+    rig.at(t);
+    lqr.advance(rig.day, rig.frac0 + t / 86400.0, kPeriod_s, rig.eph, Quat::identity(), p);
+    ASSERT_LT(t, 200.0);
+  }
+  double alongError = 0.0, alongRate = 0.0;
+  for (int axis = 0; axis < 3; ++axis) {
+    Vec3 e = Vec3::Zero();
+    e[axis] = 1.0;
+    const Quat q_TB = fromRotationVector(0.02 * e);
+    const EphemerisState& s = rig.at(t);
+    const OrbitFrameState of = jnanamOrbitFrame(s.r_I_m, s.v_I_mps);
+    const Vec3 b_B = rotate(conjugate(q_TB), rotate(of.q_OI, s.magField_I_T));
+    const Vec3 mTheta = lqr.dipole_B(rig.timeline(t), q_TB, Vec3::Zero());
+    alongError += mTheta.cross(b_B).dot(rotate(conjugate(q_TB), e));
+    const Vec3 mRate = lqr.dipole_B(rig.timeline(t), Quat::identity(), 1e-3 * e);
+    alongRate += mRate.cross(b_B).dot(e);
+  }
+  EXPECT_LT(alongError, 0.0);
+  EXPECT_LT(alongRate, 0.0);
+}
+
+// Closed loop: rigid body (J of the flight parameters), field = the on-board model, eq. 86
+// compensation exact, eq. 63 variable part as a 600 s Gauss-Markov process at the plant's bound.
+// From 20 deg and 0.01 rad/s: the second orbit's mean pointing error must be below the JNANAM
+// sunlit floor of 1.66 deg per axis (knowledge is perfect here; the bus figures are in results.md).
+TEST(FlightMagneticLqr, ClosedLoopConvergesFrom20DegAgainstTheResidualDipole) {
+  Rig rig;
+  ControlParameters p;
+  ActuatorParameters a;
+  a.saturation = SaturationMethod::DirectionPreserving;
+  MagneticLqr lqr;
+  const Vec3 J = p.inertiaDiag_kgm2;
+  std::mt19937 rng(7);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  const Vec3 bound = a.residualDipole_Am2.cwiseAbs() / 9.0;  // eq. 63
+  const double tau = 600.0;
+  Vec3 mVar = Vec3::Zero();
+
+  const EphemerisState& s0 = rig.at(0.0);
+  const OrbitFrameState o0 = jnanamOrbitFrame(s0.r_I_m, s0.v_I_mps);
+  Quat q_BI = multiply(fromRotationVector(Vec3::Constant(20.0 * M_PI / 180.0 / std::sqrt(3.0))), o0.q_OI);
+  Vec3 w_B = Vec3(1.0, -1.0, 1.0) * (0.01 / std::sqrt(3.0));
+
+  const double orbit_s = 5668.0;
+  double sumAxis = 0.0, sumAngle = 0.0;
+  int count = 0;
+  for (int k = 0; k < static_cast<int>(2.0 * orbit_s / kPeriod_s); ++k) {
+    const double t = k * kPeriod_s;
+    const EphemerisState& s = rig.at(t);
+    const OrbitFrameState of = jnanamOrbitFrame(s.r_I_m, s.v_I_mps);
+    const Quat q_TB = errorQuaternion(q_BI, of.q_OI);
+    const Vec3 w_BT_B = w_B - rotate(q_BI, of.omega_OI_I);
+    lqr.advance(rig.day, rig.frac0 + t / 86400.0, kPeriod_s, rig.eph, Quat::identity(), p);
+    Vec3 m = Vec3::Zero();
+    if (lqr.ready(rig.timeline(t))) m = saturateDipole(lqr.dipole_B(rig.timeline(t), q_TB, w_BT_B), a).dipole_B_Am2;
+    const double decay = std::exp(-kPeriod_s / tau);
+    for (int i = 0; i < 3; ++i) {
+      mVar[i] = mVar[i] * decay + bound[i] / 3.0 * std::sqrt(1.0 - decay * decay) * n01(rng);
+      mVar[i] = std::clamp(mVar[i], -bound[i], bound[i]);
+    }
+    const Vec3 b_B = rotate(q_BI, s.magField_I_T);
+    const Vec3 torque = (m + mVar).cross(b_B) - w_B.cross(Vec3(J.cwiseProduct(w_B)));
+    w_B += kPeriod_s * torque.cwiseQuotient(J);
+    q_BI = propagate(q_BI, w_B, kPeriod_s);
+    if (t >= orbit_s) {
+      const Vec3 theta = toRotationVector(positiveScalar(q_TB));
+      sumAxis += theta.cwiseAbs().mean();
+      sumAngle += theta.norm();
+      ++count;
+    }
+  }
+  const double meanAxisDeg = sumAxis / count * 180.0 / M_PI;
+  const double meanAngleDeg = sumAngle / count * 180.0 / M_PI;
+  RecordProperty("second_orbit_mean_axis_deg", std::to_string(meanAxisDeg));
+  RecordProperty("second_orbit_mean_angle_deg", std::to_string(meanAngleDeg));
+  EXPECT_LT(meanAxisDeg, 1.66);
+  EXPECT_LT(meanAngleDeg, 3.0);
+  EXPECT_EQ(lqr.counters().predictionFailures, 0U);
+}
+
+TEST(FlightMagneticLqr, ParametersThatStarveTheTablesAreRejected) {
+  FlightParameters fp;
+  EXPECT_TRUE(validate(fp).has_value());
+  fp.control.lqrStepsPerCycle = 1;
+  fp.control.lqrGridStep_s = 1.0;  // 5670 steps at 1 per 0.1 s cycle: 567 s, the table lasts 63 s
+  const auto r = validate(fp);
+  ASSERT_FALSE(r.has_value());
+  EXPECT_EQ(r.error().code, ParamErrorCode::Inconsistent);
+}
+
+}  // namespace
+}  // namespace adcs::flight
