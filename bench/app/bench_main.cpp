@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -74,9 +75,12 @@ int main(int argc, char** argv) {
       return 2;
     }
     if (fs::exists(fs::path(dir) / "scenario.toml")) {
-      auto tables = adcs::daemon::loadScenarioTables(fs::path(dir) / "scenario.toml");
+      // Tolerant of a flight parameter file that no longer resolves (not needed here): a warning.
+      std::vector<std::string> warnings;
+      auto tables = b::loadRunScenarioTables(fs::path(dir) / "scenario.toml", warnings);
+      for (const auto& w : warnings) std::fprintf(stderr, "adcs-bench metrics: warning: %s\n", w.c_str());
       if (!tables) {
-        std::fprintf(stderr, "adcs-bench metrics: %s\n", tables.error().message.c_str());
+        std::fprintf(stderr, "adcs-bench metrics: %s\n", tables.error().c_str());
         return 2;
       }
       b::RunInfo info;

@@ -129,7 +129,12 @@ int runAttached(const RunOptions& o) {
   for (const char* stale : {"metrics.json", "plantd.json", "fsw.json", "progress", "truth.csv", "bus.log", "attach.json"}) {
     fs::remove(dir / stale, ec);
   }
-  fs::copy_file(o.scenario, dir / "scenario.toml", fs::copy_options::overwrite_existing, ec);
+  // The scenario, self-contained as in a normal run (run_harness.hpp). The parameter file copied is the
+  // scenario's; the processes were started by hand, so it is what adcs-fsw loaded only if it was given it.
+  if (auto copy = writeRunScenarioCopy(o.scenario, dir); !copy) {
+    std::fprintf(stderr, "adcs-bench: %s\n", copy.error().c_str());
+    return 2;
+  }
 
   const std::string uri = attachBusUri(o.bus);
   t::BusOptions bo;

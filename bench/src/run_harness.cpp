@@ -2,6 +2,7 @@
 
 #include "adcs/bench/host.hpp"
 
+#include <algorithm>
 #include <arpa/inet.h>
 #include <atomic>
 #include <chrono>
@@ -12,6 +13,7 @@
 #include <fmt/format.h>
 #include <fstream>
 #include <netinet/in.h>
+#include <sstream>
 #include <sys/socket.h>
 #include <thread>
 #include <unistd.h>
@@ -20,6 +22,7 @@
 #include "adcs/bench/run_attach.hpp"
 #include "adcs/bench/run_metrics.hpp"
 #include "adcs/daemon/run_config.hpp"
+#include <toml++/toml.h>
 #include "adcs/protocol/transport/open_bus.hpp"
 #include "adcs/protocol/transport/udp_bus.hpp"
 
@@ -84,6 +87,193 @@ std::string resolveRunBus(const std::string& uri, std::string& note) {
   return "udp:47400";
 }
 
+// ---- The run directory's scenario.toml (run_harness.hpp, docs/running.md "The run directory") ----
+
+namespace {
+// The keys of a scenario whose value names another file, resolved against the scenario's directory
+// (daemon/run_config parseFlight; plant/config loadScenario), and the name of their copy in RUN_DIR.
+// [spacecraft] name is not one: it names a file of the build's config/spacecraft, not a path.
+struct PathKeySpec {
+  const char* table;
+  const char* key;
+  const char* copyName;
+};
+constexpr PathKeySpec kPathKeys[] = {
+    {"flight", "parameters_file", "flight-parameters.toml"},
+    {"spacecraft", "file", "spacecraft.toml"},
+};
+// Marks the provenance header, so that copying a copy replaces the header instead of stacking another.
+constexpr std::string_view kHeaderMark = "# [adcs-bench run] ";
+
+// Byte offset of toml++'s source position (1-based line; 1-based column counted in code points).
+std::optional<std::size_t> byteOffset(std::string_view text, const toml::source_position& p) {
+  std::size_t off = 0;
+  for (std::uint32_t line = 1; line < p.line; ++line) {
+    off = text.find('\n', off);
+    if (off == std::string_view::npos) return std::nullopt;
+    ++off;
+  }
+  for (std::uint32_t col = 1; col < p.column; ++col) {
+    if (off >= text.size() || text[off] == '\n') return std::nullopt;
+    ++off;
+    while (off < text.size() && (static_cast<unsigned char>(text[off]) & 0xC0U) == 0x80U) ++off;  // continuation bytes
+  }
+  return off;
+}
+
+// A TOML basic string holding `s` (TOML 1.0 "Basic strings": escape ", \ and the control characters).
+std::string tomlBasicString(std::string_view s) {
+  std::string out = "\"";
+  for (const char ch : s) {
+    const auto u = static_cast<unsigned char>(ch);
+    if (ch == '"') out += "\\\"";
+    else if (ch == '\\') out += "\\\\";
+    else if (ch == '\n') out += "\\n";
+    else if (ch == '\t') out += "\\t";
+    else if (u < 0x20U || u == 0x7FU) out += fmt::format("\\u{:04X}", static_cast<unsigned>(u));
+    else out += ch;
+  }
+  return out + "\"";
+}
+
+// One line of a comment: no line breaks from a file name.
+std::string commentSafe(std::string s) {
+  for (char& ch : s) {
+    if (ch == '\n' || ch == '\r') ch = ' ';
+  }
+  return s;
+}
+
+tl::expected<std::string, std::string> readText(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) return tl::make_unexpected(fmt::format("cannot read {}", p.string()));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  if (in.bad()) return tl::make_unexpected(fmt::format("cannot read {}", p.string()));
+  return ss.str();
+}
+
+// The scenario text without a provenance header an earlier copy put there (and without a UTF-8 BOM,
+// which TOML allows only at the very start, where the header goes).
+std::string withoutHeader(std::string text) {
+  if (text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);
+  while (text.rfind(kHeaderMark, 0) == 0) {
+    const auto nl = text.find('\n');
+    text.erase(0, nl == std::string::npos ? text.size() : nl + 1);
+  }
+  return text;
+}
+}  // namespace
+
+tl::expected<RunScenarioCopy, std::string> writeRunScenarioCopy(const fs::path& scenario, const fs::path& runDir) {
+  auto raw = readText(scenario);
+  if (!raw) return tl::make_unexpected(raw.error());
+  const std::string text = withoutHeader(std::move(*raw));
+  toml::table root;
+  try {
+    root = toml::parse(text, scenario.string());
+  } catch (const toml::parse_error& e) {
+    return tl::make_unexpected(fmt::format("{}:{}:{}: {}", scenario.string(), e.source().begin.line,
+                                           e.source().begin.column, e.description()));
+  }
+  RunScenarioCopy out;
+  out.scenario = runDir / "scenario.toml";
+  struct Edit {
+    std::size_t begin, end;
+    std::string replacement;
+  };
+  std::vector<Edit> edits;
+  toml::table expected = root;  // what the copy must parse to
+  std::error_code ec;
+  for (const auto& spec : kPathKeys) {
+    const std::string key = fmt::format("{}.{}", spec.table, spec.key);
+    toml::node* node = root.at_path(key).node();
+    const toml::table* parent = root[spec.table].as_table();
+    if (node == nullptr || parent == nullptr || !node->is_string()) {
+      // Absent, or not a string: the loaders report a wrong type with the user's file and line.
+      fs::remove(runDir / spec.copyName, ec);
+      continue;
+    }
+    RunPathKey k;
+    k.key = key;
+    k.original = node->as_string()->get();
+    k.source = k.original;
+    if (k.source.is_relative()) k.source = scenario.parent_path() / k.source;  // as the loaders resolve it
+    k.copy = runDir / spec.copyName;
+    if (!fs::is_regular_file(k.source))
+      return tl::make_unexpected(fmt::format("{}: {}: no such file {}", scenario.string(), key, k.source.string()));
+    // Rerunning RUN_DIR/scenario.toml into RUN_DIR: the file is its own copy already.
+    if (!(fs::exists(k.copy) && fs::equivalent(k.source, k.copy, ec))) {
+      fs::copy_file(k.source, k.copy, fs::copy_options::overwrite_existing, ec);
+      if (ec) return tl::make_unexpected(fmt::format("cannot copy {} to {}: {}", k.source.string(), k.copy.string(), ec.message()));
+    }
+    const auto b = byteOffset(text, node->source().begin);
+    const auto e = byteOffset(text, node->source().end);  // one past the value's last character
+    if (!b || !e || *e <= *b)
+      return tl::make_unexpected(fmt::format("{}: {}: cannot locate the value in the file", scenario.string(), key));
+    edits.push_back(Edit{*b, *e, tomlBasicString(spec.copyName)});
+    *expected.at_path(key).as_string() = std::string(spec.copyName);
+    if (key == "flight.parameters_file") out.parametersFile = k.copy;
+    out.rewritten.push_back(std::move(k));
+  }
+  std::string body = text;
+  std::sort(edits.begin(), edits.end(), [](const Edit& a, const Edit& b) { return a.begin > b.begin; });
+  for (const auto& ed : edits) body.replace(ed.begin, ed.end - ed.begin, ed.replacement);
+
+  std::string header = fmt::format("{}The scenario as run, copied from {}.\n", kHeaderMark,
+                                   commentSafe(fs::absolute(scenario).lexically_normal().string()));
+  if (!out.rewritten.empty()) {
+    header += fmt::format("{}Path-valued keys point at copies in this directory (self-contained run directory):\n", kHeaderMark);
+    for (const auto& k : out.rewritten) {
+      header += fmt::format("{}  {}: {} = {} -> {}\n", kHeaderMark, k.key, commentSafe(tomlBasicString(k.original)),
+                            commentSafe(fs::absolute(k.source).lexically_normal().string()), k.copy.filename().string());
+    }
+  }
+  const std::string copy = header + body;
+  // The splice changed nothing but those values: the copy parses to the original table with them replaced.
+  try {
+    if (toml::parse(copy, out.scenario.string()) != expected)
+      return tl::make_unexpected(fmt::format("{}: the rewritten copy differs from the scenario (a bug)", scenario.string()));
+  } catch (const toml::parse_error& e) {
+    return tl::make_unexpected(fmt::format("{}: the rewritten copy does not parse (a bug): {}", scenario.string(), e.description()));
+  }
+  const fs::path tmp = runDir / ".scenario.toml.tmp";  // written aside: the source may be RUN_DIR/scenario.toml itself
+  {
+    std::ofstream os(tmp, std::ios::binary | std::ios::trunc);
+    os << copy;
+    if (!os.flush()) return tl::make_unexpected(fmt::format("cannot write {}", tmp.string()));
+  }
+  fs::rename(tmp, out.scenario, ec);
+  if (ec) return tl::make_unexpected(fmt::format("cannot write {}: {}", out.scenario.string(), ec.message()));
+  return out;
+}
+
+tl::expected<daemon::ScenarioTables, std::string> loadRunScenarioTables(const fs::path& file,
+                                                                        std::vector<std::string>& warnings) {
+  if (!fs::is_regular_file(file)) return tl::make_unexpected(fmt::format("{}: no such scenario file", file.string()));
+  toml::table root;
+  try {
+    root = toml::parse_file(file.string());
+  } catch (const toml::parse_error& e) {
+    return tl::make_unexpected(fmt::format("{}:{}:{}: {}", file.string(), e.source().begin.line, e.source().begin.column,
+                                           e.description()));
+  }
+  if (toml::table* flight = root["flight"].as_table()) {
+    if (const auto pf = (*flight)["parameters_file"].value<std::string>()) {
+      fs::path p = *pf;
+      if (p.is_relative()) p = file.parent_path() / p;
+      if (!fs::is_regular_file(p)) {
+        warnings.push_back(fmt::format("{}: flight.parameters_file: no such file {} (the flight parameters are not "
+                                       "needed to evaluate the run; ignored)", file.string(), p.string()));
+        flight->erase("parameters_file");
+      }
+    }
+  }
+  auto tables = daemon::parseScenarioTables(root, file);
+  if (!tables) return tl::make_unexpected(tables.error().message);
+  return *tables;
+}
+
 int runScenario(const RunOptions& o) {
   if (o.attach) return runAttached(o);  // record running processes (run_attach.cpp)
   auto tables = daemon::loadScenarioTables(o.scenario);
@@ -127,24 +317,22 @@ int runScenario(const RunOptions& o) {
   for (const char* stale : {"metrics.json", "plantd.json", "fsw.json", "progress", "truth.csv", "bus.log", "faults-plantd.csv"}) {
     fs::remove(dir / stale, ec);
   }
-  // The scenario as run. Relative paths inside it (spacecraft file, flight parameters) were resolved
-  // against its original directory; the copy is the record, the original is what the children read.
-  fs::copy_file(o.scenario, dir / "scenario.toml", fs::copy_options::overwrite_existing, ec);
-  if (ec) {
-    std::fprintf(stderr, "adcs-bench: cannot copy %s: %s\n", o.scenario.c_str(), ec.message().c_str());
+  // The scenario as run, self-contained: the files its path-valued keys name are copied next to it and
+  // the keys point at the copies (writeRunScenarioCopy). The plant reads the original scenario (its
+  // errors then name the user's file and line); the flight software reads the copied parameter file, so
+  // the record is exactly what it loaded.
+  auto scenarioCopy = writeRunScenarioCopy(o.scenario, dir);
+  if (!scenarioCopy) {
+    std::fprintf(stderr, "adcs-bench: %s\n", scenarioCopy.error().c_str());
     return 2;
   }
   std::string note;
   const std::string bus = resolveRunBus(o.bus, note);
   if (!note.empty() && !o.quiet) std::fprintf(stderr, "adcs-bench: %s\n", note.c_str());
 
-  // Flight parameters of the scenario: [flight] parameters_file (relative to the scenario) + overrides.
+  // Flight parameters of the scenario: [flight] parameters_file (its copy in the run directory) + overrides.
   std::vector<std::string> fswArgs{fsw, "--bus", bus, "--clock", o.clock, "--stats", (dir / "fsw.json").string()};
-  if (!tables->flight.parametersFile.empty()) {
-    fs::path pf = tables->flight.parametersFile;
-    if (pf.is_relative()) pf = fs::path(o.scenario).parent_path() / pf;
-    fswArgs.insert(fswArgs.end(), {"--params", pf.string()});
-  }
+  if (scenarioCopy->parametersFile) fswArgs.insert(fswArgs.end(), {"--params", scenarioCopy->parametersFile->string()});
   for (const auto& [name, value] : tables->flight.parameters) {
     fswArgs.insert(fswArgs.end(), {"--param", fmt::format("{}={:.17g}", name, value)});
   }

@@ -366,8 +366,11 @@ def main():
             plt.close("all")
             failed.append(name)
             print(f"report: {name}: {e}", file=sys.stderr)
+    # The copies of the files the scenario named (docs/running.md "The run directory"), when there.
+    copies = "".join(f"<a href='{f}'>{f}</a>, " for f in ("flight-parameters.toml", "spacecraft.toml")
+                     if os.path.isfile(os.path.join(run, f)))
     body = [f"<h1>adcs-hil run {html.escape(os.path.basename(os.path.abspath(run)))}</h1>",
-            "<p>Files: <a href='scenario.toml'>scenario.toml</a>, <a href='truth.csv'>truth.csv</a>, "
+            "<p>Files: <a href='scenario.toml'>scenario.toml</a>, " + copies + "<a href='truth.csv'>truth.csv</a>, "
             "<a href='bus.log'>bus.log</a> (candump -L), <a href='metrics.json'>metrics.json</a>, "
             "<a href='metrics/'>metrics/*.csv</a>. Grey bands: eclipse (sun fraction &lt; 0.5).</p>",
             "<h2>Metrics</h2>", metrics_table(metrics), "<h2>Figures</h2>"]

@@ -24,3 +24,24 @@ add_test(NAME vcan_bench_timing_live
   COMMAND ${PROJECT_SOURCE_DIR}/scripts/vcan-run.sh --timeout 600 --
           ${CMAKE_CURRENT_SOURCE_DIR}/vcan_timing_live.sh $<TARGET_FILE:adcs-bench-tools>)
 set_tests_properties(vcan_bench_timing_live PROPERTIES LABELS vcan TIMEOUT 900 RUN_SERIAL TRUE)
+
+# The run directory's scenario copy and its loader for re-analysis (bench/src/run_harness.cpp).
+if(TARGET adcs_bench_run)
+  add_executable(test_bench_run_scenario test_run_scenario_copy.cpp)
+  target_link_libraries(test_bench_run_scenario PRIVATE adcs_bench_run GTest::gtest_main)
+  target_compile_definitions(test_bench_run_scenario PRIVATE ADCS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  adcs_set_warnings(test_bench_run_scenario)
+  gtest_discover_tests(test_bench_run_scenario PROPERTIES LABELS unit)
+endif()
+
+# End to end: a short lock-step `adcs-bench run`, then `metrics` and `report` on the moved run directory
+# from another working directory (the scenario's own folder deleted).
+if(TARGET adcs-bench AND TARGET adcs-plantd AND TARGET adcs-fsw)
+  add_executable(test_bench_run_directory test_bench_run_directory.cpp)
+  target_link_libraries(test_bench_run_directory PRIVATE adcs_bench_support GTest::gtest_main)
+  target_compile_definitions(test_bench_run_directory PRIVATE ADCS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                             ADCS_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+  add_dependencies(test_bench_run_directory adcs-bench adcs-plantd adcs-fsw)
+  adcs_set_warnings(test_bench_run_directory)
+  gtest_discover_tests(test_bench_run_directory PROPERTIES LABELS integration DISCOVERY_TIMEOUT 30)
+endif()

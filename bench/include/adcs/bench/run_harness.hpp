@@ -3,11 +3,17 @@
 // (children never outlive the harness: PR_SET_PDEATHSIG + own process groups), shows progress on a
 // terminal, stops cleanly on SIGINT/SIGTERM (SIGTERM to the plant first so truth.csv and bus.log are
 // flushed, then the flight software), fails the run with the exit status and last log lines of a child
-// that dies, and writes metrics.json. The run directory: scenario.toml (the scenario as run),
-// truth.csv, bus.log, plantd.log, fsw.log, plantd.json, fsw.json, metrics.json.
+// that dies, and writes metrics.json. The run directory: scenario.toml (the scenario as run, its
+// path-valued keys pointing at copies in the directory), flight-parameters.toml / spacecraft.toml (those
+// copies), truth.csv, bus.log, plantd.log, fsw.log, plantd.json, fsw.json, metrics.json.
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include <tl/expected.hpp>
+
+#include "adcs/daemon/run_config.hpp"
 
 namespace adcs::bench {
 
@@ -39,5 +45,36 @@ int runScenario(const RunOptions& o);
 // The bus a run will use: `auto` -> socketcan:vcan0 when the host has it, else a UDP fallback block
 // whose 16 ports are all free (so concurrent runs never share a bus), announced on stderr.
 std::string resolveRunBus(const std::string& uri, std::string& note);
+
+// The run directory's scenario.toml (docs/running.md "The run directory"). A scenario names other files by
+// paths relative to itself ([flight] parameters_file, [spacecraft] file); a verbatim copy in the run
+// directory would point nowhere. So every file a path-valued key names (relative or absolute) is copied
+// into RUN_DIR under a fixed name, and the copy of the scenario is the original text with only those
+// values replaced by the copies' names (relative, so the directory can be moved or archived) and a
+// provenance header; comments, layout and every other value are kept byte for byte, and the result is
+// re-parsed and checked equal to the original table with the replaced values. Copies this run does not
+// make are removed (a stale one from an earlier run in the same directory would mislead). Rerunning
+// RUN_DIR/scenario.toml into RUN_DIR itself is idempotent.
+struct RunPathKey {
+  std::string key;       // "flight.parameters_file"
+  std::string original;  // the value in the scenario, as written
+  std::filesystem::path source;  // the file it named (resolved against the scenario's directory)
+  std::filesystem::path copy;    // RUN_DIR/<name>
+};
+struct RunScenarioCopy {
+  std::filesystem::path scenario;  // RUN_DIR/scenario.toml
+  std::vector<RunPathKey> rewritten;
+  // The copy of [flight] parameters_file, when the scenario has one (adcs-fsw is given this file).
+  std::optional<std::filesystem::path> parametersFile;
+};
+tl::expected<RunScenarioCopy, std::string> writeRunScenarioCopy(const std::filesystem::path& scenario,
+                                                                const std::filesystem::path& runDir);
+
+// The tables of a run directory's scenario.toml for re-analysis (`adcs-bench metrics`): as
+// daemon::loadScenarioTables, except that a [flight] parameters_file that does not resolve (a run
+// directory written before the copies above, or a copied scenario) is dropped with a warning instead of
+// failing: the metrics need [run], [flight] orbit_frame and [bus], never the flight parameters.
+tl::expected<daemon::ScenarioTables, std::string> loadRunScenarioTables(const std::filesystem::path& file,
+                                                                        std::vector<std::string>& warnings);
 
 }  // namespace adcs::bench
