@@ -153,6 +153,7 @@ void FlightCoreImpl::runEstimator(const ProcessedSensors& s, const EphemerisStat
   out_.estimatorState = EstimatorState::Running;
 
   bool rejected = false;
+  bool magRejected = false;
   if (refsOk) {
     double sigma = e.magSigma_rad * (eclipse && !pegasus ? std::sqrt(e.eclipseMagRScale) : 1.0);
     if (pegasus) sigma = std::sqrt(e.pegasusKSigma) * e.pegasusSigmaB_T / s.magField_B_T.norm();
@@ -161,6 +162,7 @@ void FlightCoreImpl::runEstimator(const ProcessedSensors& s, const EphemerisStat
       ++out_.faults.magGated;
       out_.diagnostics |= kDiagMagGated;
       rejected = true;
+      magRejected = true;
     }
   }
   if (sunForEstimator && eph.sunValid) {
@@ -217,7 +219,11 @@ void FlightCoreImpl::runEstimator(const ProcessedSensors& s, const EphemerisStat
     if (!r.accepted) {
       ++out_.faults.sunGated;
       out_.diagnostics |= kDiagSunGated;
-      rejected = true;
+      // A sun rejection alone, with the magnetometer accepted, says the sun measurement disagrees
+      // with the model (field-of-view edge, albedo), not that the attitude diverged: it does not count
+      // toward the reset. Counting it reset the MEKF in sunlight after bursts of 50-100 rejections
+      // while AKE was 0.3 deg, and one reset's Wahba came back 169 deg off (docs/flight.md).
+      if (!refsOk || magRejected) rejected = true;
     }
   }
   // Learn the thermal coefficient only while the sun and the field both hold the bias.
@@ -459,8 +465,23 @@ const CycleOutputs& FlightCoreImpl::step(const CycleInputs& in) noexcept {
       dipole = a.dipole_B_Am2;
       saturated = a.saturated;
       torque = dipole.cross(s.magField_B_T);
+    } else if (lqrLaw) {
+      // No gain table yet (the first sweep takes ~60 s): damp the rate relative to the target,
+      // m = k (omega_BT x b) / |b|^2, torque -k omega_BT normal to b. The PD's Kd is 20 times too weak
+      // for this: the 0.01 rad/s of jnanam-nominal carried the error from 20 to 116 deg before the
+      // first table came (docs/flight.md "Magnetic LQR").
+      ++out_.faults.lqrFallbackCycles;
+      const double b2 = s.magField_B_T.squaredNorm();
+      Vec3 mRaw = b2 > 0.0 ? Vec3(p.control.lqrFallbackDamping_Nms * out_.omega_BT_B_radps.cross(s.magField_B_T) / b2)
+                           : Vec3::Zero();
+      if (actuator.residualCompensation) mRaw -= actuator.residualDipole_Am2;
+      ActuatorParameters scaled = actuator;
+      scaled.saturation = SaturationMethod::DirectionPreserving;
+      const AllocationResult a = saturateDipole(mRaw, scaled);
+      dipole = a.dipole_B_Am2;
+      saturated = a.saturated;
+      torque = dipole.cross(s.magField_B_T);
     } else {
-      if (lqrLaw) ++out_.faults.lqrFallbackCycles;  // no gain table yet: the PD holds meanwhile
       torque = attitudeTorque(dq, out_.omega_BT_B_radps, p.control, eclipse);  // eq. 35 / 3.41
       const AllocationResult a = allocateTorque(torque, s.magField_B_T, actuator);  // eq. 38, 82, 86, Alg. 6
       dipole = a.dipole_B_Am2;

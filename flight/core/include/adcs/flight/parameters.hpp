@@ -152,6 +152,7 @@ struct ControlParameters {
   double lqrHorizon_s{5670.0};      // one orbit: shorter horizons with terminal cost Q lost the along-b error
   double lqrGridStep_s{5.0};        // s between gains
   int lqrStepsPerCycle{2};          // Riccati steps per control cycle (cycle cost ~1.5 us each)
+  double lqrFallbackDamping_Nms{1.0e-4};  // rate damping until the first table: J/k ~ 22 s
 };
 
 struct ActuatorParameters {
