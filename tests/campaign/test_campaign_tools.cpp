@@ -173,7 +173,19 @@ TEST(CampaignTool, BadDispersionsFailBeforeAnyRunWithOneLine) {
 TEST(TuneTool, ShortTuneWritesAParameterFileAdcsFswAccepts) {
   const auto dir = tempDir("tune");
   const auto out = dir / "t";
-  const int rc = run(kBench + " tune " ADCS_SCENARIO_DIR "/jnanam-nominal.toml --duration 200 --metrics-start 50 --max-evals 11 "
+  // jnanam-nominal flying the PD law: the flight default is the magnetic LQR (docs/flight.md), whose
+  // gains are not tune's, and tune refuses a scenario that does not fly the PD (next test).
+  std::string scenario = slurp(fs::path(ADCS_SCENARIO_DIR) / "jnanam-nominal.toml");
+  const std::string from = "parameters_file = \"../flight/jnanam.toml\"";
+  ASSERT_NE(scenario.find(from), std::string::npos);
+  scenario.replace(scenario.find(from), from.size(),
+                   "parameters_file = \"" + (fs::path(ADCS_SCENARIO_DIR) / ".." / "flight" / "jnanam.toml").lexically_normal().string() + "\"");
+  const std::string table = "[flight.parameters]\n";
+  ASSERT_NE(scenario.find(table), std::string::npos);
+  scenario.insert(scenario.find(table) + table.size(), "\"control.law\" = 0\n");
+  const auto pdScenario = dir / "jnanam-nominal-pd.toml";
+  std::ofstream(pdScenario) << scenario;
+  const int rc = run(kBench + " tune " + pdScenario.string() + " --duration 200 --metrics-start 50 --max-evals 11 "
                               "--jobs 2 --out " + out.string(),
                      dir / "log.txt");
   ASSERT_EQ(rc, 0) << slurp(dir / "log.txt");

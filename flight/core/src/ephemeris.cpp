@@ -122,13 +122,30 @@ const EphemerisState& OnboardEphemeris::update(double day, double frac, bool gns
 }
 
 std::optional<PredictedOrbit> OnboardEphemeris::predict(double day, double frac) const noexcept {
-  if (!sgp4_ || !coeffs_) return std::nullopt;
+  if (!coeffs_) return std::nullopt;
   const astro::JulianDate jd = split(day, frac);
-  const auto st = sgp4_->propagateTo(jd);
-  if (!st) return std::nullopt;
   PredictedOrbit o;
-  o.r_I_m = st->r_I;
-  o.v_I_mps = st->v_I;
+  if (sgp4_) {
+    const auto st = sgp4_->propagateTo(jd);
+    if (!st) return std::nullopt;
+    o.r_I_m = st->r_I;
+    o.v_I_mps = st->v_I;
+  } else if (state_.orbitValid && state_.fromGnss) {
+    // No TLE (the Pegasus case: GNSS only): the last GNSS state carried along its circular orbit,
+    // r(t) = r0 cos(n dt) + (v0 / n) sin(n dt) with n = |r0 x v0| / |r0|^2. Exact for a circular orbit;
+    // at e = 0.001 the position is off by ~2 a e = 14 km, which does not change the field's geometry
+    // the control law plans with.
+    const double r0 = state_.r_I_m.norm();
+    if (!(r0 > 0.0)) return std::nullopt;
+    const double n = state_.r_I_m.cross(state_.v_I_mps).norm() / (r0 * r0);
+    if (!(n > 0.0)) return std::nullopt;
+    const double dt = timelineSeconds(day, frac) - lastTime_s_;  // state_ is at lastTime_s_
+    const double c = std::cos(n * dt), sn = std::sin(n * dt);
+    o.r_I_m = state_.r_I_m * c + state_.v_I_mps / n * sn;
+    o.v_I_mps = -state_.r_I_m * n * sn + state_.v_I_mps * c;
+  } else {
+    return std::nullopt;
+  }
   const double gmst = astro::gmstRad(jd.total());
   const auto bE = coeffs_->fieldEcef(astro::ecefFromTemePosition(o.r_I_m, gmst));
   if (!bE) return std::nullopt;

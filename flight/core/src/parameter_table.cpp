@@ -131,6 +131,7 @@ const std::array kTable = {
     ADCS_REAL(0x0614, "control.lqrGridStep", "s", 0.5, 60.0, control.lqrGridStep_s),
     ADCS_INT(0x0615, "control.lqrStepsPerCycle", 1.0, 64.0, control.lqrStepsPerCycle),
     ADCS_REAL(0x0616, "control.lqrFallbackDamping", "N m s", 0.0, 1.0, control.lqrFallbackDamping_Nms),
+    ADCS_REAL(0x0617, "control.lqrRateLimit", "rad/s", 1e-4, 10.0, control.lqrRateLimit_radps),
     // 0x07 actuators
     ADCS_VEC(0x0701, "actuator.maxDipole", "A m^2", 1e-4, 100.0, actuator.maxDipole_Am2),
     ADCS_ENUM(0x0704, "actuator.saturation", 0.0, 1.0, actuator.saturation, SaturationMethod),

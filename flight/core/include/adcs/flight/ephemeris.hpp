@@ -49,9 +49,9 @@ class OnboardEphemeris {
                                const Vec3& gnssV_E, const EphemerisParameters& p) noexcept;
   [[nodiscard]] const EphemerisState& state() const noexcept { return state_; }
 
-  /// SGP4 on the uploaded TLE and IGRF at a UTC Julian date (split), without touching the cycle's
-  /// state. Empty without a TLE, before the first full evaluation (no coefficients) or on an astro
-  /// error. GNSS is not used: a fix says nothing about the future orbit.
+  /// The orbit and IGRF at a UTC Julian date (split), without touching the cycle's state: SGP4 on the
+  /// uploaded TLE, or without a TLE the last GNSS state carried along a circular orbit. Empty before
+  /// the first full evaluation (no coefficients), with neither source, or on an astro error.
   [[nodiscard]] std::optional<PredictedOrbit> predict(double jdUtcDay, double jdUtcFraction) const noexcept;
 
  private:

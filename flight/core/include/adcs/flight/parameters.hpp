@@ -153,6 +153,9 @@ struct ControlParameters {
   double lqrGridStep_s{5.0};        // s between gains
   int lqrStepsPerCycle{2};          // Riccati steps per control cycle (cycle cost ~1.5 us each)
   double lqrFallbackDamping_Nms{1.0e-4};  // rate damping until the first table: J/k ~ 22 s
+  // Above this |omega_BT| the rate damping takes over from the LQR: saturated, the LQR spun the
+  // spacecraft up to 0.06 rad/s capturing from 20 deg + 0.01 rad/s (docs/flight.md "Magnetic LQR").
+  double lqrRateLimit_radps{0.015};
 };
 
 struct ActuatorParameters {
