@@ -614,6 +614,45 @@ TEST(FaultsClosedLoop, TenPercentLossInNominalKeepsNominal) {
 }
 
 // ---------------------------------------------------------------------------------------------------
+// The pointing clause of issue 8: 10 % random loss of every cyclic frame, both directions, once the
+// Nominal pointing has converged (the magnetic LQR, docs/flight.md): the sunlit mean APE over the next
+// 2000 s stays within 2x the fault-free value and the loop stays in Nominal. Both runs are identical up to the start of the loss (same seeds), so the comparison isolates
+// the loss. (The exact accounting of every lost frame is asserted by TenPercentLossKeepsModeAndControl...)
+TEST(FaultsClosedLoop, TenPercentLossOnceConvergedKeepsPointingWithinTwiceFaultFree) {
+  const double lossStart = 6300.0, from = 6500.0, to = 8500.0;  // sunlit, second orbit
+  const std::string ids = kCyclicIds;
+  LoopSetup clean = makeSetup(kScenarios + "/jnanam-nominal.toml", to);
+  FaultLoop a(clean);
+  std::vector<Step> ref;
+  while (!a.session().finished()) ref.push_back(a.cycle());
+  LoopSetup lossy = clean;
+  const std::string start = ",start_s=" + std::to_string(static_cast<int>(lossStart)) + ",ids=";
+  lossy.plantFaults = planOf({"drop:direction=send,probability=0.1" + start + ids}, 41);
+  lossy.fswFaults = planOf({"drop:direction=send,probability=0.1" + start + ids}, 42);
+  FaultLoop b(lossy);
+  std::vector<Step> got;
+  while (!b.session().finished()) got.push_back(b.cycle());
+  const std::size_t i0 = firstIndexAt(ref, from);
+  std::size_t sunlit = 0;
+  for (std::size_t i = i0; i < ref.size(); ++i) {
+    if (ref[i].sunFraction >= 1.0) ++sunlit;
+    EXPECT_EQ(ref[i].mode, fl::Mode::Nominal) << "fault-free, t = " << ref[i].t_s;
+    if (got[i].stepped) {
+      EXPECT_EQ(got[i].mode, fl::Mode::Nominal) << "10 % loss, t = " << got[i].t_s;
+    }
+  }
+  ASSERT_GT(sunlit, (ref.size() - i0) * 9 / 10) << "the window must be sunlit";
+  const double apeRef = sunlitMeanApe(ref, i0), apeGot = sunlitMeanApe(got, i0);
+  std::printf("sunlit mean APE %.0f..%.0f s: fault-free %.2f deg, 10 %% loss from %.0f s %.2f deg\n", from, to, apeRef,
+              lossStart, apeGot);
+  RecordProperty("ape_fault_free_deg", std::to_string(apeRef));
+  RecordProperty("ape_10pct_loss_deg", std::to_string(apeGot));
+  ASSERT_LT(apeRef, 5.0) << "the fault-free pointing has not converged: the comparison would prove nothing";
+  EXPECT_LE(apeGot, 2.0 * apeRef);
+  EXPECT_GT(b.plantBus().events().size() + b.fswBus().events().size(), 0u);
+}
+
+// ---------------------------------------------------------------------------------------------------
 // 10 % loss of every cyclic frame from t = 0 (jnanam-nominal): Nominal is still entered, at most 60 s
 // after the fault-free entry, and kept. What the processes and the mode manager do for it: a TIME whose
 // SYNC was lost is re-based instead of read as a clock jump (flight/app), and a missing frame holds the
