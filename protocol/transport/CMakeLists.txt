@@ -7,6 +7,7 @@ add_library(adcs_protocol_transport STATIC
   src/mem_bus.cpp
   src/open_bus.cpp
   src/socketcan_bus.cpp
+  src/socketcan_bus_off.cpp
   src/udp_bus.cpp)
 target_include_directories(adcs_protocol_transport PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(adcs_protocol_transport

@@ -22,6 +22,7 @@ std::string_view toString(BusErrc code) {
     case BusErrc::SendFailed: return "send failed";
     case BusErrc::ReceiveFailed: return "receive failed";
     case BusErrc::Unsupported: return "unsupported";
+    case BusErrc::BusOff: return "controller bus-off";
   }
   return "unknown bus error";
 }

@@ -106,6 +106,10 @@ tl::expected<std::unique_ptr<SocketCanBus>, BusError> SocketCanBus::open(const s
 SocketCanBus::SocketCanBus(int fd, std::string interface, BusOptions options)
     : fd_(fd), interface_(std::move(interface)), options_(std::move(options)) {}
 
+std::unique_ptr<SocketCanBus> SocketCanBus::adopt(int fd, std::string interface, BusOptions options) {
+  return std::unique_ptr<SocketCanBus>(new SocketCanBus(fd, std::move(interface), std::move(options)));
+}
+
 SocketCanBus::~SocketCanBus() {
   if (fd_ >= 0) ::close(fd_);
 }
@@ -115,6 +119,13 @@ tl::expected<void, BusError> SocketCanBus::send(const CanFrame& frame) {
   if (!raw) {
     ++counters_.errors;
     return tl::unexpected(BusError{raw.error().code, uri() + ": " + raw.error().message});
+  }
+  // A bus-off controller transmits nothing: the kernel would queue the frame (ENOBUFS once the queue is
+  // full) or drop it silently once the carrier-off qdisc is in place. Refuse it with a typed error.
+  serviceBusOff();
+  if (busOff_.active) {
+    ++counters_.errors;
+    return tl::unexpected(BusError{BusErrc::BusOff, uri() + ": controller is bus-off (" + busOff_.status + ")"});
   }
   std::int64_t backoff_ns = std::chrono::nanoseconds(options_.sendBackoffInitial).count();
   const std::int64_t backoffMax_ns = std::chrono::nanoseconds(options_.sendBackoffMax).count();
@@ -187,6 +198,7 @@ tl::expected<std::optional<ReceivedFrame>, BusError> SocketCanBus::readOne() {
   if (out.frame.error) {
     ++counters_.errorFrames;
     ++counters_.errors;
+    onErrorFrame(out.frame);
     if (!options_.deliverErrorFrames) return std::optional<ReceivedFrame>{};
   }
   ++counters_.received;
@@ -196,10 +208,14 @@ tl::expected<std::optional<ReceivedFrame>, BusError> SocketCanBus::readOne() {
 tl::expected<std::optional<ReceivedFrame>, BusError> SocketCanBus::receive(std::chrono::nanoseconds timeout) {
   const std::int64_t deadline = detail::deadlineAfter(timeout.count());
   for (;;) {
+    serviceBusOff();
     auto got = readOne();
     if (!got || got->has_value()) return got;
-    const std::int64_t remaining = deadline - detail::monotonicNs();
+    std::int64_t remaining = deadline - detail::monotonicNs();
     if (remaining <= 0) return std::optional<ReceivedFrame>{};
+    // Wake for a restart that waits for its rate limit, so a bus-off bus gets restarted on time.
+    const std::int64_t busOffWork = nsUntilBusOffWork();
+    if (busOffWork >= 0) remaining = std::min(remaining, std::max<std::int64_t>(busOffWork, 1'000'000));
     const int r = detail::waitReadable(fd_, remaining);
     if (r < 0 && errno != EINTR) {
       ++counters_.errors;

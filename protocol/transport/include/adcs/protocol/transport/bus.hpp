@@ -36,6 +36,21 @@ struct BusCounters {
   std::uint64_t errors = 0;       // error frames received + failed sends/receives
   std::uint64_t errorFrames = 0;  // of which: error frames received
   std::uint64_t retries = 0;      // send attempts repeated after ENOBUFS/EAGAIN
+  // Controller bus-off (SocketCAN only, docs/transports.md "Bus-off"; the other transports leave them 0):
+  std::uint64_t busOff = 0;             // bus-off events: an error frame with CAN_ERR_BUSOFF while not bus-off
+  std::uint64_t restartsRequested = 0;  // can_do_restart() calls made by this bus
+  std::uint64_t restartsFailed = 0;     // of which failed (each retry counted)
+  std::uint64_t restartsDeferred = 0;   // bus-off events whose restart waited for the rate limit
+  std::uint64_t restartsSkipped = 0;    // bus-off events not restarted by us: virtual interface, kernel
+                                        // restart-ms configured, or BusOptions::restartOnBusOff off
+  std::uint64_t restarted = 0;          // CAN_ERR_RESTARTED error frames (controller back, whoever restarted it)
+};
+
+// What a SocketCAN interface says about its controller (SocketCanBus probes it on each bus-off).
+struct CanControllerProbe {
+  bool controller = false;        // false: virtual CAN (vcan, vxcan): no parent device, no IFLA_CAN data
+  std::uint32_t restartMs = 0;    // the kernel's automatic restart (ip link set canX type can restart-ms N)
+  bool busOff = false;            // can_get_state() == CAN_STATE_BUS_OFF now
 };
 
 enum class LogLevel : std::uint8_t { Info, Warning, Error };
@@ -54,6 +69,21 @@ struct BusOptions {
   // Test seam: replaces the send(2)/sendto(2) call (return -1 and set errno to fail), so the bounded
   // ENOBUFS/EAGAIN retry can be exercised where the kernel never produces them (vcan, loopback).
   std::function<long(int fd, const void* data, std::size_t size, const void* to, unsigned toSize)> sendSyscall{};
+
+  // Bus-off (SocketCAN, docs/transports.md "Bus-off"). After an error frame with CAN_ERR_BUSOFF the bus
+  // restarts the controller with libsocketcan's can_do_restart() -- only on a real controller (not
+  // vcan/vxcan) without the kernel's automatic restart (restart-ms 0) -- at most once per
+  // busOffRestartInterval; a failed restart is retried at doubling intervals up to busOffRestartIntervalMax.
+  // Until the controller is back, send() fails with BusErrc::BusOff.
+  bool restartOnBusOff = true;
+  std::chrono::milliseconds busOffRestartInterval{100};
+  std::chrono::milliseconds busOffRestartIntervalMax{5000};
+  // Test seams for the bus-off path (no CAN controller on the CI host): replace can_do_restart()
+  // (return 0, or -1 with errno set), the interface probe (sysfs device + can_get_restart_ms +
+  // can_get_state) and the CLOCK_MONOTONIC clock (ns) used for the rate limit.
+  std::function<int(const std::string& interface)> restartSyscall{};
+  std::function<CanControllerProbe(const std::string& interface)> controllerProbe{};
+  std::function<std::int64_t()> monotonicClock{};
 };
 
 class Bus {

@@ -20,6 +20,7 @@ enum class BusErrc : std::uint8_t {
   SendFailed,         // any other send error
   ReceiveFailed,      // any other receive error
   Unsupported,        // the operation is not available on this transport
+  BusOff,             // SocketCAN: the controller is bus-off (CAN_ERR_BUSOFF seen, not restarted yet)
 };
 
 std::string_view toString(BusErrc code);
