@@ -356,6 +356,43 @@ TEST_F(VcanSocketCan, ErrorFramesAreSubscribedCountedAndMasked) {
   EXPECT_EQ(q->counters().errorFrames, 1u);
 }
 
+TEST_F(VcanSocketCan, BusOffErrorFrameIsDetectedAndNotRestartedOnVirtualCan) {
+  // The kernel lets a raw socket write a CAN_ERR_FLAG frame on vcan (see the test above): a bus-off
+  // report written by a peer is detected, and the real interface probe (no /sys/class/net/vcan0/device)
+  // finds no controller, so nothing is restarted and sending goes on.
+  std::vector<std::string> lines;
+  int restartCalls = 0;
+  BusOptions o;
+  o.log = [&lines](LogLevel, std::string_view line) { lines.emplace_back(line); };
+  o.restartSyscall = [&restartCalls](const std::string&) { return ++restartCalls, 0; };
+  auto rx = openVcan(o);
+  auto tx = openVcan();
+  ASSERT_TRUE(rx && tx);
+  CanFrame off = make(CAN_ERR_BUSOFF, {0, 0, 0, 0, 0, 0, 0, 0});
+  off.error = true;
+  ASSERT_TRUE(tx->send(off));
+  ASSERT_TRUE(tx->send(make(0x181, {1})));
+  auto got = recv(*rx);
+  ASSERT_TRUE(got);
+  EXPECT_TRUE(got->frame.error);
+  EXPECT_EQ(got->frame.id, static_cast<std::uint32_t>(CAN_ERR_BUSOFF));
+  got = recv(*rx);
+  ASSERT_TRUE(got);
+  EXPECT_EQ(got->frame, make(0x181, {1}));
+  const BusCounters c = rx->counters();
+  EXPECT_EQ(c.busOff, 1u);
+  EXPECT_EQ(c.restartsSkipped, 1u);
+  EXPECT_EQ(c.restartsRequested, 0u);
+  EXPECT_EQ(restartCalls, 0);
+  ASSERT_EQ(lines.size(), 1u);
+  EXPECT_NE(lines[0].find("socketcan:vcan0: bus-off #1"), std::string::npos) << lines[0];
+  EXPECT_NE(lines[0].find("virtual interface: no controller to restart, not restarted"), std::string::npos) << lines[0];
+  ASSERT_TRUE(rx->send(make(0x182, {2})));
+  got = recv(*tx);
+  ASSERT_TRUE(got);
+  EXPECT_EQ(got->frame, make(0x182, {2}));
+}
+
 TEST_F(VcanSocketCan, SendRetryOnEnobufsIsBoundedAndCounted) {
   // vcan has no transmit queue, so ENOBUFS is injected through the send seam; the retry is real.
   int failures = 2;
