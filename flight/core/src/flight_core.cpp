@@ -42,6 +42,7 @@ class FlightCoreImpl {
     ephemeris_.invalidate();
     haveTime_ = false;
     consecutiveRejects_ = 0;
+    consecutiveSunRejects_ = 0;
     profile_ = ProfileCommand{};
     const FaultCounters keep{};
     out_ = CycleOutputs{};
@@ -76,6 +77,7 @@ class FlightCoreImpl {
   bool haveTime_{false};
   double lastTime_s_{0.0};
   int consecutiveRejects_{0};
+  int consecutiveSunRejects_{0};  // sun rejected while the magnetometer was accepted
 };
 
 namespace {
@@ -119,6 +121,7 @@ void FlightCoreImpl::runEstimator(const ProcessedSensors& s, const EphemerisStat
       // Propagate the last solution to now with the gyro it was collected with.
       mekf_.initialise(bias_.lastSolution(), bias_.bias(), e.initAttitudeSigma_rad, e.initBiasSigma_radps);
       consecutiveRejects_ = 0;
+      consecutiveSunRejects_ = 0;
       out_.estimatorState = EstimatorState::Running;
     }
     return;
@@ -154,6 +157,7 @@ void FlightCoreImpl::runEstimator(const ProcessedSensors& s, const EphemerisStat
 
   bool rejected = false;
   bool magRejected = false;
+  bool sunOnlyRejected = false;
   if (refsOk) {
     double sigma = e.magSigma_rad * (eclipse && !pegasus ? std::sqrt(e.eclipseMagRScale) : 1.0);
     if (pegasus) sigma = std::sqrt(e.pegasusKSigma) * e.pegasusSigmaB_T / s.magField_B_T.norm();
@@ -219,11 +223,18 @@ void FlightCoreImpl::runEstimator(const ProcessedSensors& s, const EphemerisStat
     if (!r.accepted) {
       ++out_.faults.sunGated;
       out_.diagnostics |= kDiagSunGated;
-      // A sun rejection alone, with the magnetometer accepted, says the sun measurement disagrees
-      // with the model (field-of-view edge, albedo), not that the attitude diverged: it does not count
-      // toward the reset. Counting it reset the MEKF in sunlight after bursts of 50-100 rejections
-      // while AKE was 0.3 deg, and one reset's Wahba came back 169 deg off (docs/flight.md).
-      if (!refsOk || magRejected) rejected = true;
+      // A sun rejection with the magnetometer accepted is either the sun model disagreeing for a while
+      // (field-of-view edge, albedo: bursts of 50-100 rejections with AKE 0.3 deg, and one reset's Wahba
+      // came back 169 deg off) or an attitude wrong by a rotation about b, which the magnetometer cannot
+      // see (AKE 170 deg after an eclipse, never reset). So it has its own, longer count: inflate at
+      // half the usual count, reset only after estimator.sunRejectResetCount (docs/flight.md).
+      if (!refsOk || magRejected) {
+        rejected = true;
+      } else {
+        sunOnlyRejected = true;
+      }
+    } else {
+      consecutiveSunRejects_ = 0;
     }
   }
   // Learn the thermal coefficient only while the sun and the field both hold the bias.
@@ -231,11 +242,15 @@ void FlightCoreImpl::runEstimator(const ProcessedSensors& s, const EphemerisStat
     thermal_.offer(time_s_, s.temperature_K, mekf_.bias(), e.thermal);
   }
   consecutiveRejects_ = rejected ? consecutiveRejects_ + 1 : 0;
-  if (e.rejectInflateSigma_rad > 0.0 && consecutiveRejects_ == std::max(1, e.divergenceRejectCount / 2)) {
+  if (sunOnlyRejected) ++consecutiveSunRejects_;
+  const int inflateAt = std::max(1, e.divergenceRejectCount / 2);
+  if (e.rejectInflateSigma_rad > 0.0 && (consecutiveRejects_ == inflateAt || (sunOnlyRejected && consecutiveSunRejects_ == inflateAt))) {
     mekf_.inflateAttitude(e.rejectInflateSigma_rad);
     ++out_.faults.estimatorInflations;
   }
-  if (!mekf_.healthy() || consecutiveRejects_ >= e.divergenceRejectCount) {
+  if (!mekf_.healthy() || consecutiveRejects_ >= e.divergenceRejectCount ||
+      consecutiveSunRejects_ >= e.sunRejectResetCount) {
+    consecutiveSunRejects_ = 0;
     // Divergence: back to Wahba.
     mekf_.reset();
     bias_.reset();

@@ -113,6 +113,9 @@ struct EstimatorParameters {
   // is then accepted instead of forcing a Wahba reset, which left the controller without an estimate
   // and once re-initialised 45 deg off from a low sun (docs/flight.md "Magnetic LQR"). 0 disables.
   double rejectInflateSigma_rad{0.25};
+  // Sun rejections while the magnetometer is accepted reset the estimator only after this many cycles
+  // in a row (30 s): longer than the field-of-view-edge bursts, short against a wrong rotation about b.
+  int sunRejectResetCount{300};
   bool albedoEnabled{true};  // model-based sun update: +-60 deg FOV cut and Earth albedo (docs/flight.md)
   double albedoFactor{0.3};              // Earth albedo fraction seen by a nadir-facing diode
   // Photodiode half field of view: a face reads nothing beyond it ("Coarse Sun Sensor" table, +-60 deg).
