@@ -92,5 +92,8 @@ TEST(FlightNoAlloc, StepNeverAllocates) {
   EXPECT_TRUE(sawDetumbling);
   EXPECT_TRUE(sawNominal);
   EXPECT_TRUE(sawEclipse);
+  // The default law is the magnetic LQR: its background sweeps and gain tables ran in these cycles.
+  EXPECT_EQ(core->parameters().control.law, AttitudeLaw::MagneticLqr);
+  EXPECT_GT(core->outputs().faults.lqrSweeps, 10U);
   EXPECT_EQ(allocations, 0);
 }

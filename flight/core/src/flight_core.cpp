@@ -226,8 +226,8 @@ void FlightCoreImpl::runEstimator(const ProcessedSensors& s, const EphemerisStat
       // A sun rejection with the magnetometer accepted is either the sun model disagreeing for a while
       // (field-of-view edge, albedo: bursts of 50-100 rejections with AKE 0.3 deg, and one reset's Wahba
       // came back 169 deg off) or an attitude wrong by a rotation about b, which the magnetometer cannot
-      // see (AKE 170 deg after an eclipse, never reset). So it has its own, longer count: inflate at
-      // half the usual count, reset only after estimator.sunRejectResetCount (docs/flight.md).
+      // see (AKE 170 deg after an eclipse, never reset). So it has its own, longer count: a reset
+      // only after estimator.sunRejectResetCount in a row (docs/flight.md).
       if (!refsOk || magRejected) {
         rejected = true;
       } else {
@@ -244,7 +244,9 @@ void FlightCoreImpl::runEstimator(const ProcessedSensors& s, const EphemerisStat
   consecutiveRejects_ = rejected ? consecutiveRejects_ + 1 : 0;
   if (sunOnlyRejected) ++consecutiveSunRejects_;
   const int inflateAt = std::max(1, e.divergenceRejectCount / 2);
-  if (e.rejectInflateSigma_rad > 0.0 && (consecutiveRejects_ == inflateAt || (sunOnlyRejected && consecutiveSunRejects_ == inflateAt))) {
+  // Not on sun-only rejections: inflated, the filter took in the mis-modelled sun vector of a
+  // field-of-view-edge burst (jnanam-nominal AKE 0.13 -> 0.46 deg sunlit).
+  if (e.rejectInflateSigma_rad > 0.0 && consecutiveRejects_ == inflateAt) {
     mekf_.inflateAttitude(e.rejectInflateSigma_rad);
     ++out_.faults.estimatorInflations;
   }
