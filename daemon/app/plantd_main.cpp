@@ -88,6 +88,7 @@ class Daemon {
   std::vector<p::CanFrame> out_;
   std::int64_t wallStart_ns_ = 0;
   std::int64_t lastProgress_ns_ = 0;
+  std::size_t faultEventsWritten_ = 0;  // plant-fault events already in faults-plant.csv
   std::uint64_t lockstepTimeouts_ = 0;
   std::uint64_t sendErrors_ = 0;
   std::uint64_t framesSent_ = 0;
@@ -154,6 +155,12 @@ bool Daemon::waitForAdcs() {
 }
 
 void Daemon::progress(bool force) {
+  // The plant-fault log is rewritten whenever a fault starts or ends (rare events), so that a killed
+  // adcs-plantd still leaves every fault that happened before it died (docs/reliability.md).
+  if (session_.faultLog().events().size() != faultEventsWritten_) {
+    faultEventsWritten_ = session_.faultLog().events().size();
+    writePlantFaultLog();
+  }
   if (o_.progressPath.empty()) return;
   const std::int64_t now = d::monotonicNow_ns();
   if (!force && now - lastProgress_ns_ < 250'000'000) return;
@@ -271,9 +278,19 @@ void Daemon::writePlantFaultLog() {
     path = (std::filesystem::path(o_.faultLogPath).parent_path() / "faults-plant.csv").string();
   }
   if (path.empty() || !log.anyConfigured()) return;
-  std::ofstream f(path);
-  log.writeCsv(f);
-  if (!f) spdlog::error("cannot write {}", path);
+  const std::string tmp = path + ".tmp";  // written whole, then renamed: a reader never sees half a file
+  {
+    std::ofstream f(tmp);
+    log.writeCsv(f);
+    f.flush();
+    if (!f) {
+      spdlog::error("cannot write {}", tmp);
+      return;
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) spdlog::error("cannot rename {} to {}: {}", tmp, path, ec.message());
 }
 
 void Daemon::writeStats(bool completed, const std::string& failure) {

@@ -24,6 +24,27 @@ grep -q '^t_s,cycle,event,target,kind,window_start_s,window_end_s,parameters$' "
 grep -q '^2.000,20,start,magnetometer,noise_scale,2.000,4.000,scale=10$' "$out/run/faults-plant.csv"
 grep -q '^4.000,40,end,magnetometer,noise_scale,2.000,4.000,scale=10$' "$out/run/faults-plant.csv"
 
+# A SIGKILLed adcs-plantd still leaves the plant faults that happened before it died: the log is
+# rewritten whenever a fault starts or ends. Both processes by hand, scaled 10x; the plant is killed
+# as soon as the 2-4 s fault has ended, long before its 600 s.
+mkdir -p "$out/kill"
+"$bin/adcs-fsw" --bus udp:47990 --clock scaled:10 --params "$src/config/flight/jnanam.toml" >"$out/kill/fsw.log" 2>&1 &
+fsw=$!
+"$bin/adcs-plantd" "$src/tests/integration/data/jnanam-bus-faults.toml" --bus udp:47990 --clock scaled:10 \
+  --fault-log "$out/kill/faults-plantd.csv" --duration 600 >"$out/kill/plantd.log" 2>&1 &
+pid=$!
+for _ in $(seq 1 100); do
+  grep -q ',end,magnetometer,' "$out/kill/faults-plant.csv" 2>/dev/null && break
+  sleep 0.1
+done
+kill -KILL "$pid"
+wait "$pid" 2>/dev/null || true
+kill -TERM "$fsw" 2>/dev/null || true
+wait "$fsw" 2>/dev/null || true
+echo "bus_faults_run: faults-plant.csv after SIGKILL:"; cat "$out/kill/faults-plant.csv"
+grep -q '^2.000,20,start,magnetometer,noise_scale,2.000,4.000,scale=10$' "$out/kill/faults-plant.csv"
+grep -q '^4.000,40,end,magnetometer,noise_scale,2.000,4.000,scale=10$' "$out/kill/faults-plant.csv"
+
 sed 's/^probability = /probabilty = /' "$src/tests/integration/data/jnanam-bus-faults.toml" >"$out/typo.toml"
 sed -i 's|"../../../config/flight/jnanam.toml"|"'"$src"'/config/flight/jnanam.toml"|' "$out/typo.toml"
 set +e
