@@ -66,7 +66,12 @@ void writeStats(const std::string& path, const w::Executive& e, const adcs::prot
   out << fmt::format("  \"bus_sent\": {},\n", bc.sent);
   out << fmt::format("  \"bus_received\": {},\n", bc.received);
   out << fmt::format("  \"bus_dropped\": {},\n", bc.dropped);
-  out << fmt::format("  \"bus_errors\": {}\n", bc.errors);
+  out << fmt::format("  \"bus_errors\": {},\n", bc.errors);
+  // SocketCAN bus-off handling (docs/transports.md "Bus-off"); zero on the other transports.
+  out << fmt::format("  \"bus_off_events\": {},\n", bc.busOff);
+  out << fmt::format("  \"bus_off_restarts_requested\": {},\n", bc.restartsRequested);
+  out << fmt::format("  \"bus_off_restarts_failed\": {},\n", bc.restartsFailed);
+  out << fmt::format("  \"bus_off_restarted\": {}\n", bc.restarted);
   out << "}\n";
 }
 }  // namespace
