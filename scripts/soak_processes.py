@@ -14,7 +14,7 @@ and the two runs are identical: the bus.log payload digest (ID#DATA of every fra
 timestamps and interface excluded), the truth.csv digest and the counters.
 
 Usage: scripts/soak.sh --processes [--hours H] [--bin-dir DIR] [--out DIR] [--bus URI] [--scenario F]
-       (or this script directly with the same options; --short = 0.2 h, the CI form, ctest test_soak_processes_short)
+       (or this script directly with the same options; --short = 0.5 h, the CI form, ctest test_soak_processes_short)
 Writes OUT/run-N/ (run directories), OUT/rss-N.csv (samples), OUT/soak-processes.json (the verdict).
 """
 import argparse, hashlib, json, os, pathlib, subprocess, sys, time
@@ -161,18 +161,21 @@ def check(r, name, cycles):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--hours", type=float, default=24.0)
-    ap.add_argument("--short", action="store_true", help="CI form: 0.2 simulated hours, RSS reference at 0.1 h")
+    ap.add_argument("--short", action="store_true", help="CI form: 0.5 simulated hours, RSS reference at 0.25 h")
     ap.add_argument("--bin-dir", default=str(here / "build" / "bin"))
     ap.add_argument("--out", default=str(here / "build" / "soak-processes"))
     ap.add_argument("--bus", default="udp")
     ap.add_argument("--scenario", default=str(here / "config" / "scenarios" / "jnanam-nominal.toml"))
     ap.add_argument("--sample-s", type=float, default=1.0, help="RSS sampling interval [s of wall time]")
     args = ap.parse_args()
-    hours = 0.2 if args.short else args.hours
+    # 0.5 h, not less: at ~1200x the run lasts ~1.5 s of wall time, and the plant's progress file (the
+    # sim time of each RSS sample) is rewritten every 250 ms; at 0.2 h a run once had no sample after
+    # its warm-up half (CI of 7203311).
+    hours = 0.5 if args.short else args.hours
     # The "first hour" of issue 8 is the warm-up; the short form scales it with the run (half the run).
     args.first_hour_fraction = min(1.0, hours / 2.0)
     if args.short:
-        args.sample_s = min(args.sample_s, 0.2)
+        args.sample_s = min(args.sample_s, 0.05)
     for b in ("adcs-bench", "adcs-plantd", "adcs-fsw"):
         if not os.access(pathlib.Path(args.bin_dir) / b, os.X_OK):
             print(f"soak-processes: {args.bin_dir}/{b} not built", file=sys.stderr)
