@@ -47,4 +47,14 @@ bool udpBlockFree(std::uint16_t base) {
   return true;
 }
 
+const char* adcsModeName(int code) {
+  switch (code) {
+    case 0: return "Stand-by";
+    case 1: return "Detumbling";
+    case 2: return "Nominal";
+    case 3: return "Safe";
+    default: return "-";
+  }
+}
+
 }  // namespace adcs::bench

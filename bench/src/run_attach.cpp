@@ -86,15 +86,6 @@ double jsonNumber(const fs::path& file, const std::string& key, double fallback)
   return pos == std::string::npos ? fallback : std::atof(text.c_str() + pos + key.size() + 4);
 }
 
-const char* attachModeName(int code) {
-  switch (code) {
-    case 0: return "Stand-by";
-    case 1: return "Detumbling";
-    case 2: return "Nominal";
-    case 3: return "Safe";
-    default: return "-";
-  }
-}
 }  // namespace
 
 int runAttached(const RunOptions& o) {
@@ -257,7 +248,7 @@ int runAttached(const RunOptions& o) {
     if (tty && after - lastPrint > 0.5) {
       lastPrint = after;
       std::fprintf(stderr, "\r  attached: bus time %9.1f s   %9llu frames   mode %-10s", sim,
-                   static_cast<unsigned long long>(frames), attachModeName(mode));
+                   static_cast<unsigned long long>(frames), adcsModeName(mode));
       std::fflush(stderr);
     }
   }

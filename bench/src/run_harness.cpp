@@ -34,15 +34,6 @@ namespace {
 std::atomic<int> gSignal{0};
 void onSignal(int sig) { gSignal.store(sig); }
 
-const char* modeName(int code) {
-  switch (code) {
-    case 0: return "Stand-by";
-    case 1: return "Detumbling";
-    case 2: return "Nominal";
-    case 3: return "Safe";
-    default: return "-";
-  }
-}
 
 struct Progress {
   double sim = 0, total = 0, wall = 0;
@@ -405,7 +396,7 @@ int runScenario(const RunOptions& o) {
       lastPrint = now;
       if (auto g = readProgress(dir / "progress")) {
         std::fprintf(stderr, "\r  sim %9.1f / %.0f s   %7.0fx real time   mode %-10s", g->sim, g->total,
-                     g->wall > 0 ? g->sim / g->wall : 0.0, modeName(g->mode));
+                     g->wall > 0 ? g->sim / g->wall : 0.0, adcsModeName(g->mode));
         std::fflush(stderr);
       }
     }

@@ -440,12 +440,9 @@ const CycleOutputs& FlightCoreImpl::step(const CycleInputs& in) noexcept {
   // The LQR's gain tables are computed in the background whenever the orbit and the target are known
   // (not only in Nominal), so that a table is ready when the Nominal trigger fires.
   const bool lqrLaw = p.control.law == AttitudeLaw::MagneticLqr;
-  if (lqrLaw && !safe && target.ok && eph.orbitValid) {
-    const OrbitFrameState of = jnanamOrbitFrame(eph.r_I_m, eph.v_I_mps);
-    if (of.ok) {
-      lqr_.advance(in.time.epochJdUtcDay, jdFraction, p.actuator.controlPeriod_s, ephemeris_,
-                   multiply(target.q_TI, conjugate(of.q_OI)), p.control);
-    }
+  if (lqrLaw && !safe && target.ok) {
+    lqr_.advance(in.time.epochJdUtcDay, jdFraction, p.actuator.controlPeriod_s, ephemeris_,
+                 multiply(target.q_TI, conjugate(target.q_OI)), p.control);
   }
   out_.faults.lqrSweeps = lqr_.counters().sweepsCompleted;
   out_.faults.lqrPredictionFailures = lqr_.counters().predictionFailures;
@@ -470,30 +467,24 @@ const CycleOutputs& FlightCoreImpl::step(const CycleInputs& in) noexcept {
     saturated = a.saturated;
   } else if (mode == Mode::Nominal && s.magUsable && target.ok && mekf_.initialised()) {
     const Quat dq = errorQuaternion(out_.q_BI, target.q_TI);  // eq. 34
-    const bool lqrRateOk = out_.omega_BT_B_radps.norm() <= p.control.lqrRateLimit_radps;
-    if (!lqrRateOk) ++out_.faults.lqrRateLimitCycles;
-    if (lqrLaw && lqr_.ready(t) && lqrRateOk) {
-      // Magnetic LQR: the dipole directly, eq. 86 compensation, then eq. 83 scaling (the plan's
-      // direction matters more than any one axis; per-axis clipping turned it and lost the 20 deg
-      // capture in the prototype, docs/flight.md "Magnetic LQR").
-      Vec3 mRaw = lqr_.dipole_B(t, dq, out_.omega_BT_B_radps);
-      if (actuator.residualCompensation) mRaw -= actuator.residualDipole_Am2;
-      ActuatorParameters scaled = actuator;
-      scaled.saturation = SaturationMethod::DirectionPreserving;
-      const AllocationResult a = saturateDipole(mRaw, scaled);
-      dipole = a.dipole_B_Am2;
-      saturated = a.saturated;
-      torque = dipole.cross(s.magField_B_T);
-    } else if (lqrLaw) {
-      // No gain table yet (the first sweep takes ~60 s), or a rate above the LQR's limit: damp the
-      // rate relative to the target,
-      // m = k (omega_BT x b) / |b|^2, torque -k omega_BT normal to b. The PD's Kd is 20 times too weak
-      // for this: the 0.01 rad/s of jnanam-nominal carried the error from 20 to 116 deg before the
-      // first table came (docs/flight.md "Magnetic LQR").
-      if (!lqr_.ready(t)) ++out_.faults.lqrFallbackCycles;
-      const double b2 = s.magField_B_T.squaredNorm();
-      Vec3 mRaw = b2 > 0.0 ? Vec3(p.control.lqrFallbackDamping_Nms * out_.omega_BT_B_radps.cross(s.magField_B_T) / b2)
-                           : Vec3::Zero();
+    if (lqrLaw) {
+      Vec3 mRaw = Vec3::Zero();
+      const bool rateOk = out_.omega_BT_B_radps.norm() <= p.control.lqrRateLimit_radps;
+      if (!rateOk) ++out_.faults.lqrRateLimitCycles;
+      if (lqr_.ready(t) && rateOk) {
+        // Magnetic LQR: the dipole directly (docs/flight.md "Magnetic LQR").
+        mRaw = lqr_.dipole_B(t, dq, out_.omega_BT_B_radps);
+      } else {
+        // No gain table yet (the first sweep takes ~60 s), or a rate above the LQR's limit: damp the
+        // rate relative to the target, m = k (omega_BT x b) / |b|^2, torque -k omega_BT normal to b.
+        // The PD's Kd is 20 times too weak for this: the 0.01 rad/s of jnanam-nominal carried the
+        // error from 20 to 116 deg before the first table came.
+        if (!lqr_.ready(t)) ++out_.faults.lqrFallbackCycles;
+        const double b2 = s.magField_B_T.squaredNorm();
+        if (b2 > 0.0) mRaw = p.control.lqrFallbackDamping_Nms * out_.omega_BT_B_radps.cross(s.magField_B_T) / b2;
+      }
+      // Both: eq. 86 compensation, then eq. 83 scaling (the plan's direction matters more than any one
+      // axis; per-axis clipping turned it and lost the 20 deg capture in the prototype).
       if (actuator.residualCompensation) mRaw -= actuator.residualDipole_Am2;
       ActuatorParameters scaled = actuator;
       scaled.saturation = SaturationMethod::DirectionPreserving;

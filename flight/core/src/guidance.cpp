@@ -52,6 +52,7 @@ TargetAttitude Guidance::update(const ProfileCommand& cmd, const EphemerisState&
   if (!eph.orbitValid) return t;
   const OrbitFrameState o = jnanamOrbitFrame(eph.r_I_m, eph.v_I_mps);
   if (!o.ok) return t;
+  t.q_OI = o.q_OI;
   Profile effective = cmd.profile;
   switch (cmd.profile) {
     case Profile::Nadir:

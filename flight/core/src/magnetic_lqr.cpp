@@ -7,6 +7,17 @@
 #include "adcs/flight/guidance.hpp"
 
 namespace adcs::flight {
+namespace {
+int stepsPerCycle(const ControlParameters& p) noexcept { return p.lqrStepsPerCycle < 1 ? 1 : p.lqrStepsPerCycle; }
+}  // namespace
+
+int lqrSweepSteps(const ControlParameters& p) noexcept {
+  return static_cast<int>(std::ceil(p.lqrHorizon_s / p.lqrGridStep_s));
+}
+
+double lqrSweepLead_s(const ControlParameters& p, double controlPeriod_s) noexcept {
+  return std::ceil(static_cast<double>(lqrSweepSteps(p)) / stepsPerCycle(p)) * controlPeriod_s + p.lqrGridStep_s;
+}
 
 void MagneticLqr::reset() noexcept {
   active_.valid = false;
@@ -18,10 +29,7 @@ void MagneticLqr::reset() noexcept {
 void MagneticLqr::startSweep(double day, double frac, double period, const Quat& q_TO,
                              const ControlParameters& p) noexcept {
   const double h = p.lqrGridStep_s;
-  const int n = static_cast<int>(std::ceil(p.lqrHorizon_s / h));
-  const int perCycle = p.lqrStepsPerCycle < 1 ? 1 : p.lqrStepsPerCycle;
-  // Start of the table: after the sweep has finished (its cycles at this period), plus one grid step.
-  const double lead_s = std::ceil(static_cast<double>(n) / perCycle) * period + h;
+  const double lead_s = lqrSweepLead_s(p, period);  // the table starts once its sweep has finished
   building_.valid = false;
   building_.step_s = h;
   building_.t0_s = timelineSeconds(day, frac) + lead_s;
@@ -34,7 +42,7 @@ void MagneticLqr::startSweep(double day, double frac, double period, const Quat&
   R_ = Mat3::Identity() * p.lqrDipoleWeight;
   inertia_ = p.inertiaDiag_kgm2;
   P_ = Q_;  // terminal cost
-  nextIndex_ = n - 1;
+  nextIndex_ = lqrSweepSteps(p) - 1;
   sweeping_ = true;
 }
 
@@ -73,8 +81,7 @@ void MagneticLqr::advance(double day, double frac, double period, const OnboardE
   if (active_.valid && now >= active_.t0_s + (kStoredGains - 1) * active_.step_s) active_.valid = false;
   if (!sweeping_ && !pending_.valid) startSweep(day, frac, period, q_TO, p);
   if (!sweeping_) return;
-  const int perCycle = p.lqrStepsPerCycle < 1 ? 1 : p.lqrStepsPerCycle;
-  for (int i = 0; i < perCycle && nextIndex_ >= 0; ++i) {
+  for (int i = 0; i < stepsPerCycle(p) && nextIndex_ >= 0; ++i) {
     if (!sweepStep(eph)) {
       ++counters_.predictionFailures;
       sweeping_ = false;  // restarted next cycle

@@ -262,13 +262,8 @@ tl::expected<void, ParamError> validate(const FlightParameters& p) noexcept {
   if (p.sensor.magMaxNorm_T <= p.sensor.magMinNorm_T)
     return fail(ParamErrorCode::Inconsistent, findParameter(std::uint16_t{0x0221}), p.sensor.magMaxNorm_T);
   // The LQR's next gain table must be ready before the active one (kStoredGains steps) runs out.
-  {
-    const double steps = std::ceil(p.control.lqrHorizon_s / p.control.lqrGridStep_s);
-    const double lead_s = std::ceil(steps / p.control.lqrStepsPerCycle) * p.actuator.controlPeriod_s +
-                          p.control.lqrGridStep_s;
-    if (lead_s > 0.8 * (MagneticLqr::kStoredGains - 1) * p.control.lqrGridStep_s)
-      return fail(ParamErrorCode::Inconsistent, findParameter(std::uint16_t{0x0613}), p.control.lqrHorizon_s);
-  }
+  if (lqrSweepLead_s(p.control, p.actuator.controlPeriod_s) > 0.8 * (MagneticLqr::kStoredGains - 1) * p.control.lqrGridStep_s)
+    return fail(ParamErrorCode::Inconsistent, findParameter(std::uint16_t{0x0613}), p.control.lqrHorizon_s);
   return {};
 }
 

@@ -21,6 +21,7 @@ struct TargetAttitude {
   bool ok{false};
   Quat q_TI{};
   Vec3 omega_TI_I{Vec3::Zero()};
+  Quat q_OI{};                  // the JNANAM orbit frame the target was built on (the LQR's q_TO)
   bool fellBackToNadir{false};  // ground target below the horizon
 };
 

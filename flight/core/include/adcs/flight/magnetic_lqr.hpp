@@ -47,6 +47,12 @@ struct LqrCounters {
   std::uint32_t predictionFailures{0};  // a sweep abandoned because the ephemeris could not predict
 };
 
+/// Grid steps of one sweep (horizon / grid step, rounded up).
+int lqrSweepSteps(const ControlParameters& p) noexcept;
+/// Start of a new table after its sweep starts: the sweep's cycles at this period plus one grid step
+/// (also what validate() checks against the table's length).
+double lqrSweepLead_s(const ControlParameters& p, double controlPeriod_s) noexcept;
+
 class MagneticLqr {
  public:
   static constexpr int kStoredGains = 64;
