@@ -45,3 +45,15 @@ if(TARGET adcs-bench AND TARGET adcs-plantd AND TARGET adcs-fsw)
   adcs_set_warnings(test_bench_run_directory)
   gtest_discover_tests(test_bench_run_directory PROPERTIES LABELS integration DISCOVERY_TIMEOUT 30)
 endif()
+
+# Passive conformance and replay against the real adcs-fsw on a genuine recording: one 300 s lock-step run
+# of jnanam-nominal (bench/conformance --log, bench/tools replay).
+if(TARGET adcs-bench AND TARGET adcs-plantd AND TARGET adcs-fsw)
+  add_executable(test_bench_recorded_run test_bench_recorded_run.cpp)
+  target_link_libraries(test_bench_recorded_run PRIVATE adcs_bench_support GTest::gtest_main)
+  target_compile_definitions(test_bench_recorded_run PRIVATE ADCS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                             ADCS_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+  add_dependencies(test_bench_recorded_run adcs-bench adcs-plantd adcs-fsw)
+  adcs_set_warnings(test_bench_recorded_run)
+  gtest_discover_tests(test_bench_recorded_run PROPERTIES LABELS integration DISCOVERY_TIMEOUT 30)
+endif()

@@ -15,40 +15,23 @@
 #include <fmt/format.h>
 
 #include "adcs/bench/child_process.hpp"
+#include "shell_helpers.hpp"
 
 namespace {
 namespace fs = std::filesystem;
 namespace b = adcs::bench;
+using adcs::bench::test::sh;
+using adcs::bench::test::slurp;
 using namespace std::chrono_literals;
 
 const fs::path kSource = ADCS_SOURCE_DIR;
 const std::string kBench = std::string(ADCS_BIN_DIR) + "/adcs-bench";
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 std::string replaceOnce(std::string s, const std::string& from, const std::string& to) {
   const auto at = s.find(from);
   EXPECT_NE(at, std::string::npos) << from;
   if (at != std::string::npos) s.replace(at, from.size(), to);
   return s;
-}
-// Runs a shell command line, returns its stdout+stderr; rc = its exit status (-1 if it did not exit).
-std::string sh(const std::string& cmd, int& rc) {
-  std::string out;
-  FILE* p = ::popen((cmd + " 2>&1").c_str(), "r");
-  if (p == nullptr) {
-    rc = -1;
-    return out;
-  }
-  char buf[512];
-  while (std::fgets(buf, sizeof buf, p) != nullptr) out += buf;
-  const int st = ::pclose(p);
-  rc = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return out;
 }
 // One number of metrics.json by its path, read by python's json (an independent parser).
 double jsonNumber(const fs::path& file, const std::string& path) {

@@ -8,7 +8,7 @@
 #  the broken peer is light and its violations are far outside the tolerances.
 #  - vcan_conformance: both real targets over socketcan:vcan0 in the QEMU guest (scripts/vcan-run.sh).
 if(TARGET adcs_bench_conformance)
-  add_executable(test_conformance_rules test_conformance_rules.cpp)
+  add_executable(test_conformance_rules test_conformance_rules.cpp test_conformance_log.cpp)
   target_link_libraries(test_conformance_rules PRIVATE adcs_bench_conformance GTest::gtest_main)
   adcs_set_warnings(test_conformance_rules)
   gtest_discover_tests(test_conformance_rules PROPERTIES LABELS unit)
@@ -20,10 +20,10 @@ if(TARGET adcs_bench_conformance)
   set(_run ${CMAKE_CURRENT_SOURCE_DIR}/run_conformance.sh)
   set(_bin ${CMAKE_BINARY_DIR}/bin)
   # The two halves of each target's rules (docs/icd.md "Conformance rules": broken-peer tests).
-  set(_fsw_a ICD-001,ICD-003,ICD-005,ICD-007,ICD-010,ICD-012,ICD-014,ICD-016,ICD-018,ICD-020,ICD-022,ICD-024,ICD-026,ICD-028,ICD-030,ICD-032,ICD-034)
+  set(_fsw_a ICD-001,ICD-003,ICD-005,ICD-007,ICD-010,ICD-012,ICD-014,ICD-016,ICD-018,ICD-020,ICD-022,ICD-024,ICD-026,ICD-028,ICD-030,ICD-032,ICD-034,ICD-036)
   set(_fsw_b ICD-002,ICD-004,ICD-006,ICD-008,ICD-011,ICD-013,ICD-015,ICD-017,ICD-019,ICD-021,ICD-023,ICD-025,ICD-027,ICD-029,ICD-031,ICD-033,ICD-035)
   set(_plant_a ICD-001,ICD-003,ICD-005,ICD-007,ICD-040,ICD-042,ICD-044,ICD-046)
-  set(_plant_b ICD-002,ICD-004,ICD-006,ICD-008,ICD-041,ICD-043,ICD-045)
+  set(_plant_b ICD-002,ICD-004,ICD-006,ICD-008,ICD-036,ICD-041,ICD-043,ICD-045)
   foreach(_t fsw_a fsw_b plant_a plant_b)
     string(REGEX REPLACE "_[ab]$" "" _target ${_t})
     add_test(NAME conformance_broken_${_t}

@@ -168,6 +168,7 @@ class FakeFsw final : public Peer {
         e.errorCode = p::emcy::kHeartbeatError;
         e.errorRegister = 0x11;
         e.manufacturer[0] = 0x02;
+        if (v("ICD-036")) e.manufacturer[2] = 0x5A;  // ADCS bytes 4..7 must be 0
         send(p::encode(e));
       }
     }
@@ -311,7 +312,7 @@ class FakePlant final : public Peer {
         p::Emergency e;
         e.node = p::NodeId::Mtq;
         e.errorCode = p::emcy::kRpdoTimeout;
-        e.errorRegister = 0x11;
+        e.errorRegister = v("ICD-036") ? 0x10 : 0x11;  // the generic bit 0 missing
         send(p::encode(e));
       }
     }

@@ -217,6 +217,26 @@ TEST(ConformanceRules, EmcyOnSyncLossTiming) {
   EXPECT_FALSE(check(make(510, 2), "ICD-014").passed);  // wrong fault code
 }
 
+TEST(ConformanceRules, EmcyPayloadFormat) {
+  const auto fsw = [](std::uint16_t code, std::uint8_t reg, std::array<std::uint8_t, 5> man) {
+    Builder b(c::Target::Fsw);
+    b.target(p::encode(p::Emergency{p::NodeId::Adcs, code, reg, man}), 10);
+    return b.t;
+  };
+  EXPECT_TRUE(check(fsw(p::emcy::kMonitoring, 0x11, {0x01, 0, 0, 0, 0}), "ICD-036").passed);
+  EXPECT_TRUE(check(fsw(p::emcy::kErrorReset, 0x00, {0, 0, 0, 0, 0}), "ICD-036").passed);  // error reset: no fault
+  EXPECT_FALSE(check(fsw(0x1234, 0x11, {0x01, 0, 0, 0, 0}), "ICD-036").passed);             // not an ICD code
+  EXPECT_FALSE(check(fsw(p::emcy::kMonitoring, 0x10, {0x01, 0, 0, 0, 0}), "ICD-036").passed);  // generic bit missing
+  EXPECT_FALSE(check(fsw(p::emcy::kMonitoring, 0x11, {0x00, 0, 0, 0, 0}), "ICD-036").passed);  // no fault code
+  EXPECT_FALSE(check(fsw(p::emcy::kMonitoring, 0x11, {0x01, 0, 0, 1, 0}), "ICD-036").passed);  // bytes 4..7 not 0
+  // The other nodes' bytes 3..7 are manufacturer-specific: not judged.
+  Builder b(c::Target::Plant);
+  b.target(p::encode(p::Emergency{p::NodeId::Mtq, p::emcy::kRpdoTimeout, 0x11, {0x07, 1, 2, 3, 4}}), 10);
+  EXPECT_TRUE(check(b.t, "ICD-036").passed);
+  const auto none = check(Builder(c::Target::Plant).t, "ICD-036");
+  EXPECT_TRUE(none.skipped && !none.passed) << none.detail;
+}
+
 TEST(ConformanceRules, SdoProbeExpectations) {
   c::Trace t;
   t.target = c::Target::Fsw;
@@ -262,15 +282,16 @@ TEST(ConformanceRules, TleEpochFromLine1) {
 
 TEST(ConformanceReport, ExpectedFailuresAndJunitCounts) {
   c::Trace t;
-  t.target = c::Target::Plant;  // empty trace: every plant rule fails
+  t.target = c::Target::Plant;  // empty trace: every plant rule fails but ICD-036 (no EMCY: nothing to judge, SKIP)
   const auto n = c::rulesFor(c::Target::Plant).size();
   auto res = c::evaluate(t, {"ICD-040"});
   const auto s = c::summarize(res);
   EXPECT_EQ(s.expectedFail, 1u);
-  EXPECT_EQ(s.failed, n - 1);
+  EXPECT_EQ(s.skipped, 1u);
+  EXPECT_EQ(s.failed, n - 2);
   EXPECT_FALSE(s.ok());
   const std::string xml = c::junitXml(c::Target::Plant, "udp:1", res, 1.5);
-  EXPECT_NE(xml.find("tests=\"" + std::to_string(n) + "\" failures=\"" + std::to_string(n - 1) + "\" skipped=\"1\""), std::string::npos) << xml;
+  EXPECT_NE(xml.find("tests=\"" + std::to_string(n) + "\" failures=\"" + std::to_string(n - 2) + "\" skipped=\"2\""), std::string::npos) << xml;
   EXPECT_EQ(std::count(xml.begin(), xml.end(), '\n'), static_cast<long>(n) + 6);
   // A rule marked known-failing that passes is an XPASS and fails the run.
   Builder b(c::Target::Plant);

@@ -1,5 +1,8 @@
 #include "check_helpers.hpp"
 
+#include <algorithm>
+#include <array>
+
 #include <fmt/format.h>
 
 namespace adcs::bench::conformance::detail {
@@ -55,5 +58,24 @@ std::string hex3(std::uint32_t id) { return fmt::format("0x{:03X}", id); }
 std::string ms(std::int64_t ns) { return fmt::format("{:.1f} ms", static_cast<double>(ns) * 1e-6); }
 CheckResult pass(std::string detail) { return {true, std::move(detail)}; }
 CheckResult fail(std::string detail) { return {false, std::move(detail)}; }
+CheckResult skip(std::string detail) { return {false, std::move(detail), true}; }
+
+namespace {
+// COB-IDs each target produces (docs/icd.md "COB-ID map").
+constexpr std::array<std::uint32_t, 9> kFswIds{0x190, 0x290, 0x390, 0x490, 0x1D0, 0x213, 0x590, 0x710, 0x090};
+constexpr std::array<std::uint32_t, 25> kPlantIds{0x000, 0x080, 0x100, 0x191, 0x291, 0x391, 0x192, 0x292, 0x392,
+                                                  0x492, 0x193, 0x194, 0x294, 0x394, 0x081, 0x091, 0x092, 0x093,
+                                                  0x094, 0x701, 0x711, 0x712, 0x713, 0x714, 0x610};
+}  // namespace
+
+bool producedBy(Target t, std::uint32_t id) {
+  if (t == Target::Fsw) return std::find(kFswIds.begin(), kFswIds.end(), id) != kFswIds.end();
+  return std::find(kPlantIds.begin(), kPlantIds.end(), id) != kPlantIds.end();
+}
+
+std::vector<std::uint32_t> heartbeatIds(Target t) {
+  if (t == Target::Fsw) return {0x710};
+  return {0x701, 0x711, 0x712, 0x713, 0x714};
+}
 
 }  // namespace adcs::bench::conformance::detail

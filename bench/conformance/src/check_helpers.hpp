@@ -46,5 +46,10 @@ std::string hex3(std::uint32_t id);
 std::string ms(std::int64_t ns);  // "12.3 ms"
 CheckResult pass(std::string detail);
 CheckResult fail(std::string detail);
+CheckResult skip(std::string detail);  // not judged (passive mode: nothing of the kind in the log)
+
+// The COB-IDs each target produces (docs/icd.md "COB-ID map") and its heartbeats.
+bool producedBy(Target t, std::uint32_t id);
+std::vector<std::uint32_t> heartbeatIds(Target t);
 
 }  // namespace adcs::bench::conformance::detail

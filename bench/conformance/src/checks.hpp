@@ -13,6 +13,7 @@ CheckResult pdosOnlyOperational(const Trace&, const Rule&);
 CheckResult heartbeatState(const Trace&, const Rule&);
 CheckResult malformedIgnored(const Trace&, const Rule&);
 CheckResult nmtAddressing(const Trace&, const Rule&);
+CheckResult emcyFormat(const Trace&, const Rule&);
 // adcs-fsw (checks_fsw.cpp)
 CheckResult syncEcho(const Trace&, const Rule&);
 CheckResult telemetryCycle(const Trace&, const Rule&);

@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "adcs/protocol/frame_text.hpp"
 #include "check_helpers.hpp"
 #include "checks.hpp"
 
@@ -14,23 +15,8 @@ namespace p = adcs::protocol;
 using namespace detail;
 
 namespace {
-// COB-IDs each target produces (docs/icd.md "COB-ID map").
-constexpr std::array<std::uint32_t, 9> kFswIds{0x190, 0x290, 0x390, 0x490, 0x1D0, 0x213, 0x590, 0x710, 0x090};
-constexpr std::array<std::uint32_t, 25> kPlantIds{0x000, 0x080, 0x100, 0x191, 0x291, 0x391, 0x192, 0x292, 0x392,
-                                                  0x492, 0x193, 0x194, 0x294, 0x394, 0x081, 0x091, 0x092, 0x093,
-                                                  0x094, 0x701, 0x711, 0x712, 0x713, 0x714, 0x610};
 constexpr std::array<std::uint32_t, 6> kFswPdos{0x190, 0x290, 0x390, 0x490, 0x1D0, 0x213};
 constexpr std::array<std::uint32_t, 3> kBmxPdos{0x191, 0x291, 0x391};
-
-bool producedBy(Target t, std::uint32_t id) {
-  if (t == Target::Fsw) return std::find(kFswIds.begin(), kFswIds.end(), id) != kFswIds.end();
-  return std::find(kPlantIds.begin(), kPlantIds.end(), id) != kPlantIds.end();
-}
-
-std::vector<std::uint32_t> heartbeatIds(Target t) {
-  if (t == Target::Fsw) return {0x710};
-  return {0x701, 0x711, 0x712, 0x713, 0x714};
-}
 
 template <std::size_t N>
 bool in(const std::array<std::uint32_t, N>& a, std::uint32_t id) {
@@ -108,7 +94,19 @@ CheckResult heartbeatPeriod(const Trace& tr, const Rule&) {
 }
 
 CheckResult bootUp(const Trace& tr, const Rule&) {
-  if (tr.target == Target::Fsw) {
+  if (tr.recorded) {
+    // A recording shows the boot-up only when it starts at the target's boot: CiA 301 makes the boot-up
+    // a node's first frame after reset, so a log whose first frame of the target is something else
+    // started later (or the target never booted on it), and the rule cannot be judged.
+    const auto first = std::find_if(tr.frames.begin(), tr.frames.end(), [](const TraceFrame& f) { return isTarget(f); });
+    if (first == tr.frames.end()) return fail("no frame from the target");
+    const auto ids = heartbeatIds(tr.target);
+    const bool hb = isStandardData(first->frame) && std::find(ids.begin(), ids.end(), first->frame.id) != ids.end() && first->frame.dlc == 1;
+    if (!hb || first->frame.data[0] != 0x00) {
+      return skip(fmt::format("the log does not start at the {}'s boot (its first frame is {}): boot-up not judged",
+                              toString(tr.target), p::formatFrameText(first->frame)));
+    }
+  } else if (tr.target == Target::Fsw) {
     const auto reset = tr.mark("nmt.reset");
     if (!reset) return fail("no NMT reset node was sent");
     for (const auto* f : targetFrames(tr, 0x710)) {
@@ -117,6 +115,7 @@ CheckResult bootUp(const Trace& tr, const Rule&) {
     }
     return fail("no boot-up heartbeat (0x710, state 0x00) within 1 s of NMT reset node");
   }
+  // The plant (and a recording of either): each node's first heartbeat is its boot-up, sent once.
   std::string summary;
   for (std::uint32_t id : heartbeatIds(tr.target)) {
     const auto hb = targetFrames(tr, id);
@@ -252,6 +251,40 @@ CheckResult nmtAddressing(const Trace& tr, const Rule&) {
   }
   if (n == 0) return fail("no cycle in nodes.stop .. nodes.start");
   return pass(fmt::format("node 0x12 kept its PDOs in {} cycles while 0x11 was stopped", n));
+}
+
+CheckResult emcyFormat(const Trace& tr, const Rule&) {
+  // docs/icd.md "Emergency": the codes used (CiA 301 emergency error codes), error register = OD 0x1001
+  // with bit 6 reserved; CiA 301 (7.2.7.1, error register): the generic-error bit 0 is set whenever an
+  // error is signalled, so every code but 0x0000 (error reset) carries it; the ADCS's bytes 3..7:
+  // byte 3 its fault code, the rest 0.
+  namespace e = p::emcy;
+  constexpr std::array kCodes{e::kErrorReset, e::kGeneric, e::kCurrent, e::kVoltage, e::kTemperature, e::kDeviceHardware,
+                              e::kDeviceSoftware, e::kAdditionalModules, e::kMonitoring, e::kCanOverrun, e::kCanErrorPassive,
+                              e::kHeartbeatError, e::kCanRecoveredBusOff, e::kProtocolError, e::kPdoLengthError,
+                              e::kPdoLengthExceeded, e::kRpdoTimeout, e::kExternal, e::kDeviceSpecific};
+  const std::uint32_t adcsEmcy = p::emcyCobId(p::NodeId::Adcs);
+  std::size_t n = 0;
+  for (const auto& f : tr.frames) {
+    const auto& fr = f.frame;
+    if (!isTarget(f) || !isStandardData(fr) || (fr.id & 0x780u) != 0x080u || fr.id == p::cob::kSync || !producedBy(tr.target, fr.id)) continue;
+    if (fr.dlc != 8) continue;  // ICD-001's concern
+    ++n;
+    const auto code = static_cast<std::uint16_t>(fr.data[0] | (fr.data[1] << 8));
+    const std::uint8_t reg = fr.data[2];
+    const std::string what = p::formatFrameText(fr);
+    if (std::find(kCodes.begin(), kCodes.end(), code) == kCodes.end()) return fail(fmt::format("{}: error code 0x{:04X} is not one the ICD uses", what, code));
+    if ((reg & 0x40) != 0) return fail(fmt::format("{}: error register 0x{:02X} has the reserved bit 6 set", what, reg));
+    if (code != e::kErrorReset && (reg & e::kRegGeneric) == 0) {
+      return fail(fmt::format("{}: error 0x{:04X} with error register 0x{:02X} (generic bit 0 not set)", what, code, reg));
+    }
+    if (fr.id == adcsEmcy) {
+      if (code != e::kErrorReset && fr.data[3] == 0) return fail(fmt::format("{}: no ADCS fault code in byte 3", what));
+      if (fr.data[4] != 0 || fr.data[5] != 0 || fr.data[6] != 0 || fr.data[7] != 0) return fail(fmt::format("{}: ADCS bytes 4..7 not 0", what));
+    }
+  }
+  if (n == 0) return skip("no EMCY from the target in the trace: nothing to judge");
+  return pass(fmt::format("{} EMCY frame(s): ICD error codes, generic bit set{}", n, tr.target == Target::Fsw ? ", ADCS fault code in byte 3, bytes 4..7 zero" : ""));
 }
 
 }  // namespace adcs::bench::conformance::checks

@@ -15,13 +15,25 @@ using namespace detail;
 namespace {
 // Operational cycles of the fsw run: [nmt.start, op.end) and [nmt.start2, sync.pause) (the driver lets
 // each cycle be answered before it moves on); a cycle not closed by a next SYNC is left out.
-std::vector<Cycle> operationalCycles(const Trace& tr, const std::vector<Cycle>& cs) {
+// A recording of a real-time run (passive mode) can hold a cycle the plant cut short: its next SYNC came
+// sooner than the response deadline after it (a stalled plant catching up), so the answer lands in the
+// next cycle. Neither cycle can judge the fsw; ICD-041 judges the plant for it.
+bool cutShort(const Trace& tr, const std::vector<Cycle>& cs, std::size_t i) {
+  const auto isShort = [&](std::size_t k) { return cs[k].end_ns != kFar && cs[k].end_ns - cs[k].t_ns < tr.options.deadline_ns; };
+  return tr.recorded && (isShort(i) || (i > 0 && isShort(i - 1)));
+}
+
+std::vector<Cycle> operationalCycles(const Trace& tr, const std::vector<Cycle>& cs, std::size_t* notJudged = nullptr) {
   std::vector<Cycle> out;
   for (const auto& [a, b] : {std::pair{"nmt.start", "op.end"}, std::pair{"nmt.start2", "sync.pause"}}) {
     const auto w = window(tr, a, b);
     if (!w) continue;
     for (const auto* c : cyclesIn(cs, *w)) {
       if (c->end_ns == kFar) continue;  // the last SYNC of the run: its cycle is not closed
+      if (cutShort(tr, cs, static_cast<std::size_t>(c - cs.data()))) {
+        if (notJudged != nullptr) ++*notJudged;
+        continue;
+      }
       // Only what came before the phase ended (+ half a period: the driver marks the end when it has read
       // the cycle's answer, whose receive timestamp can lie a little after that in an emulated guest);
       // the SYNC watchdog's all-off command after sync.pause comes periods later.
@@ -47,7 +59,8 @@ std::vector<const TraceFrame*> ofId(const Cycle& c, std::uint32_t id) {
 
 CheckResult syncEcho(const Trace& tr, const Rule&) {
   const auto cs = cycles(tr, true);
-  const auto ops = operationalCycles(tr, cs);
+  std::size_t notJudged = 0;
+  const auto ops = operationalCycles(tr, cs, &notJudged);
   if (ops.empty()) return fail("no operational cycle");
   for (const Cycle* c = ops.data(); c != ops.data() + ops.size(); ++c) {
     const auto cmds = ofId(*c, p::cob::kMtqCommand);
@@ -57,7 +70,8 @@ CheckResult syncEcho(const Trace& tr, const Rule&) {
       return fail(fmt::format("0x213 after SYNC {} echoes {}", c->counter, cmds.front()->frame.data[7]));
     }
   }
-  return pass(fmt::format("{} SYNC cycles, each answered by one 0x213 echoing its counter", ops.size()));
+  return pass(fmt::format("{} SYNC cycles, each answered by one 0x213 echoing its counter{}", ops.size(),
+                          notJudged != 0 ? fmt::format(" ({} cycles around a SYNC sooner than the deadline after the previous one not judged)", notJudged) : std::string()));
 }
 
 CheckResult telemetryCycle(const Trace& tr, const Rule&) {

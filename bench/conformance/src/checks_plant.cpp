@@ -155,6 +155,9 @@ CheckResult nmtStartAfterBootUp(const Trace& tr, const Rule&) {
   std::string summary;
   for (const char* m : {"adcs.bootup", "adcs.restart"}) {
     const auto t = tr.mark(m);
+    // A recording shows the ADCS's restart only if it restarted; its first boot-up only if it starts there.
+    if (!t && tr.recorded && std::string_view(m) == "adcs.restart") continue;
+    if (!t && tr.recorded) return skip("the log holds no boot-up of the ADCS (0x710 state 0x00): not judged");
     if (!t) return fail(fmt::format("{} not reached", m));
     const std::int64_t limit = std::string_view(m) == "adcs.bootup" ? 20'000'000'000 : 1'000'000'000;
     std::optional<std::int64_t> at;

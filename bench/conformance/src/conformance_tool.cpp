@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "adcs/bench/conformance/driver.hpp"
+#include "adcs/bench/conformance/log_trace.hpp"
 #include "adcs/bench/conformance/report.hpp"
 #include "adcs/bench/conformance/rules.hpp"
 #include "adcs/protocol/frame_text.hpp"
@@ -24,6 +25,8 @@ struct Options {
   std::string bus = "auto";
   std::string junit;
   std::string dump;
+  std::string log;    // passive mode: a recorded candump -L bus.log instead of a live peer
+  std::string clock;  // passive mode: lockstep | realtime (default: metrics.json beside the log)
   std::vector<std::string> expectFail;
   double wait_s = 15.0;
   double deadline_s = 0.05;
@@ -38,10 +41,45 @@ struct Options {
   bool listRules = false;
 };
 
+int writeJunit(const Options& o, Target target, const std::string& source, const std::vector<RuleResult>& results, double duration_s) {
+  if (o.junit.empty()) return 0;
+  std::ofstream f(o.junit);
+  f << junitXml(target, source, results, duration_s);
+  if (!f) {
+    std::fprintf(stderr, "adcs-bench conformance: cannot write %s\n", o.junit.c_str());
+    return 3;
+  }
+  return 0;
+}
+
+// --log: the rules judged on a recorded bus.log (log_trace.hpp); nothing is sent.
+int runPassive(const Options& o, Target target, const CheckOptions& checks, const std::set<std::string, std::less<>>& xfail) {
+  LogTraceOptions lo;
+  lo.target = target;
+  lo.checks = checks;
+  if (o.clock == "lockstep") lo.clock = LogClock::Lockstep;
+  if (o.clock == "realtime") lo.clock = LogClock::Realtime;
+  const std::int64_t t0 = detail::steadyNow_ns();
+  auto trace = traceFromLogFile(o.log, lo);
+  if (!trace) {
+    std::fprintf(stderr, "adcs-bench conformance: %s\n", trace.error().c_str());
+    return 2;
+  }
+  const auto results = evaluate(*trace, xfail);
+  const double duration = static_cast<double>(detail::steadyNow_ns() - t0) * 1e-9;
+  const std::string source = "log " + o.log;
+  std::fputs(formatLogSummary(*trace).c_str(), stdout);
+  std::fputs(formatTable(target, source, results).c_str(), stdout);
+  if (const int rc = writeJunit(o, target, source, results, duration)) return rc;
+  return summarize(results).ok() ? 0 : 1;
+}
+
 int runTool(const Options& o) {
   if (o.listRules) {
+    // passive: how the rule fares on a recorded log (--log): judged, judged only on a real-time log, or SKIP.
     for (const auto& r : allRules()) {
-      std::printf("%s  %-5s %-48s %s\n", std::string(r.id).c_str(), r.fsw && r.plant ? "both" : (r.fsw ? "fsw" : "plant"),
+      const char* passive = r.passive == Passive::Judged ? "log" : (r.passive == Passive::RealTime ? "log-rt" : "live");
+      std::printf("%s  %-5s %-6s %-48s %s\n", std::string(r.id).c_str(), r.fsw && r.plant ? "both" : (r.fsw ? "fsw" : "plant"), passive,
                   std::string(r.title).c_str(), std::string(r.reference).c_str());
     }
     return 0;
@@ -60,11 +98,6 @@ int runTool(const Options& o) {
     }
     xfail.insert(id);
   }
-  auto bus = protocol::transport::openBus(o.bus);
-  if (!bus) {
-    std::fprintf(stderr, "adcs-bench conformance: %s\n", bus.error().message.c_str());
-    return 3;
-  }
   DriverOptions d;
   d.wait_s = o.wait_s;
   d.verbose = o.verbose;
@@ -76,6 +109,16 @@ int runTool(const Options& o) {
   d.checks.lateAllowance = o.lateAllowance;
   d.checks.heartbeatTimeout_ns = static_cast<std::int64_t>(o.heartbeatTimeout_s * 1e9);
   d.checks.syncStandbyPeriods = o.syncStandbyPeriods == 0 ? o.syncLossPeriods : std::max(o.syncStandbyPeriods, o.syncLossPeriods);
+  if (!o.log.empty()) return runPassive(o, target, d.checks, xfail);
+  if (!o.clock.empty()) {
+    std::fprintf(stderr, "adcs-bench conformance: --clock goes with --log (a live run is always real time)\n");
+    return 2;
+  }
+  auto bus = protocol::transport::openBus(o.bus);
+  if (!bus) {
+    std::fprintf(stderr, "adcs-bench conformance: %s\n", bus.error().message.c_str());
+    return 3;
+  }
   const std::int64_t t0 = detail::steadyNow_ns();
   const Trace trace = target == Target::Fsw ? runFswSuite(**bus, d) : runPlantSuite(**bus, d);
   const double duration = static_cast<double>(detail::steadyNow_ns() - t0) * 1e-9;
@@ -88,14 +131,7 @@ int runTool(const Options& o) {
     for (const auto& fr : trace.frames) f << protocol::formatCandumpLine(fr.frame, fr.t_ns, fr.fromTool ? "tool" : "target") << "\n";
     for (const auto& m : trace.marks) f << "# mark " << m.name << " " << m.t_ns << "\n";
   }
-  if (!o.junit.empty()) {
-    std::ofstream f(o.junit);
-    f << junitXml(target, (*bus)->uri(), results, duration);
-    if (!f) {
-      std::fprintf(stderr, "adcs-bench conformance: cannot write %s\n", o.junit.c_str());
-      return 3;
-    }
-  }
+  if (const int rc = writeJunit(o, target, (*bus)->uri(), results, duration)) return rc;
   return summarize(results).ok() ? 0 : 1;
 }
 }  // namespace
@@ -109,11 +145,17 @@ ConformanceCommand addConformanceCommand(CLI::App& app) {
       "      (start adcs-fsw --bus socketcan:vcan0 --clock realtime first; the tool plays OBC + sensors)\n"
       "  adcs-bench conformance --target plant --bus udp:47400 --junit plant.xml\n"
       "      (start the tool first, then adcs-plantd SCENARIO --bus udp:47400 --clock realtime; the tool plays the ADCS)\n"
+      "  adcs-bench conformance --target fsw --log runs/RUN/bus.log --junit fsw.xml\n"
+      "      (passive: the rules judged on a recorded run; those needing the suite's stimuli are SKIP, and\n"
+      "       the timing rules too on a lock-step log: the clock comes from RUN/metrics.json or --clock)\n"
       "  adcs-bench conformance --list\n"
       "Rules and pass criteria: docs/icd.md \"Conformance rules\". Exit 0 all rules passed (XFAIL allowed),\n"
-      "1 a rule failed (or an --expect-fail rule passed: XPASS), 2 bad command line, 3 bus error.");
+      "1 a rule failed (or an --expect-fail rule passed: XPASS), 2 bad command line or unreadable log, 3 bus error.");
   sub->add_option("--target", o->target, "fsw (adcs-fsw, node 0x10) or plant (adcs-plantd)")->check(CLI::IsMember({"fsw", "plant"}));
-  sub->add_option("--bus", o->bus, "bus URI: socketcan:IFACE, udp[:PORT], auto")->capture_default_str();
+  auto* busOpt = sub->add_option("--bus", o->bus, "bus URI: socketcan:IFACE, udp[:PORT], auto")->capture_default_str();
+  sub->add_option("--log", o->log, "passive mode: check this recorded candump -L bus.log instead of acting as the peer")->excludes(busOpt);
+  sub->add_option("--clock", o->clock, "passive mode: the log's clock (default: \"clock\" of metrics.json beside the log)")
+      ->check(CLI::IsMember({"lockstep", "realtime"}));
   sub->add_option("--junit", o->junit, "write JUnit XML here");
   sub->add_option("--expect-fail", o->expectFail, "rule ID known to fail (documented in docs/icd.md): XFAIL, XPASS if it passes");
   sub->add_option("--wait", o->wait_s, "seconds to wait for the target to appear")->capture_default_str();

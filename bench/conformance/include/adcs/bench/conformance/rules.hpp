@@ -12,13 +12,23 @@
 
 namespace adcs::bench::conformance {
 
-enum class Verdict : std::uint8_t { Pass, Fail, ExpectedFail, UnexpectedPass };
-std::string_view toString(Verdict v);  // PASS, FAIL, XFAIL, XPASS
+// Skip: the rule could not be judged (a recorded log without the stimulus it needs, a timing rule on a
+// lock-step log, nothing of the kind in the trace); never a pass.
+enum class Verdict : std::uint8_t { Pass, Fail, ExpectedFail, UnexpectedPass, Skip };
+std::string_view toString(Verdict v);  // PASS, FAIL, XFAIL, XPASS, SKIP
 bool isFailure(Verdict v);             // Fail and UnexpectedPass fail the run
 
 struct CheckResult {
   bool passed = false;
   std::string detail;  // evidence: what was seen (first offending frame, counts)
+  bool skipped = false;  // not judged (detail says why)
+};
+
+// What a rule needs to be judged on a recorded bus.log (passive mode, `conformance --log`).
+enum class Passive : std::uint8_t {
+  Judged,    // traffic alone: judged on any log
+  RealTime,  // timing (deadlines, periods): judged only when the log's clock is real time
+  Live,      // needs the suite's stimuli (NMT changes, SDO probes, injected frames, a pause): SKIP
 };
 
 struct Rule;
@@ -31,6 +41,8 @@ struct Rule {
   std::string_view title;      // one line
   std::string_view reference;  // docs/icd.md section / CiA 301 clause
   CheckFn check = nullptr;
+  Passive passive = Passive::Live;
+  std::string_view needs;      // Live: the stimulus the suite sends (the SKIP reason)
 };
 
 std::span<const Rule> allRules();

@@ -17,6 +17,12 @@ namespace adcs::bench::conformance {
 enum class Target : std::uint8_t { Fsw, Plant };
 std::string_view toString(Target t);  // "fsw" / "plant"
 
+// The clock a recorded bus.log was made with (passive mode, log_trace.hpp): in a lock-step run the
+// timestamps are bus time written by the plant (every frame of a cycle at its SYNC's time), so nothing
+// about real-time behaviour can be read from them.
+enum class LogClock : std::uint8_t { Unknown, Lockstep, Realtime };
+std::string_view toString(LogClock c);  // "unknown" / "lockstep" / "realtime"
+
 struct TraceFrame {
   protocol::CanFrame frame;
   std::int64_t t_ns = 0;   // CLOCK_REALTIME (receive timestamp, or the send time for our own frames)
@@ -68,6 +74,12 @@ struct Trace {
   std::vector<std::pair<std::string, std::int64_t>> values;
   int badFramesSent = 0;
   std::string abortReason;  // non-empty when the driver could not complete its script (no target, ...)
+  // Passive mode: the trace is a recorded bus.log, not a run of the suite's script. The marks are derived
+  // from the traffic (log_trace.hpp); rules that need a stimulus are SKIPped, and the timing rules too
+  // unless the log's clock is known to be real time.
+  bool recorded = false;
+  LogClock clock = LogClock::Unknown;
+  std::string clockSource;  // how the clock was determined ("--clock", "metrics.json beside the log", ...)
 
   std::optional<std::int64_t> mark(std::string_view name) const;
   std::optional<std::int64_t> value(std::string_view name) const;
