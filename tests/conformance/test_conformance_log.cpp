@@ -290,6 +290,22 @@ TEST(ConformanceLog, CyclesThePlantCutShortDoNotJudgeTheFsw) {
   EXPECT_EQ(withVerdict(judge(log, c::Target::Plant, c::LogClock::Realtime), c::Verdict::Fail), std::set<std::string>{"ICD-041"});
 }
 
+TEST(ConformanceLog, ABootUpAfterAnNmtResetIsNoViolation) {
+  // The OBC resets the ADCS (NMT reset node 0x81 to 0x10) in cycle 20: its second boot-up is due, and
+  // the plant has to start it again (ICD-045's restart clause).
+  Log log = conformLog(kCycles, false);
+  insertAfter(log, 0x392, 20, p::encode(p::NmtCommand{p::NmtCommandSpecifier::ResetNode, 0x10}));
+  insertAfter(log, 0x213, 20, p::encode(p::Heartbeat{p::NodeId::Adcs, p::NmtState::BootUp}));
+  const auto fsw = judge(log, c::Target::Fsw, c::LogClock::Lockstep);
+  EXPECT_EQ(result(fsw, "ICD-004").verdict, c::Verdict::Pass) << table(fsw);
+  EXPECT_NE(result(fsw, "ICD-004").detail.find("again after 1 NMT reset"), std::string::npos);
+  auto plant = judge(log, c::Target::Plant, c::LogClock::Lockstep);
+  EXPECT_EQ(withVerdict(plant, c::Verdict::Fail), std::set<std::string>{"ICD-045"}) << table(plant);  // no NMT start after it
+  insertAfter(log, 0x213, 20, p::encode(p::NmtCommand{p::NmtCommandSpecifier::Start, 0x10}));
+  plant = judge(log, c::Target::Plant, c::LogClock::Lockstep);
+  EXPECT_EQ(result(plant, "ICD-045").verdict, c::Verdict::Pass) << table(plant);
+}
+
 TEST(ConformanceLog, UnknownAndMalformedFramesAreCounted) {
   Log log = conformLog(60, false);
   insertAfter(log, 0x392, 5, p::CanFrame{0x6FF, false, false, false, 1, {}});       // unknown COB-ID

@@ -123,9 +123,30 @@ CheckResult bootUp(const Trace& tr, const Rule&) {
     if (hb.front()->frame.data[0] != 0x00) {
       return fail(fmt::format("{}: first heartbeat has state 0x{:02X}, not boot-up (was the tool started before the target?)", hex3(id), hb.front()->frame.data[0]));
     }
-    const auto boots = std::count_if(hb.begin(), hb.end(), [](const TraceFrame* f) { return f->frame.data[0] == 0x00; });
-    if (boots != 1) return fail(fmt::format("{}: {} boot-up messages without a reset", hex3(id), boots));
-    summary += fmt::format("{}{}", summary.empty() ? "boot-up first from " : ", ", hex3(id));
+    // A further boot-up needs a reset in between. A live run resets no plant node; a recording may show
+    // the OBC's NMT reset node / reset communication (0x81 / 0x82) to the node or to all.
+    const auto node = static_cast<std::uint8_t>(id & 0x7Fu);
+    const auto resetBetween = [&](std::int64_t a, std::int64_t b) {
+      return tr.recorded && std::any_of(tr.frames.begin(), tr.frames.end(), [&](const TraceFrame& f) {
+               const auto& fr = f.frame;
+               return f.t_ns > a && f.t_ns <= b && isStandardData(fr) && fr.id == p::cob::kNmt && fr.dlc == 2 &&
+                      (fr.data[0] == 0x81 || fr.data[0] == 0x82) && (fr.data[1] == 0 || fr.data[1] == node);
+             });
+    };
+    std::int64_t lastBoot = hb.front()->t_ns;
+    int unexplained = 0, resets = 0;
+    for (const auto* f : hb) {
+      if (f == hb.front() || f->frame.data[0] != 0x00) continue;
+      if (resetBetween(lastBoot, f->t_ns)) {
+        ++resets;
+      } else {
+        ++unexplained;
+      }
+      lastBoot = f->t_ns;
+    }
+    if (unexplained != 0) return fail(fmt::format("{}: {} boot-up messages without a reset", hex3(id), 1 + unexplained + resets));
+    summary += fmt::format("{}{}{}", summary.empty() ? "boot-up first from " : ", ", hex3(id),
+                           resets != 0 ? fmt::format(" (again after {} NMT reset(s))", resets) : std::string());
   }
   return pass(summary);
 }
