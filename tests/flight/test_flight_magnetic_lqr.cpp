@@ -4,7 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <algorithm>
 #include <random>
+
+#include <Eigen/Eigenvalues>
 
 #include "adcs/astro/igrf.hpp"
 #include "adcs/astro/sgp4.hpp"
@@ -177,6 +180,46 @@ TEST(FlightMagneticLqr, ClosedLoopConvergesFrom20DegAgainstTheResidualDipole) {
   EXPECT_LT(meanAxisDeg, 1.66);
   EXPECT_LT(meanAngleDeg, 3.0);
   EXPECT_EQ(lqr.counters().predictionFailures, 0U);
+}
+
+// lqrErrorDynamics against the textbook libration of a rigid body in a circular orbit (Wie, "Space
+// Vehicle Dynamics and Control", sec. 7.3: roll 1 along track, pitch 2 orbit normal, yaw 3 nadir):
+// pitch s^2 + 3 w0^2 (J1 - J3) / J2 = 0; roll/yaw s^4 + (1 + 3 k1 + k1 k3) w0^2 s^2 + 4 k1 k3 w0^4 = 0,
+// k1 = (J2 - J3) / J1, k3 = (J2 - J1) / J3. In the JNANAM orbit frame yaw is X, pitch Y, roll Z. The
+// eigenvalues do not depend on the axes' signs, so this checks the model independently of conventions.
+TEST(FlightMagneticLqr, ErrorDynamicsHaveTheTextbookGravityGradientLibrationFrequencies) {
+  const double w0 = 1.1e-3;
+  const double jYaw = 2.0e-3, jPitch = 4.0e-3, jRoll = 3.0e-3;  // Lagrange region: stable, all imaginary
+  const Eigen::Matrix<double, 6, 6> a = lqrErrorDynamics(Vec3(jYaw, jPitch, jRoll), Mat3::Identity(), w0, true);
+  Eigen::EigenSolver<Eigen::Matrix<double, 6, 6>> es(a);
+  std::vector<double> freq;
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_NEAR(es.eigenvalues()[i].real(), 0.0, 1e-9);
+    if (es.eigenvalues()[i].imag() > 0.0) freq.push_back(es.eigenvalues()[i].imag());
+  }
+  ASSERT_EQ(freq.size(), 3U);
+  const double k1 = (jPitch - jYaw) / jRoll, k3 = (jPitch - jRoll) / jYaw;
+  const double bq = (1.0 + 3.0 * k1 + k1 * k3) * w0 * w0, cq = 4.0 * k1 * k3 * w0 * w0 * w0 * w0;
+  std::vector<double> expected{std::sqrt(3.0 * w0 * w0 * (jRoll - jYaw) / jPitch),
+                               std::sqrt((bq - std::sqrt(bq * bq - 4.0 * cq)) / 2.0),
+                               std::sqrt((bq + std::sqrt(bq * bq - 4.0 * cq)) / 2.0)};
+  std::sort(freq.begin(), freq.end());
+  std::sort(expected.begin(), expected.end());
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(freq[static_cast<std::size_t>(i)], expected[static_cast<std::size_t>(i)], 1e-9);
+
+  // Pegasus's inertia (eq. 4.1) with its long axis along track (thesis frame: body x = roll): pitch is
+  // gravity-gradient unstable (J1 < J3), one real eigenvalue pair +-w0 sqrt(3 (J3 - J1) / J2).
+  const Mat3 R_TO_pegasus = (Mat3() << 0, 0, 1, 0, -1, 0, 1, 0, 0).finished();  // T: x along track, z nadir
+  const Eigen::Matrix<double, 6, 6> ap = lqrErrorDynamics(Vec3(2.7e-3, 8.3e-3, 8.3e-3), R_TO_pegasus, w0, true);
+  Eigen::EigenSolver<Eigen::Matrix<double, 6, 6>> esp(ap);
+  double maxReal = 0.0;
+  for (int i = 0; i < 6; ++i) maxReal = std::max(maxReal, esp.eigenvalues()[i].real());
+  EXPECT_NEAR(maxReal, w0 * std::sqrt(3.0 * (8.3e-3 - 2.7e-3) / 8.3e-3), 1e-9);
+
+  // Without orbit dynamics: the double integrator, all eigenvalues zero.
+  const Eigen::Matrix<double, 6, 6> a0 = lqrErrorDynamics(Vec3(jYaw, jPitch, jRoll), Mat3::Identity(), w0, false);
+  EXPECT_EQ(a0.bottomRows<3>().norm(), 0.0);
+  EXPECT_EQ((a0.topRightCorner<3, 3>() - Mat3::Identity()).norm(), 0.0);
 }
 
 TEST(FlightMagneticLqr, ParametersThatStarveTheTablesAreRejected) {

@@ -130,9 +130,11 @@ void FlightCoreImpl::runEstimator(const ProcessedSensors& s, const EphemerisStat
   const bool pegasus = e.variant == EstimatorVariant::PegasusEkf;
   const Vec3 omegaMeas = s.gyroUsable ? s.omega_B_radps : Vec3(out_.omega_BI_B_radps + mekf_.bias());
   if (pegasus && !sunForEstimator) {
-    // Pegasus sec. 3.2 "Earth's shadow": estimator switched off; q_hat = q_OI, bias and P held.
+    // Pegasus sec. 3.2 "Earth's shadow": estimator switched off; q_hat = q_OI (the desired attitude of
+    // eq. 2.18, so in the nadir frame the guidance flies), bias and P held.
     const OrbitFrameState o = jnanamOrbitFrame(eph.r_I_m, eph.v_I_mps);
-    if (o.ok) mekf_.setAttitude(o.q_OI);
+    const bool pegasusFrame = params_.guidance.nadirFrame == NadirFrame::Pegasus;
+    if (o.ok) mekf_.setAttitude(pegasusFrame ? multiply(pegasusFromJnanamOrbitFrame(), o.q_OI) : o.q_OI);
     out_.estimatorState = EstimatorState::Holding;
     return;
   }
@@ -442,7 +444,7 @@ const CycleOutputs& FlightCoreImpl::step(const CycleInputs& in) noexcept {
   const bool lqrLaw = p.control.law == AttitudeLaw::MagneticLqr;
   if (lqrLaw && !safe && target.ok) {
     lqr_.advance(in.time.epochJdUtcDay, jdFraction, p.actuator.controlPeriod_s, ephemeris_,
-                 multiply(target.q_TI, conjugate(target.q_OI)), p.control);
+                 multiply(target.q_TI, conjugate(target.q_OI)), p.control, effectiveDipoleLimit(p.actuator));
   }
   out_.faults.lqrSweeps = lqr_.counters().sweepsCompleted;
   out_.faults.lqrPredictionFailures = lqr_.counters().predictionFailures;

@@ -27,7 +27,7 @@ void MagneticLqr::reset() noexcept {
 }
 
 void MagneticLqr::startSweep(double day, double frac, double period, const Quat& q_TO,
-                             const ControlParameters& p) noexcept {
+                             const ControlParameters& p, const Vec3& maxDipole_Am2) noexcept {
   const double h = p.lqrGridStep_s;
   const double lead_s = lqrSweepLead_s(p, period);  // the table starts once its sweep has finished
   building_.valid = false;
@@ -39,27 +39,70 @@ void MagneticLqr::startSweep(double day, double frac, double period, const Quat&
   Q_.setZero();
   Q_.topLeftCorner<3, 3>() = Mat3::Identity() * p.lqrAttitudeWeight;
   Q_.bottomRightCorner<3, 3>() = Mat3::Identity() * p.lqrRateWeight;
-  R_ = Mat3::Identity() * p.lqrDipoleWeight;
+  // Bryson's rule per axis (inputs normalised by their limits), keeping the mean weight: Pegasus's x
+  // coil (0.04 A m^2) is 3.4 times weaker than its y and z (table 4.6); an equal weight planned x
+  // dipoles that the eq. 83 scaling then cut, and the whole plan with them (docs/flight.md).
+  const double mMean = maxDipole_Am2.mean();
+  R_ = (maxDipole_Am2.cwiseInverse() * mMean).cwiseAbs2().asDiagonal();
+  R_ *= p.lqrDipoleWeight;
   inertia_ = p.inertiaDiag_kgm2;
+  orbitDynamics_ = p.lqrOrbitDynamics;
+  modelReady_ = false;  // the transition matrices are built at the sweep's first step (needs omega_0)
   P_ = Q_;  // terminal cost
   nextIndex_ = lqrSweepSteps(p) - 1;
   sweeping_ = true;
 }
 
-bool MagneticLqr::sweepStep(const OnboardEphemeris& eph) noexcept {
+Eigen::Matrix<double, 6, 6> lqrErrorDynamics(const Vec3& inertiaDiag_kgm2, const Mat3& R_TO, double orbitRate_radps,
+                                             bool orbitDynamics) noexcept {
+  Eigen::Matrix<double, 6, 6> a = Eigen::Matrix<double, 6, 6>::Zero();
+  a.topRightCorner<3, 3>() = Mat3::Identity();
+  if (!orbitDynamics) return a;
+  const Mat3 j = inertiaDiag_kgm2.asDiagonal();
+  const Mat3 jInv = inertiaDiag_kgm2.cwiseInverse().asDiagonal();
+  // Nadir and the orbit frame's rate omega_OI in T (JNANAM orbit frame: X nadir, Y orbit normal).
+  const Vec3 n = R_TO * Vec3(1.0, 0.0, 0.0);
+  const Vec3 w = R_TO * Vec3(0.0, orbitRate_radps, 0.0);
+  const Mat3 sn = skew(n);
+  const Mat3 sw = skew(w);
+  // Gravity gradient 3 w0^2 n x J n (JNANAM eq. 58, Pegasus eq. 2.22) with n_B = n - theta x n, and the
+  // Euler terms of omega_BI = omega_BT + R_BT omega_TI with R_BT = I - [theta x], linearised about B = T.
+  const double w02 = orbitRate_radps * orbitRate_radps;
+  const Mat3 kTheta = 3.0 * w02 * (sn * j * sn - skew(j * n) * sn) + skew(j * w) * sw - sw * j * sw;
+  const Mat3 kOmega = skew(j * w) - j * sw - sw * j;
+  a.bottomLeftCorner<3, 3>() = jInv * kTheta;
+  a.bottomRightCorner<3, 3>() = jInv * kOmega;
+  return a;
+}
+
+void MagneticLqr::buildModel(double orbitRate_radps) noexcept {
+  const Eigen::Matrix<double, 6, 6> a = lqrErrorDynamics(inertia_, R_TO_, orbitRate_radps, orbitDynamics_);
+  // Zero-order hold over one grid step: Phi = e^{Ah}, Gamma = int_0^h e^{As} ds, by their Taylor
+  // series (|A h| <= a few 1e-2 for h <= 60 s at LEO orbit rates: 12 terms are exact to rounding; the
+  // double integrator's series ends after two).
   const double h = building_.step_s;
-  const double offset_s = nextIndex_ * h;
+  Eigen::Matrix<double, 6, 6> term = Eigen::Matrix<double, 6, 6>::Identity() * h;  // A^k h^(k+1)/(k+1)!
+  phi_ = Eigen::Matrix<double, 6, 6>::Identity();
+  gamma_ = term;
+  for (int k = 1; k <= 12; ++k) {
+    term = (a * term) * (h / (k + 1));
+    gamma_ += term;
+  }
+  phi_ += a * gamma_;  // e^{Ah} = I + A Gamma
+  modelReady_ = true;
+}
+
+bool MagneticLqr::sweepStep(const OnboardEphemeris& eph) noexcept {
+  const double offset_s = nextIndex_ * building_.step_s;
   const auto o = eph.predict(sweepJdDay_, sweepJdFraction_ + offset_s / 86400.0);
   if (!o) return false;
   const OrbitFrameState of = jnanamOrbitFrame(o->r_I_m, o->v_I_mps);
   if (!of.ok) return false;
+  if (!modelReady_) buildModel(of.omega_OI_I.norm());
   const Vec3 b_T = R_TO_ * (toDcm(of.q_OI) * o->magField_I_T);
-  const Mat3 bc = -(inertia_.cwiseInverse().asDiagonal() * skew(b_T));
-  Eigen::Matrix<double, 6, 3> bd;
-  bd.topRows<3>() = 0.5 * h * h * bc;
-  bd.bottomRows<3>() = h * bc;
-  Eigen::Matrix<double, 6, 6> a = Eigen::Matrix<double, 6, 6>::Identity();
-  a.topRightCorner<3, 3>() = Mat3::Identity() * h;
+  const Mat3 bc = -(inertia_.cwiseInverse().asDiagonal() * skew(b_T));  // omega' = J^-1 (m x b)
+  const Eigen::Matrix<double, 6, 3> bd = gamma_.rightCols<3>() * bc;
+  const Eigen::Matrix<double, 6, 6>& a = phi_;
   const Eigen::Matrix<double, 3, 6> bdP = bd.transpose() * P_;
   const Mat3 g = R_ + bdP * bd;
   const LqrGain k = g.inverse() * (bdP * a);  // 3x3 inverse: R > 0 keeps g positive definite
@@ -72,14 +115,14 @@ bool MagneticLqr::sweepStep(const OnboardEphemeris& eph) noexcept {
 }
 
 void MagneticLqr::advance(double day, double frac, double period, const OnboardEphemeris& eph,
-                          const Quat& q_TO, const ControlParameters& p) noexcept {
+                          const Quat& q_TO, const ControlParameters& p, const Vec3& maxDipole_Am2) noexcept {
   const double now = timelineSeconds(day, frac);
   if (pending_.valid && now >= pending_.t0_s) {
     active_ = pending_;
     pending_.valid = false;
   }
   if (active_.valid && now >= active_.t0_s + (kStoredGains - 1) * active_.step_s) active_.valid = false;
-  if (!sweeping_ && !pending_.valid) startSweep(day, frac, period, q_TO, p);
+  if (!sweeping_ && !pending_.valid) startSweep(day, frac, period, q_TO, p, maxDipole_Am2);
   if (!sweeping_) return;
   for (int i = 0; i < stepsPerCycle(p) && nextIndex_ >= 0; ++i) {
     if (!sweepStep(eph)) {

@@ -133,6 +133,7 @@ const std::array kTable = {
     ADCS_INT(0x0615, "control.lqrStepsPerCycle", 1.0, 64.0, control.lqrStepsPerCycle),
     ADCS_REAL(0x0616, "control.lqrFallbackDamping", "N m s", 0.0, 1.0, control.lqrFallbackDamping_Nms),
     ADCS_REAL(0x0617, "control.lqrRateLimit", "rad/s", 1e-4, 10.0, control.lqrRateLimit_radps),
+    ADCS_BOOL(0x0618, "control.lqrOrbitDynamics", control.lqrOrbitDynamics),
     // 0x07 actuators
     ADCS_VEC(0x0701, "actuator.maxDipole", "A m^2", 1e-4, 100.0, actuator.maxDipole_Am2),
     ADCS_ENUM(0x0704, "actuator.saturation", 0.0, 1.0, actuator.saturation, SaturationMethod),
@@ -154,6 +155,7 @@ const std::array kTable = {
     // 0x08 guidance
     ADCS_INT(0x0801, "guidance.sunRollPanelAxis", 0.0, 3.0, guidance.sunRollPanelAxis),
     ADCS_REAL(0x0802, "guidance.maxOffNadir", "rad", 0.0, 1.5707963267948966, guidance.maxOffNadir_rad),
+    ADCS_ENUM(0x0803, "guidance.nadirFrame", 0.0, 1.0, guidance.nadirFrame, NadirFrame),
 };
 
 #undef ADCS_REAL

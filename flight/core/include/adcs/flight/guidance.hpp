@@ -17,6 +17,9 @@ struct OrbitFrameState {
 /// JNANAM orbit frame (X nadir, Z along-track, Y orbit normal) from an inertial state.
 OrbitFrameState jnanamOrbitFrame(const Vec3& r_I, const Vec3& v_I) noexcept;
 
+/// q_PO: the Pegasus orbital frame (x along track, z nadir; Pegasus sec. 2) relative to the JNANAM one.
+Quat pegasusFromJnanamOrbitFrame() noexcept;
+
 struct TargetAttitude {
   bool ok{false};
   Quat q_TI{};

@@ -11,10 +11,12 @@
 // each direction will be controllable and plans for it (Psiaki 2001, "Magnetic torquer attitude
 // control via asymptotic periodic linear quadratic regulation", in the receding-horizon form).
 //
-// Model (small angles, target frame T, symmetric-enough body):
-//   x = [θ_T; ω_BT_T],  θ = 2 sign(dq_w) dq_v of dq = q_TB (the PD's error vector, eq. 34-35),
-//   θ' = ω,  ω' = J^-1 (m_T × B_T(t)) = -J^-1 [B_T(t)×] m_T,  discretised on a grid of h seconds
-//   with m held: A = [I hI; 0 I], B_d = [h²/2 B_c; h B_c].
+// Model (small angles, target frame T):
+//   x = [θ_T; ω_BT_T],  θ the rotation vector of dq = q_TB (the short way round, as eq. 35),
+//   θ' = ω,  J ω' = K_θ θ + K_ω ω + m_T × B_T(t)  (lqrErrorDynamics: gravity gradient and the
+//   orbit-rate coupling of the rotating target frame; control.lqrOrbitDynamics = 0 drops them, the
+//   double integrator of session 3), discretised on a grid of h seconds with m held (zero-order hold):
+//   A_d = e^{A h}, B_d = (∫_0^h e^{A s} ds) [0; -J^-1 [B_T(t)×]].
 // The gain is applied in the target frame and rotated to the body: m_B = R_BT (-K(t) x), so the
 // torque the plan expects is the torque a large error gets as well (tested from 20 deg and 0.01 rad/s).
 //
@@ -53,6 +55,13 @@ int lqrSweepSteps(const ControlParameters& p) noexcept;
 /// (also what validate() checks against the table's length).
 double lqrSweepLead_s(const ControlParameters& p, double controlPeriod_s) noexcept;
 
+/// The continuous error dynamics x' = A x + [0; J^-1 tau_c] of x = [theta_T; omega_BT_T] about B = T
+/// for a circular orbit of rate w0: with orbitDynamics, the gravity gradient and the Euler coupling of
+/// the rotating target frame (constant in T); without, the double integrator. R_TO: target frame
+/// relative to the JNANAM orbit frame.
+Eigen::Matrix<double, 6, 6> lqrErrorDynamics(const Vec3& inertiaDiag_kgm2, const Mat3& R_TO, double orbitRate_radps,
+                                             bool orbitDynamics) noexcept;
+
 class MagneticLqr {
  public:
   static constexpr int kStoredGains = 64;
@@ -63,8 +72,10 @@ class MagneticLqr {
   /// runs up to p.lqrStepsPerCycle Riccati steps of the sweep in progress (starting one if none).
   /// (day, frac): this cycle's UTC Julian date; q_TO: target attitude relative to the JNANAM orbit
   /// frame, held over the horizon (exact for nadir and off-nadir, refreshed every sweep otherwise).
+  /// maxDipole_Am2: the actuators' limits; the dipole weight of axis i is lqrDipoleWeight (m̄ / m_max,i)²
+  /// with m̄ their mean, so a weak coil is asked for less (all equal: R = lqrDipoleWeight I).
   void advance(double jdDay, double jdFraction, double controlPeriod_s, const OnboardEphemeris& eph,
-               const Quat& q_TO, const ControlParameters& p) noexcept;
+               const Quat& q_TO, const ControlParameters& p, const Vec3& maxDipole_Am2 = Vec3::Ones()) noexcept;
 
   /// Whether a gain exists for timeline second t.
   [[nodiscard]] bool ready(double t_s) const noexcept;
@@ -80,8 +91,9 @@ class MagneticLqr {
 
  private:
   void startSweep(double jdDay, double jdFraction, double controlPeriod_s, const Quat& q_TO,
-                  const ControlParameters& p) noexcept;
+                  const ControlParameters& p, const Vec3& maxDipole_Am2) noexcept;
   bool sweepStep(const OnboardEphemeris& eph) noexcept;  // false: prediction failed
+  void buildModel(double orbitRate_radps) noexcept;       // phi_, gamma_ for this sweep
 
   LqrGainTable active_{};
   LqrGainTable pending_{};
@@ -95,6 +107,10 @@ class MagneticLqr {
   Eigen::Matrix<double, 6, 6> Q_{Eigen::Matrix<double, 6, 6>::Zero()};
   Mat3 R_{Mat3::Identity()};
   Vec3 inertia_{Vec3::Ones()};
+  bool orbitDynamics_{true};
+  bool modelReady_{false};
+  Eigen::Matrix<double, 6, 6> phi_{Eigen::Matrix<double, 6, 6>::Identity()};    // e^{A h}
+  Eigen::Matrix<double, 6, 6> gamma_{Eigen::Matrix<double, 6, 6>::Identity()};  // int_0^h e^{A s} ds
   LqrCounters counters_{};
 };
 

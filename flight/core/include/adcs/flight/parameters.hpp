@@ -40,6 +40,12 @@ enum class OrbitSource : int {
   Sgp4Only = 1,
   GnssOnly = 2,
 };
+// Which body axes the Nadir profile (N-01) aligns with which orbit directions.
+enum class NadirFrame : int {
+  Jnanam = 0,   // JNANAM "Orbit Frame": X_B nadir, Y_B orbit normal, Z_B along track
+  Pegasus = 1,  // Pegasus sec. 2 orbital frame: x_B along track, z_B nadir, y_B = z x x (eq. 2.18)
+};
+
 enum class Discretisation : int {
   VanLoan = 0,     // matrix exponential, JNANAM Algorithm 4 lines 3-7
   FirstOrder = 1,  // Phi = I + F dt, Qd = G Q G^T dt (cheap fallback, for comparison)
@@ -159,6 +165,10 @@ struct ControlParameters {
   // Above this |omega_BT| the rate damping takes over from the LQR: saturated, the LQR spun the
   // spacecraft up to 0.06 rad/s capturing from 20 deg + 0.01 rad/s (docs/flight.md "Magnetic LQR").
   double lqrRateLimit_radps{0.015};
+  // The LQR's model with the gravity gradient and the orbit-rate (Euler) coupling of the rotating
+  // target frame; off: the double integrator. Off for JNANAM (a near-cube: measured no better, docs/
+  // flight.md "Magnetic LQR"), on for Pegasus (J = diag(2.7, 8.3, 8.3) e-3: its pitch is unstable).
+  bool lqrOrbitDynamics{false};
 };
 
 struct ActuatorParameters {
@@ -183,6 +193,8 @@ struct ActuatorParameters {
 struct GuidanceParameters {
   int sunRollPanelAxis{2};          // body face index +X,-X,+Y,-Y (0..3) rolled toward the sun (ADC-8)
   double maxOffNadir_rad{25.0 * 3.14159265358979323846 / 180.0};  // ADC-6
+  // The N-01 nadir target's body-axis convention (Pegasus: its long axis x in the flow, docs/flight.md).
+  NadirFrame nadirFrame{NadirFrame::Jnanam};
 };
 
 struct FlightParameters {
