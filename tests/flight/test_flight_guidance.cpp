@@ -56,6 +56,25 @@ TEST(FlightGuidance, NadirIsOrbitFrameAndOffNadirClamped) {
   EXPECT_NEAR(std::acos(toDcm(big.q_TI).transpose().col(0).dot(-e.r_I_m.normalized())), p.maxOffNadir_rad, 1e-9);
 }
 
+// guidance.nadirFrame = Pegasus: the N-01 target is the thesis's orbital frame (sec. 2: x along track,
+// z nadir, eq. 2.18), checked against astro's independent implementation of that convention.
+TEST(FlightGuidance, PegasusNadirFrameIsXAlongTrackZNadir) {
+  Guidance g;
+  GuidanceParameters p;
+  p.nadirFrame = NadirFrame::Pegasus;
+  const EphemerisState e = circularState();
+  const TargetAttitude n = g.update(ProfileCommand{}, e, p, 0.1);
+  ASSERT_TRUE(n.ok);
+  const Mat3 dcm_TI = toDcm(n.q_TI);
+  EXPECT_LT((Vec3(dcm_TI.row(0).transpose()) - Vec3(0, 0, 1)).norm(), 1e-12);   // x_B along the velocity
+  EXPECT_LT((Vec3(dcm_TI.row(2).transpose()) - Vec3(-1, 0, 0)).norm(), 1e-12);  // z_B nadir
+  const auto a = adcs::astro::orbitFrame(e.r_I_m, e.v_I_mps, adcs::astro::OrbitConvention::Pegasus);
+  ASSERT_TRUE(a.has_value());
+  EXPECT_LT((dcm_TI - a->dcm_OI).norm(), 1e-9);
+  // q_OI stays the JNANAM orbit frame (the LQR's model takes the target relative to it).
+  EXPECT_LT(rotationAngle(multiply(n.q_OI, conjugate(jnanamOrbitFrame(e.r_I_m, e.v_I_mps).q_OI))), 1e-12);
+}
+
 TEST(FlightGuidance, GroundTargetPointsTheCommandedAxis) {
   Guidance g;
   GuidanceParameters p;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <algorithm>
 #include <random>
 
@@ -220,6 +221,78 @@ TEST(FlightMagneticLqr, ErrorDynamicsHaveTheTextbookGravityGradientLibrationFreq
   const Eigen::Matrix<double, 6, 6> a0 = lqrErrorDynamics(Vec3(jYaw, jPitch, jRoll), Mat3::Identity(), w0, false);
   EXPECT_EQ(a0.bottomRows<3>().norm(), 0.0);
   EXPECT_EQ((a0.topRightCorner<3, 3>() - Mat3::Identity()).norm(), 0.0);
+}
+
+// Pegasus (eq. 4.1 inertia, table 4.6 coil limits) held in the thesis's orbital frame (x along track,
+// z nadir), where the gravity gradient makes pitch unstable (J_x < J_z): a rigid body with the exact
+// gravity-gradient torque 3 mu / r^3 r_B x J r_B, from 20 deg and 2e-3 rad/s. With the gravity
+// gradient in the LQR's model (control.lqrOrbitDynamics) every axis must stay within the thesis's
+// +-10 deg over the third orbit; the double integrator's figures are recorded next to it.
+struct PegasusLoopResult {
+  double meanAxisDeg{0.0};
+  double maxAxisDeg{0.0};
+};
+
+PegasusLoopResult pegasusLoop(bool orbitDynamics) {
+  Rig rig;
+  ControlParameters p;
+  p.inertiaDiag_kgm2 = Vec3(2.70e-3, 8.30e-3, 8.30e-3);
+  p.lqrOrbitDynamics = orbitDynamics;
+  ActuatorParameters a;
+  a.saturation = SaturationMethod::DirectionPreserving;
+  a.maxDipole_Am2 = Vec3(0.0402651, 0.138138, 0.138138);
+  a.residualDipole_Am2.setZero();
+  MagneticLqr lqr;
+  const Vec3 J = p.inertiaDiag_kgm2;
+  const Quat q_TO = pegasusFromJnanamOrbitFrame();
+  const double mu = 3.986004418e14;
+
+  const EphemerisState& s0 = rig.at(0.0);
+  const OrbitFrameState o0 = jnanamOrbitFrame(s0.r_I_m, s0.v_I_mps);
+  Quat q_BI = multiply(fromRotationVector(Vec3::Constant(20.0 * M_PI / 180.0 / std::sqrt(3.0))), multiply(q_TO, o0.q_OI));
+  Vec3 w_B = Vec3(1.0, -1.0, 1.0) * (2e-3 / std::sqrt(3.0));
+  const double orbit_s = 5668.0;
+  PegasusLoopResult r;
+  int count = 0;
+  for (int k = 0; k < static_cast<int>(3.0 * orbit_s / kPeriod_s); ++k) {
+    const double t = k * kPeriod_s;
+    const EphemerisState& s = rig.at(t);
+    const OrbitFrameState of = jnanamOrbitFrame(s.r_I_m, s.v_I_mps);
+    const Quat q_TI = multiply(q_TO, of.q_OI);
+    const Quat q_TB = errorQuaternion(q_BI, q_TI);
+    const Vec3 w_BT_B = w_B - rotate(q_BI, of.omega_OI_I);
+    lqr.advance(rig.day, rig.frac0 + t / 86400.0, kPeriod_s, rig.eph, q_TO, p, a.maxDipole_Am2);
+    Vec3 m = Vec3::Zero();
+    if (lqr.ready(rig.timeline(t))) m = saturateDipole(lqr.dipole_B(rig.timeline(t), q_TB, w_BT_B), a).dipole_B_Am2;
+    const Vec3 b_B = rotate(q_BI, s.magField_I_T);
+    const double rn = s.r_I_m.norm();
+    const Vec3 rHat_B = rotate(q_BI, Vec3(s.r_I_m / rn));
+    const Vec3 gg = 3.0 * mu / (rn * rn * rn) * rHat_B.cross(Vec3(J.cwiseProduct(rHat_B)));
+    const Vec3 torque = m.cross(b_B) + gg - w_B.cross(Vec3(J.cwiseProduct(w_B)));
+    w_B += kPeriod_s * torque.cwiseQuotient(J);
+    q_BI = propagate(q_BI, w_B, kPeriod_s);
+    if (t >= 2.0 * orbit_s) {
+      const Vec3 theta = toRotationVector(positiveScalar(q_TB)).cwiseAbs() * (180.0 / M_PI);
+      r.meanAxisDeg += theta.mean();
+      r.maxAxisDeg = std::max(r.maxAxisDeg, theta.maxCoeff());
+      ++count;
+    }
+  }
+  r.meanAxisDeg /= count;
+  return r;
+}
+
+TEST(FlightMagneticLqr, PegasusInItsOrbitalFrameStaysWithin10DegWithTheGravityGradientModel) {
+  const PegasusLoopResult with = pegasusLoop(true);
+  const PegasusLoopResult without = pegasusLoop(false);
+  RecordProperty("with_gg_mean_axis_deg", std::to_string(with.meanAxisDeg));
+  RecordProperty("with_gg_max_axis_deg", std::to_string(with.maxAxisDeg));
+  RecordProperty("double_integrator_mean_axis_deg", std::to_string(without.meanAxisDeg));
+  RecordProperty("double_integrator_max_axis_deg", std::to_string(without.maxAxisDeg));
+  std::printf("third orbit per-axis error: with gravity gradient mean %.2f max %.2f deg; double integrator mean %.2f max %.2f deg\n",
+              with.meanAxisDeg, with.maxAxisDeg, without.meanAxisDeg, without.maxAxisDeg);
+  EXPECT_LT(with.maxAxisDeg, 10.0);
+  EXPECT_LT(with.meanAxisDeg, without.meanAxisDeg);
 }
 
 TEST(FlightMagneticLqr, ParametersThatStarveTheTablesAreRejected) {
