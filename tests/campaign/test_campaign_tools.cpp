@@ -248,11 +248,13 @@ TEST(TuneTool, ShortTuneWritesAParameterFileAdcsFswAccepts) {
 
 TEST(TuneTool, RefusesBadInputBeforeAnySimulation) {
   const auto dir = tempDir("tunebad");
-  // pegasus-tipoff flies Lovera-Astolfi (control.law = 1): the PD gains would have no effect.
+  // pegasus-tipoff does not fly the PD (the magnetic LQR since 090d628, Lovera-Astolfi before): the PD
+  // gains would have no effect.
   EXPECT_EQ(run(kBench + " tune " ADCS_SCENARIO_DIR "/pegasus-tipoff.toml --duration 100 --metrics-start 10 --out " + (dir / "a").string(),
                 dir / "a.txt"),
             2);
-  EXPECT_NE(slurp(dir / "a.txt").find("control.law = 1"), std::string::npos) << slurp(dir / "a.txt");
+  EXPECT_NE(slurp(dir / "a.txt").find("not the PD law (0)"), std::string::npos) << slurp(dir / "a.txt");
+  EXPECT_EQ(slurp(dir / "a.txt").find("control.law = 0,"), std::string::npos) << slurp(dir / "a.txt");
   // A shortened run whose evaluation window starts after its end.
   EXPECT_EQ(run(kBench + " tune " ADCS_SCENARIO_DIR "/jnanam-nominal.toml --duration 100 --out " + (dir / "b").string(), dir / "b.txt"), 2);
   EXPECT_NE(slurp(dir / "b.txt").find("--metrics-start"), std::string::npos) << slurp(dir / "b.txt");
