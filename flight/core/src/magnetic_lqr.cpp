@@ -65,7 +65,7 @@ Eigen::Matrix<double, 6, 6> lqrErrorDynamics(const Vec3& inertiaDiag_kgm2, const
   const Vec3 w = R_TO * Vec3(0.0, orbitRate_radps, 0.0);
   const Mat3 sn = skew(n);
   const Mat3 sw = skew(w);
-  // Gravity gradient 3 w0^2 n x J n (JNANAM eq. 58, Pegasus eq. 2.22) with n_B = n - theta x n, and the
+  // Gravity gradient 3 w0^2 n x J n (JNANAM eq. 56, Pegasus eq. 2.23) with n_B = n - theta x n, and the
   // Euler terms of omega_BI = omega_BT + R_BT omega_TI with R_BT = I - [theta x], linearised about B = T.
   const double w02 = orbitRate_radps * orbitRate_radps;
   const Mat3 kTheta = 3.0 * w02 * (sn * j * sn - skew(j * n) * sn) + skew(j * w) * sw - sw * j * sw;
