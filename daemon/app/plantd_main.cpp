@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 #include <fstream>
 #include <optional>
+#include <span>
 #include <spdlog/spdlog.h>
 #include <string>
 #include <unistd.h>
@@ -107,15 +108,24 @@ std::int64_t Daemon::logTime_ns() const {
 }
 
 void Daemon::sendAll(std::vector<p::CanFrame>& frames) {
-  for (const auto& f : frames) {
-    if (auto r = bus_.send(f); !r) {
-      ++sendErrors_;
-      spdlog::error("send {}: {}", p::messageName(f.id), r.error());
-    } else {
-      ++framesSent_;
+  // One sendBatch for the cycle's burst (the UDP fallback sends it with one sendmmsg: in lock-step the
+  // per-frame sendto was most of the run's system time); a frame that fails is logged and skipped, and
+  // the rest still go out in order.
+  const std::span<const p::CanFrame> all(frames);
+  std::size_t i = 0;
+  while (i < all.size()) {
+    const auto r = bus_.sendBatch(all.subspan(i));
+    if (r && *r > 0) {
+      framesSent_ += *r;
+      i += *r;
+      continue;
     }
-    log_.write(f, logTime_ns());
+    ++sendErrors_;
+    spdlog::error("send {}: {}", p::messageName(all[i].id),
+                  r ? std::string("not sent") : r.error());
+    ++i;
   }
+  for (const auto& f : frames) log_.write(f, logTime_ns());
   frames.clear();
 }
 

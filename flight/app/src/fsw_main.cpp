@@ -3,6 +3,7 @@
 #include <atomic>
 #include <csignal>
 #include <cstdio>
+#include <span>
 #include <ctime>
 #include <fmt/format.h>
 #include <fstream>
@@ -206,8 +207,19 @@ int main(int argc, char** argv) {
   exec.boot(start, out);
   int rc = 0;
   const auto flush = [&]() -> bool {
-    for (const auto& fr : out) {
-      if (auto r = bus->send(fr); !r) spdlog::error("send 0x{:03X}: {}", fr.id, r.error());
+    // The cycle's frames in one sendBatch (one sendmmsg on the UDP fallback); a failed frame is logged
+    // and skipped, the rest still go out in order.
+    const std::span<const p::CanFrame> all(out);
+    std::size_t i = 0;
+    while (i < all.size()) {
+      const auto r = bus->sendBatch(all.subspan(i));
+      if (r && *r > 0) {
+        i += *r;
+        continue;
+      }
+      if (r) spdlog::error("send 0x{:03X}: not sent", all[i].id);
+      else spdlog::error("send 0x{:03X}: {}", all[i].id, r.error());
+      ++i;
     }
     out.clear();
     return true;

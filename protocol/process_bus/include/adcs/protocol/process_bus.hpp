@@ -13,6 +13,8 @@
 
 #include <tl/expected.hpp>
 
+#include <span>
+
 #include "adcs/protocol/faults/faulty_bus.hpp"
 #include "adcs/protocol/transport/open_bus.hpp"
 
@@ -51,6 +53,14 @@ class ProcessBus {
     auto r = bus_->send(f);
     if (!r) return tl::make_unexpected(r.error().message);
     return {};
+  }
+
+  // Frames in order, as few system calls as the transport allows (one sendmmsg on the UDP fallback).
+  // Returns how many were sent; an error only when the first one failed (Bus::sendBatch).
+  tl::expected<std::size_t, std::string> sendBatch(std::span<const adcs::protocol::CanFrame> frames) {
+    auto r = bus_->sendBatch(frames);
+    if (!r) return tl::make_unexpected(r.error().message);
+    return *r;
   }
 
   tl::expected<std::optional<adcs::protocol::CanFrame>, std::string> receive(std::int64_t timeout_ns) {
