@@ -108,23 +108,11 @@ std::int64_t Daemon::logTime_ns() const {
 }
 
 void Daemon::sendAll(std::vector<p::CanFrame>& frames) {
-  // One sendBatch for the cycle's burst (the UDP fallback sends it with one sendmmsg: in lock-step the
-  // per-frame sendto was most of the run's system time); a frame that fails is logged and skipped, and
-  // the rest still go out in order.
-  const std::span<const p::CanFrame> all(frames);
-  std::size_t i = 0;
-  while (i < all.size()) {
-    const auto r = bus_.sendBatch(all.subspan(i));
-    if (r && *r > 0) {
-      framesSent_ += *r;
-      i += *r;
-      continue;
-    }
+  // One batch for the cycle's burst: in lock-step the per-frame sendto was most of the run's system time.
+  framesSent_ += bus_.sendAll(frames, [&](const p::CanFrame& f, const std::string& error) {
     ++sendErrors_;
-    spdlog::error("send {}: {}", p::messageName(all[i].id),
-                  r ? std::string("not sent") : r.error());
-    ++i;
-  }
+    spdlog::error("send {}: {}", p::messageName(f.id), error);
+  });
   for (const auto& f : frames) log_.write(f, logTime_ns());
   frames.clear();
 }

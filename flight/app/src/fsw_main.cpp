@@ -207,20 +207,8 @@ int main(int argc, char** argv) {
   exec.boot(start, out);
   int rc = 0;
   const auto flush = [&]() -> bool {
-    // The cycle's frames in one sendBatch (one sendmmsg on the UDP fallback); a failed frame is logged
-    // and skipped, the rest still go out in order.
-    const std::span<const p::CanFrame> all(out);
-    std::size_t i = 0;
-    while (i < all.size()) {
-      const auto r = bus->sendBatch(all.subspan(i));
-      if (r && *r > 0) {
-        i += *r;
-        continue;
-      }
-      if (r) spdlog::error("send 0x{:03X}: not sent", all[i].id);
-      else spdlog::error("send 0x{:03X}: {}", all[i].id, r.error());
-      ++i;
-    }
+    // The cycle's frames in one batch (one sendmmsg on the UDP fallback); a failed one is logged.
+    bus->sendAll(out, [](const p::CanFrame& f, const std::string& error) { spdlog::error("send 0x{:03X}: {}", f.id, error); });
     out.clear();
     return true;
   };

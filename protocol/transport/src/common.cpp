@@ -45,6 +45,24 @@ tl::expected<std::size_t, BusError> Bus::sendBatch(std::span<const CanFrame> fra
   return sent;
 }
 
+std::size_t sendAllSkippingFailures(Bus& bus, std::span<const CanFrame> frames,
+                                    const std::function<void(const CanFrame&, const BusError&)>& onFailed) {
+  std::size_t sent = 0;
+  std::size_t i = 0;
+  while (i < frames.size()) {
+    const auto r = bus.sendBatch(frames.subspan(i));
+    if (r && *r > 0) {
+      sent += *r;
+      i += *r;
+      continue;
+    }
+    // The frame at i failed (sendBatch reports an error only for its first frame).
+    if (onFailed) onFailed(frames[i], r ? BusError{BusErrc::SendFailed, bus.uri() + ": frame not sent"} : r.error());
+    ++i;
+  }
+  return sent;
+}
+
 namespace {
 constexpr std::uint32_t kEff = 0x8000'0000u;  // CAN_EFF_FLAG
 constexpr std::uint32_t kRtr = 0x4000'0000u;  // CAN_RTR_FLAG

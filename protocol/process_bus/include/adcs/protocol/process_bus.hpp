@@ -4,6 +4,7 @@
 // timeout, and names for logs. Transport announcements (the UDP fallback, `auto`) go to spdlog.
 #include <chrono>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <algorithm>
 #include <optional>
@@ -55,12 +56,15 @@ class ProcessBus {
     return {};
   }
 
-  // Frames in order, as few system calls as the transport allows (one sendmmsg on the UDP fallback).
-  // Returns how many were sent; an error only when the first one failed (Bus::sendBatch).
-  tl::expected<std::size_t, std::string> sendBatch(std::span<const adcs::protocol::CanFrame> frames) {
-    auto r = bus_->sendBatch(frames);
-    if (!r) return tl::make_unexpected(r.error().message);
-    return *r;
+  // The cycle's frames in order, as few system calls as the transport allows (one sendmmsg on the UDP
+  // fallback); a failed frame is reported to onFailed(frame, message) and skipped. Returns how many were
+  // sent (transport::sendAllSkippingFailures).
+  std::size_t sendAll(std::span<const adcs::protocol::CanFrame> frames,
+                      const std::function<void(const adcs::protocol::CanFrame&, const std::string&)>& onFailed) {
+    return adcs::protocol::transport::sendAllSkippingFailures(
+        *bus_, frames, [&](const adcs::protocol::CanFrame& f, const adcs::protocol::transport::BusError& e) {
+          if (onFailed) onFailed(f, e.message);
+        });
   }
 
   tl::expected<std::optional<adcs::protocol::CanFrame>, std::string> receive(std::int64_t timeout_ns) {

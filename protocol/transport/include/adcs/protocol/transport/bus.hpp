@@ -113,4 +113,10 @@ class Bus {
   virtual std::string uri() const = 0;
 };
 
+/// Sends frames in order with as few sendBatch calls as the transport allows (one sendmmsg per burst on
+/// the UDP fallback). A frame that fails is passed to onFailed and skipped, so the frames after it still
+/// go out (one bad frame must not silence a cycle). Returns how many were sent.
+std::size_t sendAllSkippingFailures(Bus& bus, std::span<const CanFrame> frames,
+                                    const std::function<void(const CanFrame&, const BusError&)>& onFailed);
+
 }  // namespace adcs::protocol::transport
