@@ -23,6 +23,8 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+# A fixed corner: loc="best" scans every point of a 20-orbit series (slow, and matplotlib warns).
+matplotlib.rcParams["legend.loc"] = "upper right"
 import numpy as np  # noqa: E402
 
 DPI = 100
