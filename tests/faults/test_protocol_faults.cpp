@@ -342,6 +342,47 @@ TEST(ProtocolFaults, EventLogCsvAndJson) {
   std::filesystem::remove_all(dir);
 }
 
+// The event log is streamed: a process killed mid-run (nothing destroyed, as under SIGKILL) leaves
+// every event recorded up to the last flush on disk; the destructor adds the trailer. Flush period 0
+// here, so every event is on disk at once.
+TEST(ProtocolFaults, EventLogIsStreamedWhileTheBusIsAlive) {
+  const auto dir = std::filesystem::temp_directory_path() / ("faults-stream-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const auto path = dir / "faults-fsw.csv";
+  const auto readLines = [&] {
+    std::ifstream in(path);
+    std::vector<std::string> v;
+    for (std::string l; std::getline(in, l);) v.push_back(l);
+    return v;
+  };
+  {
+    auto hub = t::MemBusHub::create(1 << 16);
+    f::FaultyBusOptions o;
+    std::int64_t clock = 0;
+    o.clock_ns = [&] { return clock; };
+    o.eventLog = path;
+    o.eventLogFlushPeriod_ns = 0;
+    o.maxEvents = 2;
+    f::FaultyBus bus(hub->attach("a"), plan({"drop:ids=0x191"}), o);
+    ASSERT_EQ(readLines(), (std::vector<std::string>{"t_clock_s,t_bus_s,kind,direction,rule,id,dlc,data,detail"}));
+    ASSERT_TRUE(bus.send(sync(1)));
+    ASSERT_TRUE(bus.send(frame(0x191)));
+    auto lines = readLines();
+    ASSERT_EQ(lines.size(), 2u);
+    EXPECT_EQ(lines[1], "0.000000000,0.000,drop,send,0,0x191,8,A5A6A7A8A9AAABAC,drop");
+    clock = 100'000'000;
+    ASSERT_TRUE(bus.send(frame(0x191)));
+    ASSERT_TRUE(bus.send(frame(0x191)));  // beyond maxEvents: counted, not recorded
+    lines = readLines();
+    ASSERT_EQ(lines.size(), 3u);
+    EXPECT_EQ(lines[2].rfind("0.100000000,", 0), 0u) << lines[2];
+  }
+  const auto lines = readLines();
+  ASSERT_EQ(lines.size(), 4u);
+  EXPECT_EQ(lines[3], "# 1 further events counted but not recorded");
+  std::filesystem::remove_all(dir);
+}
+
 TEST(ProtocolFaults, EmptyPlanLeavesTheBusUnwrapped) {
   auto hub = t::MemBusHub::create();
   auto bus = hub->attach("x");

@@ -41,15 +41,83 @@ struct FaultyBus::RuleState {
   std::uint64_t babbleEmitted = 0;
 };
 
+namespace {
+bool isJsonLog(const std::filesystem::path& path) {
+  const std::string ext = path.extension().string();
+  return ext == ".json" || ext == ".jsonl";
+}
+
+void writeEventLine(std::ostream& os, const FaultEvent& e, bool json) {
+  char idbuf[16];
+  std::snprintf(idbuf, sizeof idbuf, "0x%03X", e.frame.id);
+  char t0[32], t1[32];
+  std::snprintf(t0, sizeof t0, "%.9f", static_cast<double>(e.clock_ns) * 1e-9);
+  std::snprintf(t1, sizeof t1, "%.3f", e.busTime_s);
+  if (json) {
+    os << "{\"t_clock_s\":" << t0 << ",\"t_bus_s\":" << t1 << ",\"kind\":\"" << toString(e.kind)
+       << "\",\"direction\":\"" << toString(e.direction) << "\",\"rule\":" << e.rule << ",\"id\":\"" << idbuf
+       << "\",\"error\":" << (e.frame.error ? "true" : "false") << ",\"dlc\":" << unsigned(e.frame.dlc)
+       << ",\"data\":\"" << hex(e.frame) << "\",\"detail\":\"" << e.detail << "\"}\n";
+  } else {
+    os << t0 << ',' << t1 << ',' << toString(e.kind) << ',' << toString(e.direction) << ',' << e.rule << ','
+       << idbuf << (e.frame.error ? "E" : "") << ',' << unsigned(e.frame.dlc) << ',' << hex(e.frame) << ','
+       << e.detail << '\n';
+  }
+}
+
+void writeEventHeader(std::ostream& os, bool json) {
+  if (!json) os << "t_clock_s,t_bus_s,kind,direction,rule,id,dlc,data,detail\n";
+}
+
+void writeEventTrailer(std::ostream& os, bool json, std::uint64_t notRecorded) {
+  if (notRecorded == 0) return;
+  if (json) {
+    os << "{\"events_not_recorded\":" << notRecorded << "}\n";
+  } else {
+    os << "# " << notRecorded << " further events counted but not recorded\n";
+  }
+}
+}  // namespace
+
 FaultyBus::FaultyBus(std::unique_ptr<t::Bus> inner, FaultPlan plan, FaultyBusOptions options)
     : inner_(std::move(inner)), plan_(std::move(plan)), options_(std::move(options)) {
   start_ns_ = options_.clock_ns ? 0 : steadyNs();
   state_.resize(plan_.rules.size());
   for (std::size_t i = 0; i < state_.size(); ++i) state_[i].rng = SplitMix64(deriveSeed(plan_.seed, i));
+  if (!options_.eventLog.empty()) {
+    auto os = std::make_unique<std::ofstream>(options_.eventLog);
+    if (*os) {
+      eventStreamJson_ = isJsonLog(options_.eventLog);
+      writeEventHeader(*os, eventStreamJson_);
+      os->flush();  // an empty log with its header exists from the start
+      eventStream_ = std::move(os);
+      eventStreamFlushed_ns_ = steadyNs();
+    }
+  }
 }
 
 FaultyBus::~FaultyBus() {
-  if (!options_.eventLog.empty()) (void)writeEventLog(options_.eventLog);
+  if (eventStream_) {
+    writeEventTrailer(*eventStream_, eventStreamJson_, counters_.eventsNotRecorded);
+    eventStream_->flush();
+  } else if (!options_.eventLog.empty()) {
+    (void)writeEventLog(options_.eventLog);  // the stream could not be opened: one last attempt
+  }
+}
+
+void FaultyBus::appendEvent(FaultEvent e) {
+  if (events_.size() >= options_.maxEvents) {
+    ++counters_.eventsNotRecorded;
+    return;
+  }
+  events_.push_back(std::move(e));
+  if (!eventStream_) return;
+  writeEventLine(*eventStream_, events_.back(), eventStreamJson_);
+  // Flushed on the steady clock (not the bus clock: in lock-step the simulated time runs 1000x faster).
+  if (const std::int64_t t = steadyNs(); t - eventStreamFlushed_ns_ >= options_.eventLogFlushPeriod_ns) {
+    eventStream_->flush();
+    eventStreamFlushed_ns_ = t;
+  }
 }
 
 std::int64_t FaultyBus::now() const { return options_.clock_ns ? options_.clock_ns() : steadyNs() - start_ns_; }
@@ -71,11 +139,7 @@ bool FaultyBus::active(std::size_t rule) const {
 
 void FaultyBus::record(FaultKind kind, Direction dir, std::size_t rule, const CanFrame& f, std::string detail) {
   ++counters_.perKind[static_cast<std::size_t>(kind)];
-  if (events_.size() >= options_.maxEvents) {
-    ++counters_.eventsNotRecorded;
-    return;
-  }
-  events_.push_back(FaultEvent{now(), busTime_s(), kind, dir, rule, f, std::move(detail)});
+  appendEvent(FaultEvent{now(), busTime_s(), kind, dir, rule, f, std::move(detail)});
 }
 
 void FaultyBus::observeSync(const CanFrame& f) {
@@ -238,15 +302,11 @@ tl::expected<void, t::BusError> FaultyBus::emitBabble() {
       st.babbling = true;
       st.babbleStart_ns = now();
       st.babbleEmitted = 0;
-      if (events_.size() < options_.maxEvents) {
-        events_.push_back(FaultEvent{now(), busTime_s(), FaultKind::Babble, r.direction, i, f, "babble start"});
-      }
+      appendEvent(FaultEvent{now(), busTime_s(), FaultKind::Babble, r.direction, i, f, "babble start"});
     } else if (!on && st.babbling) {
       st.babbling = false;
-      if (events_.size() < options_.maxEvents) {
-        events_.push_back(FaultEvent{now(), busTime_s(), FaultKind::Babble, r.direction, i, f,
-                                     "babble stop after " + std::to_string(st.babbleEmitted) + " frames"});
-      }
+      appendEvent(FaultEvent{now(), busTime_s(), FaultKind::Babble, r.direction, i, f,
+                             "babble stop after " + std::to_string(st.babbleEmitted) + " frames"});
     }
     if (!st.babbling) continue;
     const double elapsed_s = static_cast<double>(now() - st.babbleStart_ns) * 1e-9;
@@ -343,34 +403,10 @@ FaultCounters FaultyBus::faultCounters() const { return counters_; }
 tl::expected<void, std::string> FaultyBus::writeEventLog(const std::filesystem::path& path) const {
   std::ofstream os(path);
   if (!os) return tl::make_unexpected("cannot write the fault event log " + path.string());
-  const std::string ext = path.extension().string();
-  const bool json = ext == ".json" || ext == ".jsonl";
-  char idbuf[16];
-  if (!json) os << "t_clock_s,t_bus_s,kind,direction,rule,id,dlc,data,detail\n";
-  for (const auto& e : events_) {
-    std::snprintf(idbuf, sizeof idbuf, "0x%03X", e.frame.id);
-    char tb[64];
-    std::snprintf(tb, sizeof tb, "%.9f,%.3f", static_cast<double>(e.clock_ns) * 1e-9, e.busTime_s);
-    if (json) {
-      char t0[32], t1[32];
-      std::snprintf(t0, sizeof t0, "%.9f", static_cast<double>(e.clock_ns) * 1e-9);
-      std::snprintf(t1, sizeof t1, "%.3f", e.busTime_s);
-      os << "{\"t_clock_s\":" << t0 << ",\"t_bus_s\":" << t1 << ",\"kind\":\"" << toString(e.kind)
-         << "\",\"direction\":\"" << toString(e.direction) << "\",\"rule\":" << e.rule << ",\"id\":\"" << idbuf
-         << "\",\"error\":" << (e.frame.error ? "true" : "false") << ",\"dlc\":" << unsigned(e.frame.dlc)
-         << ",\"data\":\"" << hex(e.frame) << "\",\"detail\":\"" << e.detail << "\"}\n";
-    } else {
-      os << tb << ',' << toString(e.kind) << ',' << toString(e.direction) << ',' << e.rule << ',' << idbuf
-         << (e.frame.error ? "E" : "") << ',' << unsigned(e.frame.dlc) << ',' << hex(e.frame) << ',' << e.detail << '\n';
-    }
-  }
-  if (counters_.eventsNotRecorded > 0) {
-    if (json) {
-      os << "{\"events_not_recorded\":" << counters_.eventsNotRecorded << "}\n";
-    } else {
-      os << "# " << counters_.eventsNotRecorded << " further events counted but not recorded\n";
-    }
-  }
+  const bool json = isJsonLog(path);
+  writeEventHeader(os, json);
+  for (const auto& e : events_) writeEventLine(os, e, json);
+  writeEventTrailer(os, json, counters_.eventsNotRecorded);
   if (!os) return tl::make_unexpected("write error on the fault event log " + path.string());
   return {};
 }

@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <deque>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <memory>
 #include <string>
@@ -55,7 +56,11 @@ struct FaultyBusOptions {
   std::size_t maxEvents = 1'000'000;
   std::size_t maxBabblePerCall = 4096;       // bounds the work one call does catching up a flood
   std::string name;                          // in uri(): "faults(<name>)+<inner uri>"
-  std::filesystem::path eventLog;            // written when the decorator is destroyed (empty: not written)
+  // The event log (empty: not written). Streamed: the header at construction, each event as it is
+  // recorded, flushed at least every eventLogFlushPeriod_ns of the steady clock and when the decorator
+  // is destroyed, so a process killed mid-run (SIGKILL) leaves all but its last ~100 ms of events.
+  std::filesystem::path eventLog;
+  std::int64_t eventLogFlushPeriod_ns = 100'000'000;
 };
 
 class FaultyBus final : public transport::Bus {
@@ -99,6 +104,7 @@ class FaultyBus final : public transport::Bus {
   // Applies the rules of `dir` to f; appends the frames to pass on (now) to `out`, holds others.
   void apply(Direction dir, const CanFrame& f, std::int64_t timestamp_ns, std::vector<transport::ReceivedFrame>& out);
   void record(FaultKind kind, Direction dir, std::size_t rule, const CanFrame& f, std::string detail);
+  void appendEvent(FaultEvent e);  // bounded by maxEvents; streamed to the event log when it is open
   void observeSync(const CanFrame& f);
   tl::expected<void, transport::BusError> flushSend();
   tl::expected<void, transport::BusError> emitBabble();
@@ -117,6 +123,9 @@ class FaultyBus final : public transport::Bus {
   std::uint64_t order_ = 0;
   FaultCounters counters_{};
   std::vector<FaultEvent> events_;
+  std::unique_ptr<std::ofstream> eventStream_;  // the streamed event log (null: not open)
+  bool eventStreamJson_ = false;
+  std::int64_t eventStreamFlushed_ns_ = 0;
 };
 
 // One-call entry point for the processes: returns `bus` unchanged when the plan is empty, else wrapped.
