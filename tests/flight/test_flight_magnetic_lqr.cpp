@@ -295,6 +295,38 @@ TEST(FlightMagneticLqr, PegasusInItsOrbitalFrameStaysWithin10DegWithTheGravityGr
   EXPECT_LT(with.meanAxisDeg, without.meanAxisDeg);
 }
 
+// The per-axis dipole weight R_ii = r (m_mean / m_max,i)^2: a coil 10x weaker than the others is asked
+// for less, and a limit of zero gives finite gains that leave that coil (almost) unused. The weights
+// hold in the target frame, like the whole linear plan, so this is checked at B = T (an error of
+// 10 deg already rotates part of the strong coils' dipole onto body x).
+TEST(FlightMagneticLqr, DipoleWeightsFollowTheCoilLimits) {
+  const auto maxAbsDipole = [](const Vec3& limits) {
+    Rig rig;
+    ControlParameters p;
+    MagneticLqr lqr;
+    Vec3 peak = Vec3::Zero();
+    const Quat q_TB = Quat::identity();  // rate error only
+    for (int k = 0; k < 3000; ++k) {  // 300 s: the first table and ~4 minutes of gains
+      const double t = k * kPeriod_s;
+      rig.at(t);
+      lqr.advance(rig.day, rig.frac0 + t / 86400.0, kPeriod_s, rig.eph, Quat::identity(), p, limits);
+      if (!lqr.ready(rig.timeline(t))) continue;
+      const Vec3 m = lqr.dipole_B(rig.timeline(t), q_TB, Vec3(1e-3, 1e-3, -1e-3));
+      EXPECT_TRUE(m.allFinite());
+      peak = peak.cwiseMax(m.cwiseAbs());
+    }
+    EXPECT_EQ(lqr.counters().predictionFailures, 0U);
+    return peak;
+  };
+  const Vec3 equal = maxAbsDipole(Vec3(0.3, 0.3, 0.3));
+  const Vec3 weakX = maxAbsDipole(Vec3(0.03, 0.3, 0.3));
+  const Vec3 noX = maxAbsDipole(Vec3(0.0, 0.3, 0.3));
+  ASSERT_GT(equal.x(), 0.0);
+  EXPECT_LT(weakX.x(), 0.3 * equal.x());
+  EXPECT_LT(noX.x(), 1e-3 * equal.x());
+  EXPECT_GT(noX.y(), 0.0);
+}
+
 TEST(FlightMagneticLqr, ParametersThatStarveTheTablesAreRejected) {
   FlightParameters fp;
   EXPECT_TRUE(validate(fp).has_value());

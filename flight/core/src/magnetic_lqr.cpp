@@ -42,8 +42,10 @@ void MagneticLqr::startSweep(double day, double frac, double period, const Quat&
   // Bryson's rule per axis (inputs normalised by their limits), keeping the mean weight: Pegasus's x
   // coil (0.04 A m^2) is 3.4 times weaker than its y and z (table 4.6); an equal weight planned x
   // dipoles that the eq. 83 scaling then cut, and the whole plan with them (docs/flight.md).
-  const double mMean = maxDipole_Am2.mean();
-  R_ = (maxDipole_Am2.cwiseInverse() * mMean).cwiseAbs2().asDiagonal();
+  // A limit of zero (an actuation window of zero) gets a very large finite weight, never 1/0.
+  const Vec3 mMax = maxDipole_Am2.cwiseAbs().cwiseMax(1e-6);
+  const double mMean = mMax.mean();
+  R_ = (mMax.cwiseInverse() * mMean).cwiseAbs2().asDiagonal();
   R_ *= p.lqrDipoleWeight;
   inertia_ = p.inertiaDiag_kgm2;
   orbitDynamics_ = p.lqrOrbitDynamics;
