@@ -77,6 +77,14 @@ TEST(FlightMagneticLqr, FirstTableIsReadyAtItsStartAndTablesKeepComing) {
     }
   }
   EXPECT_NEAR(firstReady, lead_s, kPeriod_s + 1e-9);
+  // A cycle time a rounding error before the active table's start still has a gain (the flight core's
+  // cycle time and the sweep's start are rounded differently; pegasus-tipoff lost one cycle per ~37
+  // sweeps to that), and the gain there is the table's first one.
+  const LqrGainTable& table = lqr.activeTable();
+  ASSERT_TRUE(table.valid);
+  EXPECT_TRUE(lqr.ready(table.t0_s - 1e-7));
+  EXPECT_EQ((lqr.gain(table.t0_s - 1e-7) - table.gains[0]).norm(), 0.0);
+  EXPECT_FALSE(lqr.ready(table.t0_s - 0.01));
   // 600 s with one table every lead_s.
   EXPECT_GE(lqr.counters().sweepsCompleted, static_cast<std::uint32_t>(600.0 / lead_s) - 1);
   EXPECT_EQ(lqr.counters().predictionFailures, 0U);

@@ -64,6 +64,12 @@ void writeStats(const std::string& path, const w::Executive& e, const adcs::prot
   out << fmt::format("  \"mag_gated\": {},\n", fc.magGated);
   out << fmt::format("  \"sun_gated\": {},\n", fc.sunGated);
   out << fmt::format("  \"dipole_saturated_cycles\": {},\n", fc.dipoleSaturatedCycles);
+  // The magnetic LQR (docs/flight.md "Magnetic LQR"): Nominal cycles without a gain table or above its
+  // rate limit (both on rate damping), tables computed, sweeps abandoned for want of a prediction.
+  out << fmt::format("  \"lqr_fallback_cycles\": {},\n", fc.lqrFallbackCycles);
+  out << fmt::format("  \"lqr_rate_limit_cycles\": {},\n", fc.lqrRateLimitCycles);
+  out << fmt::format("  \"lqr_sweeps\": {},\n", fc.lqrSweeps);
+  out << fmt::format("  \"lqr_prediction_failures\": {},\n", fc.lqrPredictionFailures);
   out << fmt::format("  \"bus_sent\": {},\n", bc.sent);
   out << fmt::format("  \"bus_received\": {},\n", bc.received);
   out << fmt::format("  \"bus_dropped\": {},\n", bc.dropped);

@@ -1,5 +1,6 @@
 #include "adcs/flight/magnetic_lqr.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/LU>
@@ -145,15 +146,23 @@ void MagneticLqr::advance(double day, double frac, double period, const OnboardE
   }
 }
 
+namespace {
+// The caller's cycle time and the table start come from the same instant through two roundings (the
+// flight core adds the time since epoch in seconds, the sweep in days), so a table swapped in "now"
+// could start 1e-7 s after the cycle that asks for it: one fallback cycle every ~37 sweeps (seen in
+// pegasus-tipoff). A microsecond of tolerance, with the index clamped to the table.
+constexpr double kTableStartTolerance_s = 1e-6;
+}  // namespace
+
 bool MagneticLqr::ready(double t) const noexcept {
   if (!active_.valid) return false;
-  const double k = (t - active_.t0_s) / active_.step_s;
+  const double k = (t - active_.t0_s + kTableStartTolerance_s) / active_.step_s;
   return k >= 0.0 && k < kStoredGains - 1;
 }
 
 LqrGain MagneticLqr::gain(double t) const noexcept {
   if (!ready(t)) return LqrGain::Zero();
-  const double k = (t - active_.t0_s) / active_.step_s;
+  const double k = std::max(0.0, (t - active_.t0_s) / active_.step_s);
   const int i = static_cast<int>(std::floor(k));
   const double f = k - i;
   const auto& g = active_.gains;
