@@ -43,6 +43,22 @@ struct Rig {
   double frac0{0.0};
 };
 
+// One control cycle of the closed-loop tests: the error of q_BI against the target q_TO relative to the
+// orbit frame `of`, the sweep's background work, and the saturated LQR dipole (zero until a table).
+struct LqrCycle {
+  Quat q_TB;
+  Vec3 m_B;
+};
+LqrCycle lqrCycle(MagneticLqr& lqr, const Rig& rig, double t, const OrbitFrameState& of, const Quat& q_TO,
+                  const Quat& q_BI, const Vec3& w_B, const ControlParameters& p, const ActuatorParameters& a,
+                  const Vec3& limits_Am2) {
+  LqrCycle c{errorQuaternion(q_BI, multiply(q_TO, of.q_OI)), Vec3::Zero()};
+  const Vec3 w_BT_B = w_B - rotate(q_BI, of.omega_OI_I);
+  lqr.advance(rig.day, rig.frac0 + t / 86400.0, kPeriod_s, rig.eph, q_TO, p, limits_Am2);
+  if (lqr.ready(rig.timeline(t))) c.m_B = saturateDipole(lqr.dipole_B(rig.timeline(t), c.q_TB, w_BT_B), a).dipole_B_Am2;
+  return c;
+}
+
 TEST(FlightMagneticLqr, PredictionEqualsTheCycleEphemerisAtTheSameTime) {
   Rig rig;
   EXPECT_FALSE(rig.eph.predict(rig.day, rig.frac0).has_value());  // no coefficients before a full evaluation
@@ -161,11 +177,7 @@ TEST(FlightMagneticLqr, ClosedLoopConvergesFrom20DegAgainstTheResidualDipole) {
     const double t = k * kPeriod_s;
     const EphemerisState& s = rig.at(t);
     const OrbitFrameState of = jnanamOrbitFrame(s.r_I_m, s.v_I_mps);
-    const Quat q_TB = errorQuaternion(q_BI, of.q_OI);
-    const Vec3 w_BT_B = w_B - rotate(q_BI, of.omega_OI_I);
-    lqr.advance(rig.day, rig.frac0 + t / 86400.0, kPeriod_s, rig.eph, Quat::identity(), p);
-    Vec3 m = Vec3::Zero();
-    if (lqr.ready(rig.timeline(t))) m = saturateDipole(lqr.dipole_B(rig.timeline(t), q_TB, w_BT_B), a).dipole_B_Am2;
+    const auto [q_TB, m] = lqrCycle(lqr, rig, t, of, Quat::identity(), q_BI, w_B, p, a, Vec3::Ones());
     const double decay = std::exp(-kPeriod_s / tau);
     for (int i = 0; i < 3; ++i) {
       mVar[i] = mVar[i] * decay + bound[i] / 3.0 * std::sqrt(1.0 - decay * decay) * n01(rng);
@@ -218,7 +230,7 @@ TEST(FlightMagneticLqr, ErrorDynamicsHaveTheTextbookGravityGradientLibrationFreq
 
   // Pegasus's inertia (eq. 4.1) with its long axis along track (thesis frame: body x = roll): pitch is
   // gravity-gradient unstable (J1 < J3), one real eigenvalue pair +-w0 sqrt(3 (J3 - J1) / J2).
-  const Mat3 R_TO_pegasus = (Mat3() << 0, 0, 1, 0, -1, 0, 1, 0, 0).finished();  // T: x along track, z nadir
+  const Mat3 R_TO_pegasus = toDcm(pegasusFromJnanamOrbitFrame());  // T: x along track, z nadir
   const Eigen::Matrix<double, 6, 6> ap = lqrErrorDynamics(Vec3(2.7e-3, 8.3e-3, 8.3e-3), R_TO_pegasus, w0, true);
   Eigen::EigenSolver<Eigen::Matrix<double, 6, 6>> esp(ap);
   double maxReal = 0.0;
@@ -266,12 +278,7 @@ PegasusLoopResult pegasusLoop(bool orbitDynamics) {
     const double t = k * kPeriod_s;
     const EphemerisState& s = rig.at(t);
     const OrbitFrameState of = jnanamOrbitFrame(s.r_I_m, s.v_I_mps);
-    const Quat q_TI = multiply(q_TO, of.q_OI);
-    const Quat q_TB = errorQuaternion(q_BI, q_TI);
-    const Vec3 w_BT_B = w_B - rotate(q_BI, of.omega_OI_I);
-    lqr.advance(rig.day, rig.frac0 + t / 86400.0, kPeriod_s, rig.eph, q_TO, p, a.maxDipole_Am2);
-    Vec3 m = Vec3::Zero();
-    if (lqr.ready(rig.timeline(t))) m = saturateDipole(lqr.dipole_B(rig.timeline(t), q_TB, w_BT_B), a).dipole_B_Am2;
+    const auto [q_TB, m] = lqrCycle(lqr, rig, t, of, q_TO, q_BI, w_B, p, a, a.maxDipole_Am2);
     const Vec3 b_B = rotate(q_BI, s.magField_I_T);
     const double rn = s.r_I_m.norm();
     const Vec3 rHat_B = rotate(q_BI, Vec3(s.r_I_m / rn));

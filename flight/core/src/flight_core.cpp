@@ -133,8 +133,7 @@ void FlightCoreImpl::runEstimator(const ProcessedSensors& s, const EphemerisStat
     // Pegasus sec. 3.2 "Earth's shadow": estimator switched off; q_hat = q_OI (the desired attitude of
     // eq. 2.18, so in the nadir frame the guidance flies), bias and P held.
     const OrbitFrameState o = jnanamOrbitFrame(eph.r_I_m, eph.v_I_mps);
-    const bool pegasusFrame = params_.guidance.nadirFrame == NadirFrame::Pegasus;
-    if (o.ok) mekf_.setAttitude(pegasusFrame ? multiply(pegasusFromJnanamOrbitFrame(), o.q_OI) : o.q_OI);
+    if (o.ok) mekf_.setAttitude(nadirAttitude(o.q_OI, params_.guidance.nadirFrame));
     out_.estimatorState = EstimatorState::Holding;
     return;
   }

@@ -29,9 +29,16 @@ OrbitFrameState jnanamOrbitFrame(const Vec3& r, const Vec3& v) noexcept {
 Quat pegasusFromJnanamOrbitFrame() noexcept {
   // Rows: the Pegasus frame's axes in the JNANAM orbit frame (X nadir, Y orbit normal, Z along track):
   // x along track = Z, y = z x x = nadir x along track = -orbit normal = -Y, z nadir = X.
-  Mat3 dcm;
-  dcm << 0.0, 0.0, 1.0, 0.0, -1.0, 0.0, 1.0, 0.0, 0.0;
-  return fromDcm(dcm);
+  static const Quat q_PO = [] {
+    Mat3 dcm;
+    dcm << 0.0, 0.0, 1.0, 0.0, -1.0, 0.0, 1.0, 0.0, 0.0;
+    return fromDcm(dcm);
+  }();
+  return q_PO;
+}
+
+Quat nadirAttitude(const Quat& q_OI, NadirFrame frame) noexcept {
+  return frame == NadirFrame::Pegasus ? multiply(pegasusFromJnanamOrbitFrame(), q_OI) : q_OI;
 }
 
 bool alignedFrame(const Vec3& a_B, const Vec3& los_I, const Vec3& c_B, const Vec3& d_I, Quat& q_TI) noexcept {
@@ -64,8 +71,7 @@ TargetAttitude Guidance::update(const ProfileCommand& cmd, const EphemerisState&
   Profile effective = cmd.profile;
   switch (cmd.profile) {
     case Profile::Nadir:
-      t.q_TI = o.q_OI;  // N-01: q_desired = [1, 0, 0, 0] relative to O (eq. 29)
-      if (p.nadirFrame == NadirFrame::Pegasus) t.q_TI = multiply(pegasusFromJnanamOrbitFrame(), o.q_OI);
+      t.q_TI = nadirAttitude(o.q_OI, p.nadirFrame);  // N-01: q_desired = [1, 0, 0, 0] relative to O (eq. 29)
       break;
     case Profile::OffNadir: {
       // ADC-6: T = O rotated by pitch about Y_O then roll about Z_O, total angle limited to 25 deg.

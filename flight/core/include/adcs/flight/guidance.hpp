@@ -20,6 +20,10 @@ OrbitFrameState jnanamOrbitFrame(const Vec3& r_I, const Vec3& v_I) noexcept;
 /// q_PO: the Pegasus orbital frame (x along track, z nadir; Pegasus sec. 2) relative to the JNANAM one.
 Quat pegasusFromJnanamOrbitFrame() noexcept;
 
+/// The N-01 nadir attitude q_TI for the JNANAM orbit frame q_OI in the convention `frame`
+/// (guidance.nadirFrame).
+Quat nadirAttitude(const Quat& q_OI, NadirFrame frame) noexcept;
+
 struct TargetAttitude {
   bool ok{false};
   Quat q_TI{};
