@@ -325,6 +325,28 @@ def metrics_table(metrics):
     return out
 
 
+def aid_sources_table(metrics):
+    """The attitude filter's measurement updates from fsw.json (docs/flight.md "Aid-source status"), when there."""
+    fsw = metrics.get("fsw") if isinstance(metrics, dict) else None
+    aid = fsw.get("aid_sources") if isinstance(fsw, dict) else None
+    if not isinstance(aid, dict) or not aid:
+        return ""
+    rows = []
+    for name, a in aid.items():
+        if not isinstance(a, dict):
+            continue
+        tested, rejected = a.get("tested", 0), a.get("rejected", 0)
+        share = f"{100.0 * rejected / tested:.2f} %" if tested else "-"
+        mean = a.get("test_ratio_mean")
+        cells = [str(tested), str(rejected), share, "-" if mean is None else f"{mean:.4g}",
+                 f"{a.get('test_ratio_max', 0.0):.4g}"]
+        rows.append(f"<tr><th>{html.escape(name)}</th>" + "".join(f"<td>{html.escape(c)}</td>" for c in cells) + "</tr>")
+    return ("<h2>Estimator aid sources</h2>\n<p>Measurement updates of the attitude filter (fsw.json): test ratio = "
+            "normalised innovation squared / gate; above 1 the update is rejected.</p>\n<table class='m'><tr><th>source"
+            "</th><th>updates</th><th>rejected</th><th>rejected share</th><th>mean test ratio</th><th>max test ratio</th>"
+            "</tr>" + "".join(rows) + "</table>\n")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--run", required=True, help="run directory")
@@ -375,7 +397,7 @@ def main():
             "<p>Files: <a href='scenario.toml'>scenario.toml</a>, " + copies + "<a href='truth.csv'>truth.csv</a>, "
             "<a href='bus.log'>bus.log</a> (candump -L), <a href='metrics.json'>metrics.json</a>, "
             "<a href='metrics/'>metrics/*.csv</a>. Grey bands: eclipse (sun fraction &lt; 0.5).</p>",
-            "<h2>Metrics</h2>", metrics_table(metrics), "<h2>Figures</h2>"]
+            "<h2>Metrics</h2>", metrics_table(metrics), aid_sources_table(metrics), "<h2>Figures</h2>"]
     for name, title in drawn:
         body.append(f"<figure><img src='figures/{name}.png' alt='{html.escape(title)}' width='1000'>"
                     f"<figcaption>{html.escape(title)}</figcaption></figure>")

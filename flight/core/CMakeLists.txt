@@ -5,16 +5,26 @@ set(ADCS_FLIGHT_CORE_SOURCES
   src/attitude.cpp
   src/control.cpp
   src/detumbling.cpp
+  src/attitude_determination.cpp
+  src/control_stage.cpp
+  src/cycle_time.cpp
   src/ephemeris.cpp
+  src/ephemeris_stage.cpp
+  src/estimator_policy.cpp
   src/flight_core.cpp
   src/guidance.cpp
+  src/guidance_stage.cpp
   src/magnetic_lqr.cpp
   src/gyro_thermal.cpp
   src/mekf.cpp
   src/mode_manager.cpp
+  src/mode_stage.cpp
   src/parameter_table.cpp
   src/residual_dipole.cpp
   src/sensor_processing.cpp
+  src/sensor_stage.cpp
+  src/sun_model.cpp
+  src/telemetry.cpp
   src/wahba.cpp
 )
 add_library(adcs_flight_core STATIC ${ADCS_FLIGHT_CORE_SOURCES})

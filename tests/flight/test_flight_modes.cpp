@@ -13,7 +13,7 @@ namespace {
 
 ModeInputs healthy() {
   ModeInputs in;
-  in.dt = 0.1;
+  in.dt_s = 0.1;
   in.batteryUsable = true;
   in.stateOfCharge = 0.8;
   in.detumbleDiagnosticsOk = true;
@@ -92,7 +92,7 @@ TEST(FlightModes, TableOfTransitions) {
     ModeManager m(c.from);
     ModeInputs in = healthy();
     c.edit(in);
-    const int cycles = static_cast<int>(std::lround(c.duration_s / in.dt));
+    const int cycles = static_cast<int>(std::lround(c.duration_s / in.dt_s));
     Mode got = c.from;
     for (int k = 0; k < cycles; ++k) {
       got = m.update(in, p);
@@ -237,7 +237,7 @@ TEST(FlightModes, SequencesOfMissingMeasurementsAndRecovery) {
     for (const auto& ph : c.phases) {
       ModeInputs in = healthy();
       ph.edit(in);
-      const int cycles = static_cast<int>(std::lround(ph.duration_s / in.dt));
+      const int cycles = static_cast<int>(std::lround(ph.duration_s / in.dt_s));
       for (int k = 0; k < cycles; ++k) m.update(in, p);
     }
     EXPECT_EQ(static_cast<int>(m.mode()), static_cast<int>(c.expected)) << c.name;

@@ -1,7 +1,12 @@
 // Parameter table: stable IDs, ranges, typed errors naming the field, and the shipped config file.
 #include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
 #include <set>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <toml++/toml.h>
@@ -137,4 +142,50 @@ TEST(FlightParameters, ShippedConfigFileUsesValidNamesAndEqualsDefaults) {
   EXPECT_TRUE(validate(p).has_value());
   const FlightParameters d;
   for (const auto& e : parameterTable()) EXPECT_DOUBLE_EQ(e.get(p), e.get(d)) << e.name;
+}
+
+// docs/flight.md "Parameters" lists every entry of the table with its ID, name, unit, kind, range and
+// default, and nothing else (values compared to 5 significant digits, as the doc prints them).
+TEST(FlightParameters, DocsTableMatchesTheCode) {
+  std::ifstream doc(ADCS_FLIGHT_CONFIG_DIR "/../../docs/flight.md");
+  ASSERT_TRUE(doc.good());
+  std::map<std::string, std::vector<std::string>> rows;  // "0x0101" -> cells
+  for (std::string line; std::getline(doc, line);) {
+    if (line.rfind("| 0x", 0) != 0) continue;
+    std::vector<std::string> cells;
+    std::stringstream ss(line.substr(1));
+    for (std::string c; std::getline(ss, c, '|');) {
+      const auto a = c.find_first_not_of(' '), b = c.find_last_not_of(' ');
+      cells.push_back(a == std::string::npos ? "" : c.substr(a, b - a + 1));
+    }
+    if (cells.size() >= 7) rows[cells[0]] = cells;
+  }
+  const FlightParameters d;
+  const auto close = [](const std::string& text, double v) {
+    const double x = std::stod(text);
+    return std::abs(x - v) <= 5e-5 * std::max(std::abs(v), 1e-300) || x == v;
+  };
+  std::set<std::string> seen;
+  for (const auto& e : parameterTable()) {
+    char id[8];
+    std::snprintf(id, sizeof id, "0x%04X", e.id);
+    seen.insert(id);
+    const auto it = rows.find(id);
+    ASSERT_NE(it, rows.end()) << id << " " << e.name << " is not in docs/flight.md";
+    const auto& c = it->second;
+    std::string quoted(1, '`');  // (not "`" + name: GCC 12 warns -Wrestrict on that)
+    quoted.append(e.name).push_back('`');
+    EXPECT_EQ(c[1], quoted) << id;
+    EXPECT_EQ(c[2], std::string(e.unit)) << id;
+    const char* kind = e.kind == ParamKind::Real ? "real" : e.kind == ParamKind::Integer ? "int" : "bool";
+    EXPECT_EQ(c[3], kind) << id;
+    EXPECT_TRUE(close(c[4], e.min)) << id << " min " << c[4];
+    EXPECT_TRUE(close(c[5], e.max)) << id << " max " << c[5];
+    EXPECT_TRUE(close(c[6], e.get(d))) << id << " default " << c[6];
+  }
+  for (const auto& [id, cells] : rows) {
+    if (cells[1].rfind("`", 0) == 0 && cells[1].find('.') != std::string::npos && cells.size() == 7) {
+      EXPECT_TRUE(seen.count(id)) << id << " is documented but not in the table";
+    }
+  }
 }

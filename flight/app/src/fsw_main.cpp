@@ -35,6 +35,14 @@ std::int64_t monotonicNow_ns() {
   return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
 }
 
+// One aid source's summary (docs/flight.md "Aid-source status"): updates tried, rejected, and the mean
+// and largest test ratio (NIS / estimator.gateChi2); the mean is null before the first update.
+std::string aidSourceJson(const f::AidSourceSummary& a) {
+  const std::string mean = a.tested > 0 ? fmt::format("{:.6g}", a.testRatioSum / static_cast<double>(a.tested)) : "null";
+  return fmt::format(R"({{"tested": {}, "rejected": {}, "test_ratio_mean": {}, "test_ratio_max": {:.6g}}})", a.tested,
+                     a.rejected, mean, a.testRatioMax);
+}
+
 void writeStats(const std::string& path, const w::Executive& e, const adcs::protocol::ProcessBus& bus, double wall_s) {
   if (path.empty()) return;
   std::ofstream out(path);
@@ -70,6 +78,9 @@ void writeStats(const std::string& path, const w::Executive& e, const adcs::prot
   out << fmt::format("  \"lqr_rate_limit_cycles\": {},\n", fc.lqrRateLimitCycles);
   out << fmt::format("  \"lqr_sweeps\": {},\n", fc.lqrSweeps);
   out << fmt::format("  \"lqr_prediction_failures\": {},\n", fc.lqrPredictionFailures);
+  const auto& o = e.core().outputs();
+  out << fmt::format("  \"aid_sources\": {{\"magnetometer\": {}, \"sun\": {}}},\n", aidSourceJson(o.magAidSummary),
+                     aidSourceJson(o.sunAidSummary));
   out << fmt::format("  \"bus_sent\": {},\n", bc.sent);
   out << fmt::format("  \"bus_received\": {},\n", bc.received);
   out << fmt::format("  \"bus_dropped\": {},\n", bc.dropped);

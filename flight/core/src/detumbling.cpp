@@ -11,9 +11,9 @@ Vec3 rateFromBdot(const Vec3& b_B, const Vec3& bdot_B) noexcept {
   return skew(b_B) * (-bdot_B) / b2;
 }
 
-bool BdotEstimator::update(const Vec3& b, double dt, double bdotTau_s, double rateTau_s) noexcept {
-  // A gap of more than 1 s (missed cycles, time set) restarts the difference: eq. 32 assumes 0.1 s.
-  if (!havePrevious_ || !(dt > 0.0) || dt > 1.0) {
+bool BdotEstimator::update(const Vec3& b, double dt, double bdotTau_s, double rateTau_s, double maxGap_s) noexcept {
+  // A gap of more than maxGap_s (missed cycles, time set) restarts the difference: eq. 32 assumes 0.1 s.
+  if (!havePrevious_ || !(dt > 0.0) || dt > maxGap_s) {
     previous_ = b;
     havePrevious_ = true;
     haveFiltered_ = false;

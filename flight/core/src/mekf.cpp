@@ -102,6 +102,8 @@ UpdateResult Mekf::updateGeneric(const Vec3& z, const Vec3& h, const Mat36& H, d
   const Vec3 y = z - h;  // eq. 27
   const Mat3 R = sigma * sigma * Mat3::Identity();
   const Mat3 S = H * P_ * H.transpose() + R;
+  r.innovation = y;
+  r.innovationVariance = S.diagonal();
   Eigen::FullPivLU<Mat3> lu(S);
   if (!lu.isInvertible()) return r;
   const Mat3 Sinv = lu.inverse();

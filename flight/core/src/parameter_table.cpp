@@ -56,6 +56,8 @@ const std::array kTable = {
     ADCS_REAL(0x0109, "mode.standbyToDetumbleDwell", "s", 0.0, 600.0, mode.standbyToDetumbleDwell_s),
     ADCS_BOOL(0x010A, "mode.autoDetumbleFromStandby", mode.autoDetumbleFromStandby),
     ADCS_BOOL(0x010B, "mode.startInDetumbling", mode.startInDetumbling),
+    ADCS_INT(0x010C, "mode.autoRecoveryLimit", 0.0, 100.0, mode.autoRecoveryLimit),
+    ADCS_REAL(0x010D, "mode.autoRecoveryForget", "s", 0.0, 86400.0, mode.autoRecoveryForget_s),
     // 0x02 sensor processing
     ADCS_VEC(0x0201, "sensor.magOffset", "T", -2e-3, 2e-3, sensor.magOffset_T),
     ADCS_VEC(0x0204, "sensor.magScale", "-", 0.5, 2.0, sensor.magScale),
@@ -69,6 +71,8 @@ const std::array kTable = {
     ADCS_REAL(0x0221, "sensor.magMaxNorm", "T", 1e-6, 1e-2, sensor.magMaxNorm_T),
     ADCS_REAL(0x0222, "sensor.gyroMaxRate", "rad/s", 0.1, 100.0, sensor.gyroMaxRate_radps),
     ADCS_BOOL(0x0223, "sensor.useMedian", sensor.useMedian),
+    ADCS_REAL(0x0224, "sensor.gyroSaturationFraction", "-", 0.5, 1.0, sensor.gyroSaturationFraction),
+    ADCS_REAL(0x0225, "sensor.gnssMinRadius", "m", 0.0, 1e8, sensor.gnssMinRadius_m),
     ADCS_ARR6(0x0230, "sensor.cssScale", "-", 0.1, 10.0, sensor.cssScale),
     ADCS_ARR6(0x0236, "sensor.cssDarkCurrent", "A", -1.0, 1.0, sensor.cssDarkCurrent_A),
     ADCS_REAL(0x023C, "sensor.cssFullSunCurrent", "A", 1e-9, 10.0, sensor.cssFullSunCurrent_A),
@@ -85,6 +89,7 @@ const std::array kTable = {
     ADCS_REAL(0x0403, "detumble.bdotFilterTimeConstant", "s", 0.0, 100.0, detumble.bdotFilterTimeConstant_s),
     ADCS_REAL(0x0404, "detumble.rateFilterTimeConstant", "s", 0.0, 1000.0, detumble.rateFilterTimeConstant_s),
     ADCS_REAL(0x0405, "detumble.gyroGain", "N m s", 0.0, 1.0, detumble.gyroGain_Nms),
+    ADCS_REAL(0x0406, "detumble.bdotMaxGap", "s", 0.0, 100.0, detumble.bdotMaxGap_s),
     // 0x05 attitude determination
     ADCS_ENUM(0x0501, "estimator.variant", 0.0, 1.0, estimator.variant, EstimatorVariant),
     ADCS_ENUM(0x0502, "estimator.discretisation", 0.0, 1.0, estimator.discretisation, Discretisation),
@@ -115,6 +120,11 @@ const std::array kTable = {
     ADCS_REAL(0x051B, "estimator.thermalMinSpan", "K", 0.1, 100.0, estimator.thermal.minSpan_K),
     ADCS_REAL(0x051C, "estimator.rejectInflateSigma", "rad", 0.0, 3.2, estimator.rejectInflateSigma_rad),
     ADCS_INT(0x051D, "estimator.sunRejectResetCount", 1.0, 100000.0, estimator.sunRejectResetCount),
+    ADCS_REAL(0x051E, "estimator.wahbaSpacing", "s", 0.0, 600.0, estimator.wahbaSpacing_s),
+    ADCS_REAL(0x051F, "estimator.wahbaMagWeight", "-", 1e-6, 1e6, estimator.wahbaMagWeight),
+    ADCS_REAL(0x0520, "estimator.wahbaSunWeight", "-", 1e-6, 1e6, estimator.wahbaSunWeight),
+    ADCS_REAL(0x0521, "estimator.gyroGapBridge", "s", 0.0, 60.0, estimator.gyroGapBridge_s),
+    ADCS_REAL(0x0522, "estimator.convergedSigma", "rad", 1e-6, 4.0, estimator.convergedSigma_rad),
     // 0x06 control
     ADCS_ENUM(0x0601, "control.law", 0.0, 2.0, control.law, AttitudeLaw),
     ADCS_VEC(0x0602, "control.kp", "N m", 0.0, 1.0, control.kp),
@@ -152,10 +162,15 @@ const std::array kTable = {
     ADCS_REAL(0x071B, "actuator.residualRandomWalk", "A m^2/sqrt(s)", 0.0, 1.0, actuator.residualEstimator.dipoleRandomWalk_Am2PerRtS),
     ADCS_REAL(0x071C, "actuator.residualInitSigma", "A m^2", 1e-6, 10.0, actuator.residualEstimator.initSigma_Am2),
     ADCS_REAL(0x071D, "actuator.residualMaxDipole", "A m^2", 1e-3, 10.0, actuator.residualEstimator.maxDipole_Am2),
+    ADCS_REAL(0x071E, "actuator.residualOutlierSigmas", "-", 1.0, 1e3, actuator.residualEstimator.outlierSigmas),
+    ADCS_REAL(0x071F, "actuator.residualBiasJumpSigmas", "-", 0.0, 1e6, actuator.residualEstimator.biasJumpSigmas),
     // 0x08 guidance
     ADCS_INT(0x0801, "guidance.sunRollPanelAxis", 0.0, 3.0, guidance.sunRollPanelAxis),
     ADCS_REAL(0x0802, "guidance.maxOffNadir", "rad", 0.0, 1.5707963267948966, guidance.maxOffNadir_rad),
     ADCS_ENUM(0x0803, "guidance.nadirFrame", 0.0, 1.0, guidance.nadirFrame, NadirFrame),
+    // 0x09 cycle time base
+    ADCS_REAL(0x0901, "time.maxGapPeriods", "-", 1.0, 1000.0, time.maxGapPeriods),
+    ADCS_REAL(0x0902, "time.maxGapMargin", "s", 0.0, 3600.0, time.maxGapMargin_s),
 };
 
 #undef ADCS_REAL

@@ -53,11 +53,11 @@ bool ResidualDipoleEstimator::update(const Vec3& omega_B, const Vec3& b_B, const
   P_ = F * P_ * F.transpose() + Q;
   w_ = wPred;
 
-  // Update with the gyro (H = [I 0]); a 5-sigma outlier is counted and skipped.
+  // Update with the gyro (H = [I 0]); an outlier (p.outlierSigmas, 5 sigma) is counted and skipped.
   const Vec3 y = omega_B - w_;
   const Mat3 S = P_.topLeftCorner<3, 3>() + Mat3::Identity() * r;
   const Mat3 Sinv = S.inverse();
-  if (y.dot(Sinv * y) > 25.0 * 3.0) {
+  if (y.dot(Sinv * y) > p.outlierSigmas * p.outlierSigmas * 3.0) {
     ++rejected_;
     rateValid_ = false;  // re-acquire the rate from the next sample; keep the dipole
   } else {

@@ -89,7 +89,7 @@ ProcessedSensors processSensors(const CycleInputs& in, const SensorParameters& p
       out.nanInInputs = true;
     } else {
       out.gyroSaturated = gyro.saturated[0] || gyro.saturated[1] || gyro.saturated[2] ||
-                          raw.cwiseAbs().maxCoeff() >= 0.999 * gyro.range_radps;
+                          raw.cwiseAbs().maxCoeff() >= p.gyroSaturationFraction * gyro.range_radps;
       Vec3 offset = p.gyroOffset_radps;
       if (in.temperature.status.usable() && std::isfinite(in.temperature.temperature_K)) {
         offset += p.gyroTempCoeff_radpsPerK * (in.temperature.temperature_K - p.gyroRefTemperature_K);
@@ -112,7 +112,7 @@ ProcessedSensors processSensors(const CycleInputs& in, const SensorParameters& p
     }
   }
   out.gnssUsable = in.gnss.status.usable() && in.gnss.r_E_m.allFinite() && in.gnss.v_E_mps.allFinite() &&
-                   in.gnss.r_E_m.norm() > 6.0e6;
+                   in.gnss.r_E_m.norm() > p.gnssMinRadius_m;
   out.batteryUsable = in.battery.status.usable() && std::isfinite(in.battery.stateOfCharge);
   return out;
 }

@@ -159,6 +159,26 @@ struct FaultCounters {
 
 enum class EstimatorState : std::uint8_t { Off = 0, Collecting = 1, Running = 2, Holding = 3 };
 
+/// One measurement update of the attitude filter in this cycle, after PX4's EKF aid-source status
+/// (estimator_aid_source3d: innovation, its variance, the test ratio, fused or rejected). The vectors
+/// are unit-vector differences in the body frame (small angles: ~rad per component).
+struct AidSourceStatus {
+  bool tested{false};    // an update was attempted this cycle
+  bool fused{false};     // it passed the innovation gate and was fused
+  bool rejected{false};  // attempted and not fused: gated, or no usable prediction / innovation covariance
+  Vec3 innovation_B{Vec3::Zero()};          // y = z - h (eq. 27)
+  Vec3 innovationVariance_B{Vec3::Zero()};  // diagonal of S = H P H^T + R
+  double testRatio{0.0};  // normalised innovation squared y^T S^-1 y / estimator.gateChi2 (> 1: gated)
+};
+
+/// Monotonic summary of one aid source since power-on or reset (fsw.json "aid_sources").
+struct AidSourceSummary {
+  std::uint32_t tested{0};
+  std::uint32_t rejected{0};
+  double testRatioSum{0.0};  // over the tested updates (mean = testRatioSum / tested)
+  double testRatioMax{0.0};
+};
+
 struct CycleOutputs {
   Mode mode{Mode::Standby};
   bool modeChanged{false};
@@ -185,6 +205,10 @@ struct CycleOutputs {
   Vec3 attitudeSigma_rad{Vec3::Zero()};   // sqrt of the MEKF attitude covariance diagonal
   Vec3 omegaBdot_B_radps{Vec3::Zero()};   // eq. 3 rate estimate (filtered), the Detumbling trigger
   Vec3 bdot_B_Tps{Vec3::Zero()};
+  AidSourceStatus magAid{};  // this cycle's magnetometer update
+  AidSourceStatus sunAid{};  // this cycle's sun update
+  AidSourceSummary magAidSummary{};
+  AidSourceSummary sunAidSummary{};
 
   // Guidance.
   Profile profile{Profile::Nadir};

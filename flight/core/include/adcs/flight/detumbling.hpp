@@ -3,6 +3,7 @@
 // and the rate estimate of eq. 3 for the Detumbling -> Nominal trigger. Pegasus: gyro-based
 // u = -k_b (I - e_b e_b^T) omega (eq. 3.4) with the time-optimal gain k_b* (eq. 3.5-3.6).
 #include "adcs/flight/attitude.hpp"
+#include "adcs/flight/parameters.hpp"
 
 namespace adcs::flight {
 
@@ -10,8 +11,10 @@ namespace adcs::flight {
 class BdotEstimator {
  public:
   /// Feed the calibrated field of this cycle; dt [s] since the previous sample. Returns false while
-  /// there is no previous sample (first call, after reset(), or a non-positive/too long dt).
-  bool update(const Vec3& magField_B_T, double dt, double bdotTau_s, double rateTau_s) noexcept;
+  /// there is no previous sample (first call, after reset(), or a dt not positive or above maxGap_s,
+  /// detumble.bdotMaxGap: eq. 32 assumes the 0.1 s period).
+  bool update(const Vec3& magField_B_T, double dt, double bdotTau_s, double rateTau_s,
+              double maxGap_s = DetumbleParameters{}.bdotMaxGap_s) noexcept;
   void reset() noexcept { havePrevious_ = false; haveFiltered_ = false; }
 
   [[nodiscard]] bool ready() const noexcept { return haveFiltered_; }

@@ -42,6 +42,8 @@ void expmBlockUpperTriangular(const Mat6& a11, const Mat6& a12, const Mat6& a22,
 struct UpdateResult {
   bool accepted{false};
   double nis{0.0};  // normalised innovation squared y^T S^-1 y
+  Vec3 innovation{Vec3::Zero()};          // y = z - h (eq. 27)
+  Vec3 innovationVariance{Vec3::Zero()};  // diagonal of S = H P H^T + R
 };
 
 class Mekf {

@@ -12,9 +12,10 @@
 //   Stand-by -> Detumbling automatic recovery (ours, docs/flight.md): Stand-by entered because the
 //                          diagnostics failed returns to Detumbling once the detumbling diagnostics have
 //                          passed again for diagnosticsFailDwell; Nominal is then re-entered by its own
-//                          trigger. At most kAutoRecoveryLimit times in a row (an intermittent sensor
-//                          must not make the modes oscillate); an OBC request or kAutoRecoveryForget_s of
-//                          healthy operation resets the count. Not after an OBC Stand-by or Safe.
+//                          trigger. At most mode.autoRecoveryLimit times in a row (an intermittent
+//                          sensor must not make the modes oscillate); an OBC request or
+//                          mode.autoRecoveryForget of healthy operation resets the count. Not after an
+//                          OBC Stand-by or Safe.
 // Dwell timers: a cycle that measures the condition false restarts the dwell; a cycle without the
 // measurement (frame missing, estimate not ready) holds it (neither advances nor restarts). A gap
 // longer than diagnosticsFailDwell ends in Stand-by anyway, which restarts every timer.
@@ -26,7 +27,7 @@
 namespace adcs::flight {
 
 struct ModeInputs {
-  double dt{0.1};
+  double dt_s{0.1};
   bool batteryUsable{false};
   double stateOfCharge{1.0};
   ModeRequest request{ModeRequest::None};
@@ -40,10 +41,6 @@ struct ModeInputs {
   bool nominalRateValid{false};
   Vec3 nominalRate_B_radps{Vec3::Zero()};  // estimated omega_BI (Nominal -> Detumbling)
 };
-
-// Automatic recovery from a diagnostics fallback (see above).
-inline constexpr int kAutoRecoveryLimit = 3;
-inline constexpr double kAutoRecoveryForget_s = 60.0;
 
 class ModeManager {
  public:
@@ -62,6 +59,12 @@ class ModeManager {
 
  private:
   void enter(Mode m) noexcept;
+  void fallBack(const ModeParameters& p) noexcept;
+  void healthy(bool ok, double dt_s, const ModeParameters& p) noexcept;
+  void updateSafe(const ModeInputs& in, const ModeParameters& p) noexcept;
+  void updateStandby(const ModeInputs& in, double dt_s, const ModeParameters& p) noexcept;
+  void updateDetumbling(const ModeInputs& in, double dt_s, const ModeParameters& p) noexcept;
+  void updateNominal(const ModeInputs& in, double dt_s, const ModeParameters& p) noexcept;
   Mode mode_;
   bool changed_{false};
   double rateLowTimer_s_{0.0};

@@ -2,7 +2,7 @@
 // Stable parameter IDs for the object dictionary (the codec engineer maps them to OD indices).
 // Rules: an ID is never reused or renumbered; new parameters get new IDs (additive only).
 // ID layout: 0xGGNN, GG = group (01 mode, 02 sensor, 03 ephemeris, 04 detumble, 05 estimator,
-// 06 control, 07 actuator, 08 guidance), NN = entry. Vector fields take three IDs x, y, z.
+// 06 control, 07 actuator, 08 guidance, 09 time), NN = entry. Vector fields take three IDs x, y, z.
 #include <cstdint>
 #include <span>
 #include <string_view>

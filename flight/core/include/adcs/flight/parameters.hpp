@@ -63,6 +63,11 @@ struct ModeParameters {
   double standbyToDetumbleDwell_s{1.0};
   bool autoDetumbleFromStandby{true};          // the 2.72 rad/s trigger enabled
   bool startInDetumbling{false};               // false: commissioning sequence (start in Stand-by)
+  // Automatic recovery from a diagnostics fallback (mode_manager.hpp; ours, docs/flight.md): at most this
+  // many in a row, so an intermittent sensor cannot make the modes oscillate ...
+  int autoRecoveryLimit{3};
+  // ... and this long of healthy Detumbling/Nominal forgets the count (two detumbling dwells).
+  double autoRecoveryForget_s{60.0};
 };
 
 struct SensorParameters {
@@ -77,6 +82,11 @@ struct SensorParameters {
   double magMinNorm_T{5.0e-6};   // plausibility: LEO field is 18..65 uT
   double magMaxNorm_T{1.0e-4};
   double gyroMaxRate_radps{35.0};  // plausibility (BMX160 +-2000 deg/s)
+  // A reading at this fraction of the selected full scale counts as saturated even without the node's
+  // flag (the last LSBs before the rail: the BMX160 clips there, so the reading is a lower bound).
+  double gyroSaturationFraction{0.999};
+  // A GNSS fix closer to the Earth's centre than this is implausible (below the surface, 6371 km).
+  double gnssMinRadius_m{6.0e6};
   bool useMedian{false};           // median of the samples in a cycle ("Sensor processing algorithms")
   std::array<double, 6> cssScale{1, 1, 1, 1, 1, 1};           // face order +X,-X,+Y,-Y,+Z,-Z
   std::array<double, 6> cssDarkCurrent_A{0, 0, 0, 0, 0, 0};
@@ -98,6 +108,9 @@ struct DetumbleParameters {
   double bdotFilterTimeConstant_s{0.3};   // low-pass on eq. 32 for the command; 0 = raw eq. 32
   double rateFilterTimeConstant_s{10.0};  // low-pass on eq. 3 for the trigger
   double gyroGain_Nms{0.0};               // k_b of eq. 3.4; 0 = time-optimal k_b* of eq. 3.6
+  // Magnetometer gaps up to this long are bridged by the eq. 32 difference (10 % frame loss keeps the
+  // eq. 3 estimate alive, docs/reliability.md finding 6); longer ones restart it (eq. 32 assumes 0.1 s).
+  double bdotMaxGap_s{1.0};
 };
 
 struct EstimatorParameters {
@@ -130,6 +143,17 @@ struct EstimatorParameters {
   double cssFovHalfAngle_rad{60.0 * 3.14159265358979323846 / 180.0};
   GyroThermalParameters thermal{};  // learned zero-rate-offset temperature coefficient (gyro_thermal.hpp)
   int wahbaSamples{5};                   // n of eq. 20-23
+  // Seconds between the eq. 20-23 Wahba solutions: the Wahba noise divided by the spacing sets the bias
+  // error (at 0.1 s it would be ~0.4 rad/s, docs/flight.md "Attitude determination").
+  double wahbaSpacing_s{2.0};
+  double wahbaMagWeight{1.0};            // a_i of eq. 19 for the field and the sun (equal, Algorithm 3)
+  double wahbaSunWeight{1.0};
+  // Gyro gaps up to this long (a few lost frames) are bridged with the last sample instead of restarting
+  // the eq. 20-23 collection (docs/reliability.md finding 6).
+  double gyroGapBridge_s{0.35};
+  // Attitude sigma (any axis) above which kDiagEstimatorNotConverged is raised: ~3 deg, twice the
+  // 1.66 deg pointing floor of JNANAM table (e), so a converged filter never raises it.
+  double convergedSigma_rad{0.05};
   double pegasusKSigma{5.0e3};           // table 4.7
   double pegasusKQ{10.0};                // table 4.7
   double pegasusSigmaOmega_radps{1.0e-3};  // table 4.4
@@ -197,6 +221,15 @@ struct GuidanceParameters {
   NadirFrame nadirFrame{NadirFrame::Jnanam};
 };
 
+// The cycle's time base (cycle_time.hpp).
+struct TimeParameters {
+  // A step of the mission time longer than maxGapPeriods control periods plus maxGapMargin_s (or not
+  // positive) is a jump: the differences (B-dot, guidance rate, LQR plan) restart and it is counted.
+  // 5 periods + 1 s: a few lost SYNCs are bridged, a clock set by the OBC is not.
+  double maxGapPeriods{5.0};
+  double maxGapMargin_s{1.0};
+};
+
 struct FlightParameters {
   ModeParameters mode;
   SensorParameters sensor;
@@ -206,6 +239,7 @@ struct FlightParameters {
   ControlParameters control;
   ActuatorParameters actuator;
   GuidanceParameters guidance;
+  TimeParameters time;
 };
 
 enum class ParamErrorCode {

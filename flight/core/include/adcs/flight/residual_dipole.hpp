@@ -23,6 +23,11 @@ struct ResidualDipoleParameters {
   double dipoleRandomWalk_Am2PerRtS{2e-5};  // m_var drift: ~0.005 A m^2 over ~600 s (plant's Gauss-Markov)
   double initSigma_Am2{0.02};          // about m_hat of eq. 86 at start
   double maxDipole_Am2{0.5};           // estimates are clamped to this (a runaway filter never saturates the coils)
+  // A gyro innovation beyond this many sigma (per axis, over 3 dof) is an outlier: counted and skipped.
+  double outlierSigmas{5.0};
+  // An MEKF bias step larger than this many gyroSigma (any axis) restarts the rate state: a bias jump
+  // (MEKF start or reset) would look like an angular acceleration.
+  double biasJumpSigmas{10.0};
 };
 
 class ResidualDipoleEstimator {

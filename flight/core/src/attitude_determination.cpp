@@ -1,0 +1,215 @@
+#include "adcs/flight/attitude_determination.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "adcs/flight/sun_model.hpp"
+
+namespace adcs::flight {
+namespace {
+
+AidSourceStatus aidStatus(const UpdateResult& r, double gateChi2) noexcept {
+  AidSourceStatus a;
+  a.tested = true;
+  a.fused = r.accepted;
+  a.rejected = !r.accepted;
+  a.innovation_B = r.innovation;
+  a.innovationVariance_B = r.innovationVariance;
+  a.testRatio = r.nis / gateChi2;
+  return a;
+}
+
+}  // namespace
+
+EstimatorPrior AttitudeDetermination::prior() const noexcept {
+  EstimatorPrior p;
+  p.ready = mekf_.initialised();
+  if (p.ready) p.gyroBias_B_radps = mekf_.bias();
+  return p;
+}
+
+void AttitudeDetermination::reset() noexcept {
+  mekf_.reset();
+  bias_.reset();
+  thermal_.reset();
+  gyroGap_s_ = 0.0;
+  haveLastGyro_ = false;
+  haveLastTemp_ = false;
+  omega_BI_B_radps_.setZero();
+  consecutiveRejects_ = 0;
+  consecutiveSunRejects_ = 0;
+}
+
+AttitudeEstimate AttitudeDetermination::update(bool run, const SensedState& sensed, const Environment& env,
+                                               const CycleTime& time, const FlightParameters& p) noexcept {
+  AttitudeEstimate out;
+  if (!run) {
+    mekf_.reset();
+    bias_.reset();
+    out.state = EstimatorState::Off;
+  } else if (!mekf_.initialised()) {
+    collect(sensed.sensors, env, time.dt_s, p.estimator, out);
+  } else {
+    runFilter(sensed.sensors, env, time, p, out);
+  }
+  publish(sensed, p.estimator, out);
+  return out;
+}
+
+void AttitudeDetermination::collect(const ProcessedSensors& s, const Environment& env, double dt_s,
+                                    const EstimatorParameters& e, AttitudeEstimate& out) noexcept {
+  // Initialisation: Wahba solutions (Algorithm 3) spaced in time, then the bias of eq. 20-23.
+  out.state = EstimatorState::Collecting;
+  // Gaps of up to estimator.gyroGapBridge (a few lost gyro frames) are bridged with the last sample
+  // instead of restarting the eq. 20-23 collection (docs/reliability.md finding 6).
+  if (!s.gyroUsable) {
+    gyroGap_s_ += dt_s;
+    if (gyroGap_s_ > e.gyroGapBridge_s || !haveLastGyro_) {
+      bias_.reset();
+      return;
+    }
+    bias_.addGyro(lastGyro_B_radps_, dt_s);
+    return;
+  }
+  gyroGap_s_ = 0.0;
+  lastGyro_B_radps_ = s.omega_B_radps;
+  haveLastGyro_ = true;
+  bias_.addGyro(s.omega_B_radps, dt_s);
+  const EphemerisState& eph = env.eph;
+  const bool refsOk = eph.fieldValid && s.magUsable;
+  if (refsOk && env.sunForEstimator && eph.sunValid && bias_.wantsSolution(e.wahbaSpacing_s)) {
+    const WahbaResult w =
+        solveWahba(s.magField_B_T, eph.magField_I_T, e.wahbaMagWeight, s.sun.sun_B, eph.sun_I, e.wahbaSunWeight);
+    if (w.ok) bias_.addSolution(w.q_BI);
+  }
+  if (bias_.done(e.wahbaSamples)) {
+    // Propagate the last solution to now with the gyro it was collected with.
+    mekf_.initialise(bias_.lastSolution(), bias_.bias(), e.initAttitudeSigma_rad, e.initBiasSigma_radps);
+    consecutiveRejects_ = 0;
+    consecutiveSunRejects_ = 0;
+    out.state = EstimatorState::Running;
+  }
+}
+
+void AttitudeDetermination::runFilter(const ProcessedSensors& s, const Environment& env, const CycleTime& time,
+                                      const FlightParameters& p, AttitudeEstimate& out) noexcept {
+  const EstimatorParameters& e = p.estimator;
+  const EstimatorPolicy& policy = estimatorPolicy(e.variant);
+  const FilterConditions c{env.eclipse, env.sunForEstimator, env.eph.shadow, s.magField_B_T};
+  if (policy.filterOff(c)) {
+    policy.hold(mekf_, env.eph, p);
+    out.state = EstimatorState::Holding;
+    return;
+  }
+  const Vec3 omegaMeas = s.gyroUsable ? s.omega_B_radps : Vec3(omega_BI_B_radps_ + mekf_.bias());
+  const ProcessNoise q = policy.processNoise(c, e, time.dt_s);
+  // The learned thermal drift of the bias since the last cycle (gyro_thermal.hpp), then Algorithm 4.
+  if (s.temperatureUsable) {
+    if (haveLastTemp_) mekf_.shiftBias(thermal_.coefficient(e.thermal) * (s.temperature_K - lastTemp_K_));
+    lastTemp_K_ = s.temperature_K;
+    haveLastTemp_ = true;
+  }
+  mekf_.propagate(omegaMeas, time.dt_s, q.sigmaV2, q.sigmaU2, e.discretisation);
+  out.state = EstimatorState::Running;
+
+  fuseMagnetometer(s, env, policy, c, e, out);
+  fuseSun(s, env, policy, c, p, out);
+  const bool refsOk = env.eph.fieldValid && s.magUsable;
+  const bool magRejected = out.magnetometer.rejected;
+  // A sun rejection with the magnetometer accepted is either the sun model disagreeing for a while
+  // (field-of-view edge, albedo: bursts of 50-100 rejections with AKE 0.3 deg, and one reset's Wahba
+  // came back 169 deg off) or an attitude wrong by a rotation about b, which the magnetometer cannot
+  // see (AKE 170 deg after an eclipse, never reset). So it has its own, longer count: a reset
+  // only after estimator.sunRejectResetCount in a row (docs/flight.md).
+  const bool sunRejectedWithMag = out.sun.rejected && (!refsOk || magRejected);
+  const bool sunOnlyRejected = out.sun.rejected && !sunRejectedWithMag;
+  const bool rejected = magRejected || sunRejectedWithMag;
+  if (out.sun.fused) consecutiveSunRejects_ = 0;
+  // Learn the thermal coefficient only while the sun and the field both hold the bias.
+  if (policy.learnsThermalBias(e) && s.temperatureUsable && env.sunForEstimator && env.eph.sunValid && refsOk &&
+      !rejected) {
+    thermal_.offer(time.t_s, s.temperature_K, mekf_.bias(), e.thermal);
+  }
+  supervise(rejected, sunOnlyRejected, e, out);
+}
+
+void AttitudeDetermination::fuseMagnetometer(const ProcessedSensors& s, const Environment& env,
+                                             const EstimatorPolicy& policy, const FilterConditions& c,
+                                             const EstimatorParameters& e, AttitudeEstimate& out) noexcept {
+  if (!(env.eph.fieldValid && s.magUsable)) return;
+  const UpdateResult r = mekf_.updateVector(s.magField_B_T, env.eph.magField_I_T, policy.magSigma_rad(c, e), e.gateChi2);
+  out.magnetometer = aidStatus(r, e.gateChi2);
+}
+
+void AttitudeDetermination::fuseSun(const ProcessedSensors& s, const Environment& env, const EstimatorPolicy& policy,
+                                    const FilterConditions& c, const FlightParameters& p,
+                                    AttitudeEstimate& out) noexcept {
+  const EphemerisState& eph = env.eph;
+  if (!(env.sunForEstimator && eph.sunValid)) return;
+  const EstimatorParameters& e = p.estimator;
+  const double sigma = policy.sunSigma_rad(c, e);
+  UpdateResult r;
+  if (e.albedoEnabled && eph.orbitValid) {
+    // Sun model with Earth albedo from nadir and the field-of-view cut (sun_model.hpp).
+    const SunModelPrediction m = predictSunMeasurement(mekf_.attitude(), eph.sun_I, eph.r_I_m, e.albedoFactor,
+                                                       e.cssFovHalfAngle_rad, p.sensor.sunVectorMethod);
+    if (m.ok) r = mekf_.updateGeneric(s.sun.sun_B, m.sun_B, m.H, sigma, e.gateChi2);
+  } else {
+    r = mekf_.updateVector(s.sun.sun_B, eph.sun_I, sigma, e.gateChi2);
+  }
+  out.sun = aidStatus(r, e.gateChi2);
+}
+
+void AttitudeDetermination::supervise(bool rejected, bool sunOnlyRejected, const EstimatorParameters& e,
+                                      AttitudeEstimate& out) noexcept {
+  consecutiveRejects_ = rejected ? consecutiveRejects_ + 1 : 0;
+  if (sunOnlyRejected) ++consecutiveSunRejects_;
+  const int inflateAt = std::max(1, e.divergenceRejectCount / 2);
+  // Not on sun-only rejections: inflated, the filter took in the mis-modelled sun vector of a
+  // field-of-view-edge burst (jnanam-nominal AKE 0.13 -> 0.46 deg sunlit).
+  if (e.rejectInflateSigma_rad > 0.0 && consecutiveRejects_ == inflateAt) {
+    mekf_.inflateAttitude(e.rejectInflateSigma_rad);
+    out.inflated = true;
+  }
+  if (!mekf_.healthy() || consecutiveRejects_ >= e.divergenceRejectCount ||
+      consecutiveSunRejects_ >= e.sunRejectResetCount) {
+    // Divergence: back to Wahba.
+    consecutiveSunRejects_ = 0;
+    mekf_.reset();
+    bias_.reset();
+    consecutiveRejects_ = 0;
+    out.reset = true;
+    out.state = EstimatorState::Collecting;
+  }
+}
+
+void AttitudeDetermination::publish(const SensedState& sensed, const EstimatorParameters& e,
+                                    AttitudeEstimate& out) noexcept {
+  const ProcessedSensors& s = sensed.sensors;
+  out.initialised = mekf_.initialised();
+  if (out.initialised) {
+    out.q_BI = mekf_.attitude();
+    out.gyroBias_B_radps = mekf_.bias();
+    out.omega_BI_B_radps = s.gyroUsable ? mekf_.omegaEstimate(s.omega_B_radps) : omega_BI_B_radps_;
+    const Mat6& P = mekf_.covariance();
+    out.attitudeSigma_rad = P.diagonal().head<3>().cwiseMax(0.0).cwiseSqrt();
+    out.notConverged = P.diagonal().head<3>().maxCoeff() > e.convergedSigma_rad * e.convergedSigma_rad;
+  } else {
+    out.q_BI = Quat::identity();
+    out.gyroBias_B_radps.setZero();
+    out.omega_BI_B_radps = s.gyroUsable ? s.omega_B_radps : (sensed.bdotReady ? sensed.omegaBdot_B_radps : Vec3::Zero());
+    out.attitudeSigma_rad.setZero();
+    out.notConverged = true;
+  }
+  omega_BI_B_radps_ = out.omega_BI_B_radps;
+}
+
+void AttitudeDetermination::discardNonFinite(AttitudeEstimate& estimate) noexcept {
+  mekf_.reset();
+  bias_.reset();
+  estimate.q_BI = Quat::identity();
+  estimate.omega_BI_B_radps.setZero();
+  omega_BI_B_radps_.setZero();
+}
+
+}  // namespace adcs::flight

@@ -1,0 +1,149 @@
+#include "adcs/flight/control_stage.hpp"
+
+#include <cmath>
+
+#include "adcs/flight/control.hpp"
+#include "adcs/flight/detumbling.hpp"
+
+namespace adcs::flight {
+
+void ControlStage::reset() noexcept {
+  lqr_.reset();
+  residual_.reset();
+  residualBias_B_radps_.setZero();
+  lastDipole_B_Am2_.setZero();
+}
+
+void ControlStage::estimateResidualDipole(const ControlInputs& in, const FlightParameters& p) noexcept {
+  // Residual dipole (residual_dipole.hpp): the rate filter runs on the gyro with the MEKF bias removed,
+  // with the dipole commanded last cycle (still in the coils).
+  const ProcessedSensors& s = in.sensed.sensors;
+  const ResidualDipoleParameters& rp = p.actuator.residualEstimator;
+  if (rp.enabled && !in.safe && s.magUsable && s.gyroUsable) {
+    const Vec3& bias = in.estimate.gyroBias_B_radps;  // zero while the MEKF is not initialised
+    // A bias jump (MEKF start or reset) would look like an angular acceleration: restart the rate state.
+    if ((bias - residualBias_B_radps_).cwiseAbs().maxCoeff() > rp.biasJumpSigmas * rp.gyroSigma_radps) {
+      residual_.resetRate();
+    }
+    residualBias_B_radps_ = bias;
+    residual_.update(s.omega_B_radps - bias, s.magField_B_T, lastDipole_B_Am2_, p.actuator.residualDipole_Am2,
+                     p.control.inertiaDiag_kgm2, in.time.dt_s, rp);
+  } else if (!s.gyroUsable || !s.magUsable) {
+    residual_.resetRate();
+  }
+}
+
+ActuatorCommand ControlStage::update(const ControlInputs& in, const OnboardEphemeris& ephemeris,
+                                     const FlightParameters& p) noexcept {
+  ActuatorCommand out;
+  estimateResidualDipole(in, p);
+  // eq. 86 with the online estimate in place of m_hat (a copy of the actuator set only when it is used).
+  ActuatorParameters withEstimate;
+  const bool useEstimate = p.actuator.residualEstimator.enabled && residual_.initialised();
+  if (useEstimate) {
+    withEstimate = p.actuator;
+    withEstimate.residualDipole_Am2 = residual_.dipole_B();
+  }
+  const ActuatorParameters& actuator = useEstimate ? withEstimate : p.actuator;
+  out.residualDipoleEstimate_B_Am2 = actuator.residualDipole_Am2;
+
+  // The LQR's gain tables are computed in the background whenever the orbit and the target are known
+  // (not only in Nominal), so that a table is ready when the Nominal trigger fires.
+  const TargetAttitude& target = in.pointing.target;
+  if (p.control.law == AttitudeLaw::MagneticLqr && !in.safe && target.ok) {
+    lqr_.advance(in.time.jdUtcDay, in.time.jdUtcFraction, p.actuator.controlPeriod_s, ephemeris,
+                 multiply(target.q_TI, conjugate(target.q_OI)), p.control, effectiveDipoleLimit(p.actuator));
+  }
+  out.lqr = lqr_.counters();
+
+  const ProcessedSensors& s = in.sensed.sensors;
+  if (in.mode == Mode::Detumbling && s.magUsable) {
+    detumble(in, actuator, p, out);
+  } else if (in.mode == Mode::Nominal && s.magUsable && target.ok && in.estimate.initialised) {
+    point(in, actuator, p, out);
+  } else if (in.mode == Mode::Nominal && actuator.residualCompensation) {
+    // No attitude control this cycle (estimator re-initialising, no field or target): eq. 86 alone.
+    // Zero would leave JNANAM's 0.085 A m^2 residual dipole free to spin the spacecraft up at
+    // ~5e-4 rad/s^2 while Wahba collects (seen after an estimator reset, docs/flight.md).
+    const AllocationResult a = saturateDipole(Vec3(-actuator.residualDipole_Am2), actuator);
+    out.dipole_B_Am2 = a.dipole_B_Am2;
+    out.saturated = a.saturated;
+  }
+  return out;
+}
+
+void ControlStage::detumble(const ControlInputs& in, const ActuatorParameters& actuator, const FlightParameters& p,
+                            ActuatorCommand& out) const noexcept {
+  const ProcessedSensors& s = in.sensed.sensors;
+  const bool gyroLaw = p.detumble.law == DetumbleLaw::GyroProjected;
+  Vec3 mRaw = Vec3::Zero();
+  if (!gyroLaw && in.sensed.bdotReady) {
+    mRaw = bdotDipole(in.sensed.bdot_B_Tps, p.detumble.bdotGain_Am2PerTps);  // eq. 31
+  } else if (gyroLaw && s.gyroUsable) {
+    mRaw = gyroDetumbleDipole(s.omega_B_radps - in.prior.gyroBias_B_radps, s.magField_B_T,
+                              effectiveDipoleLimit(p.actuator), p.detumble.gyroGain_Nms);  // eq. 3.4-3.6
+  }
+  // eq. 86 in Detumbling too: uncompensated, JNANAM's 0.085 A m^2 residual dipole torques the
+  // spacecraft at ~5e-4 rad/s^2, more than B-dot removes near the Nominal trigger (docs/flight.md).
+  if (actuator.residualCompensation) mRaw -= actuator.residualDipole_Am2;
+  const AllocationResult a = saturateDipole(mRaw, actuator);  // Algorithm 6 / eq. 83
+  out.dipole_B_Am2 = a.dipole_B_Am2;
+  out.saturated = a.saturated;
+}
+
+void ControlStage::point(const ControlInputs& in, const ActuatorParameters& actuator, const FlightParameters& p,
+                         ActuatorCommand& out) const noexcept {
+  const Quat dq = errorQuaternion(in.estimate.q_BI, in.pointing.target.q_TI);  // eq. 34
+  if (p.control.law == AttitudeLaw::MagneticLqr) {
+    pointLqr(in, dq, actuator, p, out);
+    return;
+  }
+  const ProcessedSensors& s = in.sensed.sensors;
+  out.torque_B_Nm = attitudeTorque(dq, in.pointing.omega_BT_B_radps, p.control, in.env.eclipse);  // eq. 35 / 3.41
+  const AllocationResult a = allocateTorque(out.torque_B_Nm, s.magField_B_T, actuator);  // eq. 38, 82, 86, Alg. 6
+  out.dipole_B_Am2 = a.dipole_B_Am2;
+  out.saturated = a.saturated;
+}
+
+void ControlStage::pointLqr(const ControlInputs& in, const Quat& dq, const ActuatorParameters& actuator,
+                            const FlightParameters& p, ActuatorCommand& out) const noexcept {
+  const ProcessedSensors& s = in.sensed.sensors;
+  const Vec3& omega_BT = in.pointing.omega_BT_B_radps;
+  const double t = in.time.t_s;
+  Vec3 mRaw = Vec3::Zero();
+  const bool rateOk = omega_BT.norm() <= p.control.lqrRateLimit_radps;
+  out.lqrRateLimited = !rateOk;
+  if (lqr_.ready(t) && rateOk) {
+    // Magnetic LQR: the dipole directly (docs/flight.md "Magnetic LQR").
+    mRaw = lqr_.dipole_B(t, dq, omega_BT);
+  } else {
+    // No gain table yet (the first sweep takes ~60 s), or a rate above the LQR's limit: damp the
+    // rate relative to the target, m = k (omega_BT x b) / |b|^2, torque -k omega_BT normal to b.
+    // The PD's Kd is 20 times too weak for this: the 0.01 rad/s of jnanam-nominal carried the
+    // error from 20 to 116 deg before the first table came.
+    out.lqrFallback = !lqr_.ready(t);
+    const double b2 = s.magField_B_T.squaredNorm();
+    if (b2 > 0.0) mRaw = p.control.lqrFallbackDamping_Nms * omega_BT.cross(s.magField_B_T) / b2;
+  }
+  // Both: eq. 86 compensation, then eq. 83 scaling (the plan's direction matters more than any one
+  // axis; per-axis clipping turned it and lost the 20 deg capture in the prototype).
+  if (actuator.residualCompensation) mRaw -= actuator.residualDipole_Am2;
+  ActuatorParameters scaled = actuator;
+  scaled.saturation = SaturationMethod::DirectionPreserving;
+  const AllocationResult a = saturateDipole(mRaw, scaled);
+  out.dipole_B_Am2 = a.dipole_B_Am2;
+  out.saturated = a.saturated;
+  out.torque_B_Nm = out.dipole_B_Am2.cross(s.magField_B_T);
+}
+
+CoilDrive ControlStage::actuate(const Vec3& dipole_B_Am2, const ProcessedSensors& s, const ActuatorParameters& p) noexcept {
+  lastDipole_B_Am2_ = dipole_B_Am2;
+  CoilDrive d;
+  d.pwm = pwmFromDipole(dipole_B_Am2, p);
+  d.actuationWindow_ns = static_cast<std::int64_t>(std::llround(p.actuationWindow * p.controlPeriod_s * 1e9));
+  d.torqueExpected_B_Nm = s.magUsable ? Vec3(dipole_B_Am2.cross(s.magField_B_T)) : Vec3::Zero();  // eq. 33
+  d.coils = coilTelemetry(dipole_B_Am2, p);
+  return d;
+}
+
+}  // namespace adcs::flight

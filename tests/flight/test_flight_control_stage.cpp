@@ -1,0 +1,101 @@
+// Pipeline stage "control and allocation" (control_stage.hpp): the law of each mode (B-dot with eq. 86,
+// the LQR's rate-damping fallback before its first table, eq. 86 alone without an estimate), the NaN
+// discard, and the coil drive of the dipole that goes out.
+#include <gtest/gtest.h>
+
+#include "adcs/flight/control_stage.hpp"
+#include "flight_truth_sim.hpp"
+
+using namespace adcs::flight;
+
+namespace {
+struct Cycle {
+  CycleTime time{};
+  SensedState sensed{};
+  Environment env{};
+  EstimatorPrior prior{};
+  AttitudeEstimate estimate{};
+  PointingTarget pointing{};
+  ControlInputs inputs(Mode mode) const { return {time, mode, false, sensed, env, prior, estimate, pointing}; }
+};
+
+Cycle cycleWithField() {
+  Cycle c;
+  c.time.dt_s = 0.1;
+  c.sensed.sensors.magUsable = true;
+  c.sensed.sensors.gyroUsable = true;
+  c.sensed.sensors.magField_B_T = Vec3(20e-6, -10e-6, 30e-6);
+  return c;
+}
+}  // namespace
+
+TEST(FlightControlStage, BdotWithResidualCompensationInDetumbling) {
+  const FlightParameters p;
+  const OnboardEphemeris eph(adcs::astro::IgrfModel::builtin());
+  ControlStage stage;
+  Cycle c = cycleWithField();
+  c.sensed.bdotReady = true;
+  c.sensed.bdot_B_Tps = Vec3(1e-6, -2e-6, 0.5e-6);
+  const ActuatorCommand cmd = stage.update(c.inputs(Mode::Detumbling), eph, p);
+  const Vec3 expected = saturateDipole(Vec3(-1e4 * c.sensed.bdot_B_Tps - p.actuator.residualDipole_Am2), p.actuator).dipole_B_Am2;
+  EXPECT_LT((cmd.dipole_B_Am2 - expected).norm(), 1e-15);
+  EXPECT_EQ(cmd.torque_B_Nm, Vec3::Zero());
+  EXPECT_EQ(cmd.residualDipoleEstimate_B_Am2, p.actuator.residualDipole_Am2) << "m_hat: no online estimate";
+}
+
+TEST(FlightControlStage, NominalWithoutAnEstimateAppliesEq86Alone) {
+  const FlightParameters p;
+  const OnboardEphemeris eph(adcs::astro::IgrfModel::builtin());
+  ControlStage stage;
+  const Cycle c = cycleWithField();  // estimate not initialised
+  const ActuatorCommand cmd = stage.update(c.inputs(Mode::Nominal), eph, p);
+  EXPECT_LT((cmd.dipole_B_Am2 + p.actuator.residualDipole_Am2).norm(), 1e-15);
+  FlightParameters off = p;
+  off.actuator.residualCompensation = false;
+  EXPECT_EQ(stage.update(c.inputs(Mode::Nominal), eph, off).dipole_B_Am2, Vec3::Zero());
+  EXPECT_EQ(stage.update(c.inputs(Mode::Standby), eph, p).dipole_B_Am2, Vec3::Zero()) << "Stand-by never actuates";
+}
+
+TEST(FlightControlStage, LqrFallsBackToRateDampingBeforeItsFirstTable) {
+  FlightParameters p;
+  p.actuator.residualCompensation = false;
+  const OnboardEphemeris eph(adcs::astro::IgrfModel::builtin());  // no TLE, no prediction: no table ever
+  ControlStage stage;
+  Cycle c = cycleWithField();
+  c.estimate.initialised = true;
+  c.pointing.target.ok = true;
+  c.pointing.omega_BT_B_radps = Vec3(0.002, -0.001, 0.0005);
+  const ActuatorCommand cmd = stage.update(c.inputs(Mode::Nominal), eph, p);
+  EXPECT_TRUE(cmd.lqrFallback);
+  EXPECT_FALSE(cmd.lqrRateLimited);
+  const Vec3& b = c.sensed.sensors.magField_B_T;
+  const Vec3 m = 1e-4 * c.pointing.omega_BT_B_radps.cross(b) / b.squaredNorm();  // m = k (omega_BT x b) / |b|^2
+  EXPECT_LT((cmd.dipole_B_Am2 - saturateDipole(m, p.actuator).dipole_B_Am2).norm(), 1e-12);
+  EXPECT_LT((cmd.torque_B_Nm - cmd.dipole_B_Am2.cross(b)).norm(), 1e-20);
+  c.pointing.omega_BT_B_radps = Vec3(0.02, 0.0, 0.0);  // above control.lqrRateLimit 0.015 rad/s
+  EXPECT_TRUE(stage.update(c.inputs(Mode::Nominal), eph, p).lqrRateLimited);
+}
+
+TEST(FlightControlStage, DiscardAndTheCoilDrive) {
+  ActuatorCommand cmd;
+  cmd.dipole_B_Am2 = Vec3(0.1, -0.2, 0.05);
+  cmd.torque_B_Nm = Vec3(1e-6, 0.0, 0.0);
+  cmd.saturated = true;
+  cmd.discard();
+  EXPECT_EQ(cmd.dipole_B_Am2, Vec3::Zero());
+  EXPECT_EQ(cmd.torque_B_Nm, Vec3::Zero());
+  EXPECT_FALSE(cmd.saturated);
+  const ActuatorParameters a;
+  ControlStage stage;
+  ProcessedSensors s;
+  s.magUsable = true;
+  s.magField_B_T = Vec3(20e-6, -10e-6, 30e-6);
+  const Vec3 m(0.1, -0.2, 0.05);
+  const CoilDrive d = stage.actuate(m, s, a);
+  const PwmCommand pwm = pwmFromDipole(m, a);
+  EXPECT_EQ(d.pwm.dutyPermille, pwm.dutyPermille);
+  EXPECT_EQ(d.actuationWindow_ns, 80'000'000) << "0.8 of the 0.1 s period";
+  EXPECT_LT((d.torqueExpected_B_Nm - m.cross(s.magField_B_T)).norm(), 1e-20) << "eq. 33";
+  s.magUsable = false;
+  EXPECT_EQ(stage.actuate(m, s, a).torqueExpected_B_Nm, Vec3::Zero());
+}
