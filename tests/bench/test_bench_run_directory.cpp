@@ -102,6 +102,12 @@ TEST(BenchRunDirectory, ShortRunIsReanalysedFromAnotherPlaceAndDirectory) {
   EXPECT_TRUE(fs::is_regular_file(t / "moved" / "r" / "index.html")) << out;
   EXPECT_GT(fs::file_size(t / "moved" / "r" / "figures" / "ape.png"), 1000u) << out;
   EXPECT_NE(slurp(t / "moved" / "r" / "index.html").find("href='flight-parameters.toml'"), std::string::npos);
+  // The estimator's aid sources (fsw.json, docs/flight.md "Aid-source status"): the magnetometer is fused
+  // every estimating cycle, its rejections are the mag_gated counter, and the report shows the table.
+  EXPECT_GT(jsonNumber(metrics, "fsw.aid_sources.magnetometer.tested"), 0.0);
+  EXPECT_EQ(jsonNumber(metrics, "fsw.aid_sources.magnetometer.rejected"), jsonNumber(metrics, "fsw.mag_gated"));
+  EXPECT_EQ(jsonNumber(metrics, "fsw.aid_sources.sun.rejected"), jsonNumber(metrics, "fsw.sun_gated"));
+  EXPECT_NE(slurp(t / "moved" / "r" / "index.html").find("Estimator aid sources"), std::string::npos);
 
   // The old kind of run directory: the scenario as the user wrote it, "params/jnanam.toml" now unresolvable.
   std::ofstream(t / "moved" / "r" / "scenario.toml") << scenario;

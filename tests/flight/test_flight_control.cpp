@@ -31,7 +31,7 @@ TEST(FlightControl, PdRestoresSingleAxisEq35) {
   // Eclipse gains: 1.2 Kp, 2 Kd.
   ControlParameters p;
   const Vec3 te = attitudeTorque(dq, Vec3(0, 0, 0.01), p, true);
-  EXPECT_NEAR(te.z(), -1.2 * p.kp.z() * std::sin(0.1) - 2.0 * p.kd.z() * 0.01, 1e-18);
+  EXPECT_NEAR(te.z(), -1.2 * p.kp_Nm.z() * std::sin(0.1) - 2.0 * p.kd_Nms.z() * 0.01, 1e-18);
 }
 
 TEST(FlightControl, LoveraAstolfiEq341) {
@@ -51,8 +51,8 @@ TEST(FlightControl, RigidBodyLoopConvergesWithFullTorque) {
   Quat q_BI = fromRotationVector(Vec3(0.4, -0.3, 0.5));
   Vec3 w = Vec3(0.01, -0.005, 0.008);
   ControlParameters p;
-  p.kp = 1e-5 * Vec3(17, 161, 139);  // the seed's "Analyses" gains: fine with full 3-axis torque
-  p.kd = 1e-4 * Vec3(152, 117, 142);
+  p.kp_Nm = 1e-5 * Vec3(17, 161, 139);  // the seed's "Analyses" gains: fine with full 3-axis torque
+  p.kd_Nms = 1e-4 * Vec3(152, 117, 142);
   const double dt = 0.1;
   for (int k = 0; k < 20000; ++k) {
     const Quat dq = errorQuaternion(q_BI, Quat::identity());

@@ -29,8 +29,8 @@ TEST(FlightGuidance, JnanamOrbitFrameAxesAndRate) {
   EXPECT_LT((x - Vec3(-1, 0, 0)).norm(), 1e-12);
   EXPECT_LT((z - Vec3(0, 0, 1)).norm(), 1e-12);
   EXPECT_LT((y - z.cross(x)).norm(), 1e-12);
-  EXPECT_NEAR(o.omega_OI_I.norm(), 7612.0 / 6878e3, 1e-12);
-  EXPECT_GT(o.omega_OI_I.dot(e.r_I_m.cross(e.v_I_mps)), 0.0);
+  EXPECT_NEAR(o.omega_OI_I_radps.norm(), 7612.0 / 6878e3, 1e-12);
+  EXPECT_GT(o.omega_OI_I_radps.dot(e.r_I_m.cross(e.v_I_mps)), 0.0);
   // Agrees with astro's orbit frame (independent implementation).
   const auto a = adcs::astro::orbitFrame(e.r_I_m, e.v_I_mps, adcs::astro::OrbitConvention::Jnanam);
   ASSERT_TRUE(a.has_value());

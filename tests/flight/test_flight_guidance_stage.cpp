@@ -45,7 +45,7 @@ TEST(FlightGuidanceStage, ErrorOfTheEstimateRelativeToTheTarget) {
   e.initialised = true;
   const Quat off = fromRotationVector(Vec3(0.0, 0.1, 0.0));
   e.q_BI = multiply(off, t0.target.q_TI);  // body 0.1 rad from the target
-  e.omega_BI_B_radps = rotate(e.q_BI, t0.target.omega_TI_I) + Vec3(0.001, 0.0, 0.0);
+  e.omega_BI_B_radps = rotate(e.q_BI, t0.target.omega_TI_I_radps) + Vec3(0.001, 0.0, 0.0);
   const PointingTarget t = g.update(orbitState(), e, 0.1, p);
   EXPECT_NEAR(t.attitudeError_rad, 0.1, 1e-9);
   EXPECT_LT(rotationAngle(multiply(t.q_BT, conjugate(off))), 1e-9) << "q_BT = q_BI (x) conj(q_TI)";

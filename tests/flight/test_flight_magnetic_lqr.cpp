@@ -53,7 +53,7 @@ LqrCycle lqrCycle(MagneticLqr& lqr, const Rig& rig, double t, const OrbitFrameSt
                   const Quat& q_BI, const Vec3& w_B, const ControlParameters& p, const ActuatorParameters& a,
                   const Vec3& limits_Am2) {
   LqrCycle c{errorQuaternion(q_BI, multiply(q_TO, of.q_OI)), Vec3::Zero()};
-  const Vec3 w_BT_B = w_B - rotate(q_BI, of.omega_OI_I);
+  const Vec3 w_BT_B = w_B - rotate(q_BI, of.omega_OI_I_radps);
   lqr.advance(rig.day, rig.frac0 + t / 86400.0, kPeriod_s, rig.eph, q_TO, p, limits_Am2);
   if (lqr.ready(rig.timeline(t))) c.m_B = saturateDipole(lqr.dipole_B(rig.timeline(t), c.q_TB, w_BT_B), a).dipole_B_Am2;
   return c;

@@ -82,7 +82,7 @@ TEST(FlightParameters, EveryEntryRoundTripsAndRejectsOutOfRange) {
 
 TEST(FlightParameters, ValidateNamesTheBadField) {
   FlightParameters p;
-  p.control.kd[1] = -1.0;
+  p.control.kd_Nms[1] = -1.0;
   auto r = validate(p);
   ASSERT_FALSE(r.has_value());
   EXPECT_EQ(r.error().field, "control.kd.y");

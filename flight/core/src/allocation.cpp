@@ -89,13 +89,17 @@ PwmCommand pwmFromDipole(const Vec3& m, const ActuatorParameters& p) noexcept {
   return c;
 }
 
-AllocationResult saturateDipole(const Vec3& m, const ActuatorParameters& p) noexcept {
+AllocationResult saturateDipole(const Vec3& m, const ActuatorParameters& p, SaturationMethod method) noexcept {
   AllocationResult r;
   r.dipole_B_Am2 = m;
   const Vec3 lim = effectiveDipoleLimit(p);
-  r.saturated = p.saturation == SaturationMethod::PerAxisClip ? clipPerAxis(r.dipole_B_Am2, lim)
-                                                              : scaleToLimits(r.dipole_B_Am2, lim);
+  r.saturated = method == SaturationMethod::PerAxisClip ? clipPerAxis(r.dipole_B_Am2, lim)
+                                                        : scaleToLimits(r.dipole_B_Am2, lim);
   return r;
+}
+
+AllocationResult saturateDipole(const Vec3& m, const ActuatorParameters& p) noexcept {
+  return saturateDipole(m, p, p.saturation);
 }
 
 AllocationResult allocateTorque(const Vec3& torque, const Vec3& b, const ActuatorParameters& p) noexcept {

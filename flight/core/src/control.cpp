@@ -19,7 +19,7 @@ Vec3 attitudeTorque(const Quat& dq, const Vec3& omega, const ControlParameters& 
   if (p.law == AttitudeLaw::LoveraAstolfi) return loveraAstolfiTorque(dq, omega, p);
   const double kpScale = eclipse ? p.eclipseKpScale : 1.0;  // "PD Kp gain during eclipse 1.2 Kp"
   const double kdScale = eclipse ? p.eclipseKdScale : 1.0;  // "PD Kd gain during eclipse 2 Kd"
-  return pdTorque(dq, omega, kpScale * p.kp, kdScale * p.kd);
+  return pdTorque(dq, omega, kpScale * p.kp_Nm, kdScale * p.kd_Nms);
 }
 
 }  // namespace adcs::flight

@@ -38,13 +38,12 @@ ActuatorCommand ControlStage::update(const ControlInputs& in, const OnboardEphem
   ActuatorCommand out;
   estimateResidualDipole(in, p);
   // eq. 86 with the online estimate in place of m_hat (a copy of the actuator set only when it is used).
-  ActuatorParameters withEstimate;
   const bool useEstimate = p.actuator.residualEstimator.enabled && residual_.initialised();
   if (useEstimate) {
-    withEstimate = p.actuator;
-    withEstimate.residualDipole_Am2 = residual_.dipole_B();
+    withEstimate_ = p.actuator;
+    withEstimate_.residualDipole_Am2 = residual_.dipole_B();
   }
-  const ActuatorParameters& actuator = useEstimate ? withEstimate : p.actuator;
+  const ActuatorParameters& actuator = useEstimate ? withEstimate_ : p.actuator;
   out.residualDipoleEstimate_B_Am2 = actuator.residualDipole_Am2;
 
   // The LQR's gain tables are computed in the background whenever the orbit and the target are known
@@ -128,9 +127,7 @@ void ControlStage::pointLqr(const ControlInputs& in, const Quat& dq, const Actua
   // Both: eq. 86 compensation, then eq. 83 scaling (the plan's direction matters more than any one
   // axis; per-axis clipping turned it and lost the 20 deg capture in the prototype).
   if (actuator.residualCompensation) mRaw -= actuator.residualDipole_Am2;
-  ActuatorParameters scaled = actuator;
-  scaled.saturation = SaturationMethod::DirectionPreserving;
-  const AllocationResult a = saturateDipole(mRaw, scaled);
+  const AllocationResult a = saturateDipole(mRaw, actuator, SaturationMethod::DirectionPreserving);
   out.dipole_B_Am2 = a.dipole_B_Am2;
   out.saturated = a.saturated;
   out.torque_B_Nm = out.dipole_B_Am2.cross(s.magField_B_T);

@@ -96,16 +96,16 @@ const EphemerisState& OnboardEphemeris::update(double day, double frac, bool gns
   const bool due = forceFull_ || !state_.orbitValid || sinceFull >= p.updatePeriod_s - 1e-6 || sinceFull < 0.0 ||
                    sinceFull > 10.0 * (p.updatePeriod_s + 1.0);
   if (due) {
-    const Vec3 previousField = lastFullField_I_T;
+    const Vec3 previousField = lastFullField_I_T_;
     const bool hadField = state_.fieldValid && !forceFull_;
     full(day, frac, gnssUsable, rE, vE, p);
     if (hadField && state_.fieldValid && sinceFull > 0.0 && sinceFull < 5.0) {
-      fieldRate_I_Tps = (state_.magField_I_T - previousField) / sinceFull;
+      fieldRate_I_Tps_ = (state_.magField_I_T - previousField) / sinceFull;
       haveFieldRate_ = true;
     } else {
       haveFieldRate_ = false;
     }
-    lastFullField_I_T = state_.magField_I_T;
+    lastFullField_I_T_ = state_.magField_I_T;
     lastFullTime_s_ = t;
     lastTime_s_ = t;
     forceFull_ = false;
@@ -116,7 +116,7 @@ const EphemerisState& OnboardEphemeris::update(double day, double frac, bool gns
   lastTime_s_ = t;
   state_.error = false;
   if (state_.orbitValid) state_.r_I_m += state_.v_I_mps * dt;
-  if (state_.fieldValid && haveFieldRate_) state_.magField_I_T = lastFullField_I_T + fieldRate_I_Tps * sinceFull;
+  if (state_.fieldValid && haveFieldRate_) state_.magField_I_T = lastFullField_I_T_ + fieldRate_I_Tps_ * sinceFull;
   state_.gmst_rad += astro::kEarthRotationRate * dt;
   return state_;
 }

@@ -5,12 +5,10 @@ namespace adcs::flight {
 Environment EphemerisStage::update(const CycleTime& time, const CycleInputs& in, const ProcessedSensors& s,
                                    const FlightParameters& p, bool safe) noexcept {
   Environment env;
-  env.eph = ephemeris_.state();
-  if (!safe) {
-    env.eph = ephemeris_.update(time.jdUtcDay, time.jdUtcFraction, s.gnssUsable, in.gnss.r_E_m, in.gnss.v_E_mps,
-                                p.ephemeris);
-    env.updateFailed = env.eph.error;
-  }
+  env.eph = safe ? ephemeris_.state()
+                 : ephemeris_.update(time.jdUtcDay, time.jdUtcFraction, s.gnssUsable, in.gnss.r_E_m, in.gnss.v_E_mps,
+                                     p.ephemeris);
+  env.updateFailed = !safe && env.eph.error;
   // Sun and eclipse: the model (Algorithm 2) when it can run, as a sanity check on the photodiodes.
   const EphemerisState& eph = env.eph;
   env.sunVisible = s.sunUsable && s.sun.lit;

@@ -21,7 +21,7 @@ OrbitFrameState jnanamOrbitFrame(const Vec3& r, const Vec3& v) noexcept {
   dcm_OI.row(1) = y.transpose();
   dcm_OI.row(2) = z.transpose();
   o.q_OI = fromDcm(dcm_OI);
-  o.omega_OI_I = h / (rn * rn);  // two-body orbital rate about the orbit normal (omega_0 of eq. 30)
+  o.omega_OI_I_radps = h / (rn * rn);  // two-body orbital rate about the orbit normal (omega_0 of eq. 30)
   o.ok = true;
   return o;
 }
@@ -128,10 +128,10 @@ TargetAttitude Guidance::update(const ProfileCommand& cmd, const EphemerisState&
   t.q_TI = normalized(t.q_TI);
   // Rate: analytic omega_0 for nadir (eq. 30); finite difference of q_TI otherwise (falls back to the
   // orbit rate on the first cycle of a profile).
-  t.omega_TI_I = o.omega_OI_I;
+  t.omega_TI_I_radps = o.omega_OI_I_radps;
   if (effective != Profile::Nadir && havePrevious_ && previousProfile_ == effective && dt > 0.0 && dt < 2.0) {
     const Vec3 w_T = -toRotationVector(multiply(t.q_TI, conjugate(previous_q_TI_))) / dt;
-    t.omega_TI_I = toDcm(t.q_TI).transpose() * w_T;
+    t.omega_TI_I_radps = toDcm(t.q_TI).transpose() * w_T;
   }
   havePrevious_ = true;
   previousProfile_ = effective;

@@ -10,7 +10,7 @@ bool GyroThermalModel::offer(double t_s, double T_K, const Vec3& bias_B, const G
   if (!started_) {
     started_ = true;
     tRef_K_ = T_K;
-    tMin_ = tMax_ = T_K;
+    tMin_K_ = tMax_K_ = T_K;
   } else if (t_s - lastSample_s_ < p.samplePeriod_s) {
     return false;
   }
@@ -27,14 +27,14 @@ bool GyroThermalModel::offer(double t_s, double T_K, const Vec3& bias_B, const G
   }
   P_ = (P_ - gain * Px.transpose()) / lambda;
   P_ = 0.5 * (P_ + P_.transpose());
-  tMin_ = std::min(tMin_, T_K);
-  tMax_ = std::max(tMax_, T_K);
+  tMin_K_ = std::min(tMin_K_, T_K);
+  tMax_K_ = std::max(tMax_K_, T_K);
   ++n_;
   return true;
 }
 
 Vec3 GyroThermalModel::coefficient(const GyroThermalParameters& p) const noexcept {
-  if (!p.enabled || n_ < 10 || span_K() < p.minSpan_K) return Vec3::Zero();
+  if (!p.enabled || n_ < p.minSamples || span_K() < p.minSpan_K) return Vec3::Zero();
   const Vec3 k = theta_.row(1).transpose();
   return k.cwiseMax(-p.maxCoeff_radpsPerK).cwiseMin(p.maxCoeff_radpsPerK);
 }

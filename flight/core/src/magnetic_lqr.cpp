@@ -48,7 +48,7 @@ void MagneticLqr::startSweep(double day, double frac, double period, const Quat&
   const double mMean = mMax.mean();
   R_ = (mMax.cwiseInverse() * mMean).cwiseAbs2().asDiagonal();
   R_ *= p.lqrDipoleWeight;
-  inertia_ = p.inertiaDiag_kgm2;
+  inertia_kgm2_ = p.inertiaDiag_kgm2;
   orbitDynamics_ = p.lqrOrbitDynamics;
   modelReady_ = false;  // the transition matrices are built at the sweep's first step (needs omega_0)
   P_ = Q_;  // terminal cost
@@ -79,7 +79,7 @@ Eigen::Matrix<double, 6, 6> lqrErrorDynamics(const Vec3& inertiaDiag_kgm2, const
 }
 
 void MagneticLqr::buildModel(double orbitRate_radps) noexcept {
-  const Eigen::Matrix<double, 6, 6> a = lqrErrorDynamics(inertia_, R_TO_, orbitRate_radps, orbitDynamics_);
+  const Eigen::Matrix<double, 6, 6> a = lqrErrorDynamics(inertia_kgm2_, R_TO_, orbitRate_radps, orbitDynamics_);
   // Zero-order hold over one grid step: Phi = e^{Ah}, Gamma = int_0^h e^{As} ds, by their Taylor
   // series (|A h| <= a few 1e-2 for h <= 60 s at LEO orbit rates: 12 terms are exact to rounding; the
   // double integrator's series ends after two).
@@ -101,9 +101,9 @@ bool MagneticLqr::sweepStep(const OnboardEphemeris& eph) noexcept {
   if (!o) return false;
   const OrbitFrameState of = jnanamOrbitFrame(o->r_I_m, o->v_I_mps);
   if (!of.ok) return false;
-  if (!modelReady_) buildModel(of.omega_OI_I.norm());
+  if (!modelReady_) buildModel(of.omega_OI_I_radps.norm());
   const Vec3 b_T = R_TO_ * (toDcm(of.q_OI) * o->magField_I_T);
-  const Mat3 bc = -(inertia_.cwiseInverse().asDiagonal() * skew(b_T));  // omega' = J^-1 (m x b)
+  const Mat3 bc = -(inertia_kgm2_.cwiseInverse().asDiagonal() * skew(b_T));  // omega' = J^-1 (m x b)
   const Eigen::Matrix<double, 6, 3> bd = gamma_.rightCols<3>() * bc;
   const Eigen::Matrix<double, 6, 6>& a = phi_;
   const Eigen::Matrix<double, 3, 6> bdP = bd.transpose() * P_;

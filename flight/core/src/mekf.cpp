@@ -77,7 +77,7 @@ Discrete discretiseFirstOrder(const Vec3& w, double sigmaV2, double sigmaU2, dou
 
 void Mekf::initialise(const Quat& q, const Vec3& bias, double sa, double sb) noexcept {
   q_ = normalized(q);
-  bias_ = bias;
+  bias_B_radps_ = bias;
   P_.setZero();
   P_.block<3, 3>(0, 0) = sa * sa * Mat3::Identity();
   P_.block<3, 3>(3, 3) = sb * sb * Mat3::Identity();
@@ -85,11 +85,11 @@ void Mekf::initialise(const Quat& q, const Vec3& bias, double sa, double sb) noe
 }
 
 void Mekf::propagateStateOnly(const Vec3& omegaMeas, double dt) noexcept {
-  q_ = adcs::flight::propagate(q_, omegaMeas - bias_, dt);
+  q_ = adcs::flight::propagate(q_, omegaMeas - bias_B_radps_, dt);
 }
 
 void Mekf::propagate(const Vec3& omegaMeas, double dt, double sigmaV2, double sigmaU2, Discretisation method) noexcept {
-  const Vec3 w = omegaMeas - bias_;  // eq. 26: the bias is held constant in the predict step
+  const Vec3 w = omegaMeas - bias_B_radps_;  // eq. 26: the bias is held constant in the predict step
   const Discrete d = method == Discretisation::VanLoan ? discretiseVanLoan(w, sigmaV2, sigmaU2, dt)
                                                        : discretiseFirstOrder(w, sigmaV2, sigmaU2, dt);
   q_ = adcs::flight::propagate(q_, w, dt);
@@ -114,7 +114,7 @@ UpdateResult Mekf::updateGeneric(const Vec3& z, const Vec3& h, const Mat36& H, d
   // Lines 4-7: multiplicative attitude update and additive bias update, then normalise.
   const Quat dq = Quat::fromScalarVector(1.0, 0.5 * dx.head<3>());
   q_ = normalized(multiply(dq, q_));
-  bias_ += dx.tail<3>();
+  bias_B_radps_ += dx.tail<3>();
   // Line 8 in Joseph form (keeps P symmetric positive definite under rounding).
   const Mat6 ikh = Mat6::Identity() - K * H;
   P_ = ikh * P_ * ikh.transpose() + K * R * K.transpose();
@@ -131,7 +131,7 @@ UpdateResult Mekf::updateVector(const Vec3& z, const Vec3& r_I, double sigma, do
 }
 
 bool Mekf::healthy() const noexcept {
-  if (!P_.allFinite() || !isFinite(q_) || !bias_.allFinite()) return false;
+  if (!P_.allFinite() || !isFinite(q_) || !bias_B_radps_.allFinite()) return false;
   for (int i = 0; i < 6; ++i) {
     if (!(P_(i, i) > 0.0)) return false;
   }

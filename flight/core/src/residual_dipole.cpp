@@ -15,46 +15,46 @@ Vec3 ResidualDipoleEstimator::dipoleSigma_B() const noexcept {
   return P_.diagonal().tail<3>().cwiseMax(0.0).cwiseSqrt();
 }
 
-bool ResidualDipoleEstimator::update(const Vec3& omega_B, const Vec3& b_B, const Vec3& mCmd_B, const Vec3& m0_B,
-                                     const Vec3& J, double dt, const ResidualDipoleParameters& p) noexcept {
-  if (!finite(omega_B) || !finite(b_B) || !finite(mCmd_B) || !(dt > 0.0) || !(J.minCoeff() > 0.0)) return false;
+bool ResidualDipoleEstimator::update(const Vec3& omega_B_radps, const Vec3& b_B_T, const Vec3& mCmd_B_Am2, const Vec3& m0_B_Am2,
+                                     const Vec3& J_kgm2, double dt_s, const ResidualDipoleParameters& p) noexcept {
+  if (!finite(omega_B_radps) || !finite(b_B_T) || !finite(mCmd_B_Am2) || !(dt_s > 0.0) || !(J_kgm2.minCoeff() > 0.0)) return false;
   const double r = p.gyroSigma_radps * p.gyroSigma_radps;
   if (!initialised_) {
-    m_ = m0_B;
+    dipole_B_Am2_ = m0_B_Am2;
     P_.setZero();
     P_.diagonal().tail<3>().setConstant(p.initSigma_Am2 * p.initSigma_Am2);
     initialised_ = true;
     rateValid_ = false;
   }
   if (!rateValid_) {
-    w_ = omega_B;
+    rate_B_radps_ = omega_B_radps;
     P_.topLeftCorner<3, 3>() = Mat3::Identity() * r;
     P_.topRightCorner<3, 3>().setZero();
     P_.bottomLeftCorner<3, 3>().setZero();
     rateValid_ = true;
-    lastB_ = b_B;
-    lastCmd_ = mCmd_B;
+    lastField_B_T_ = b_B_T;
+    lastCommand_B_Am2_ = mCmd_B_Am2;
     return true;
   }
 
   // Predict over the interval that just ended, with the field and the command that held during it.
-  const Vec3 Jinv = J.cwiseInverse();
-  const Vec3 Jw = J.cwiseProduct(w_);
-  const Vec3 torque = (lastCmd_ + m_).cross(lastB_) - w_.cross(Jw);  // eq. 61 + Euler
-  const Vec3 wPred = w_ + dt * Jinv.cwiseProduct(torque);
+  const Vec3 Jinv = J_kgm2.cwiseInverse();
+  const Vec3 Jw = J_kgm2.cwiseProduct(rate_B_radps_);
+  const Vec3 torque = (lastCommand_B_Am2_ + dipole_B_Am2_).cross(lastField_B_T_) - rate_B_radps_.cross(Jw);  // eq. 61 + Euler
+  const Vec3 wPred = rate_B_radps_ + dt_s * Jinv.cwiseProduct(torque);
   Mat6 F = Mat6::Identity();
   // d(-w x Jw)/dw = -skew(w) J + skew(Jw); d(m x B)/dm = -skew(B).
-  F.topLeftCorner<3, 3>() += dt * Jinv.asDiagonal() * (skew(Jw) - skew(w_) * J.asDiagonal().toDenseMatrix());
-  F.topRightCorner<3, 3>() = -dt * Jinv.asDiagonal() * skew(lastB_);
+  F.topLeftCorner<3, 3>() += dt_s * Jinv.asDiagonal() * (skew(Jw) - skew(rate_B_radps_) * J_kgm2.asDiagonal().toDenseMatrix());
+  F.topRightCorner<3, 3>() = -dt_s * Jinv.asDiagonal() * skew(lastField_B_T_);
   Mat6 Q = Mat6::Zero();
-  const Vec3 qw = (dt * p.torqueSigma_Nm * Jinv).cwiseAbs2();  // a white torque held over the step
+  const Vec3 qw = (dt_s * p.torqueSigma_Nm * Jinv).cwiseAbs2();  // a white torque held over the step
   Q.diagonal().head<3>() = qw;
-  Q.diagonal().tail<3>().setConstant(p.dipoleRandomWalk_Am2PerRtS * p.dipoleRandomWalk_Am2PerRtS * dt);
+  Q.diagonal().tail<3>().setConstant(p.dipoleRandomWalk_Am2PerRtS * p.dipoleRandomWalk_Am2PerRtS * dt_s);
   P_ = F * P_ * F.transpose() + Q;
-  w_ = wPred;
+  rate_B_radps_ = wPred;
 
   // Update with the gyro (H = [I 0]); an outlier (p.outlierSigmas, 5 sigma) is counted and skipped.
-  const Vec3 y = omega_B - w_;
+  const Vec3 y = omega_B_radps - rate_B_radps_;
   const Mat3 S = P_.topLeftCorner<3, 3>() + Mat3::Identity() * r;
   const Mat3 Sinv = S.inverse();
   if (y.dot(Sinv * y) > p.outlierSigmas * p.outlierSigmas * 3.0) {
@@ -62,16 +62,16 @@ bool ResidualDipoleEstimator::update(const Vec3& omega_B, const Vec3& b_B, const
     rateValid_ = false;  // re-acquire the rate from the next sample; keep the dipole
   } else {
     const Eigen::Matrix<double, 6, 3> K = P_.leftCols<3>() * Sinv;
-    w_ += K.topRows<3>() * y;
-    m_ += K.bottomRows<3>() * y;
+    rate_B_radps_ += K.topRows<3>() * y;
+    dipole_B_Am2_ += K.bottomRows<3>() * y;
     Mat6 IKH = Mat6::Identity();
     IKH.leftCols<3>() -= K;
     P_ = IKH * P_ * IKH.transpose() + K * (r * Mat3::Identity()) * K.transpose();  // Joseph form
     P_ = 0.5 * (P_ + P_.transpose());
   }
-  m_ = m_.cwiseMax(-p.maxDipole_Am2).cwiseMin(p.maxDipole_Am2);
-  lastB_ = b_B;
-  lastCmd_ = mCmd_B;
+  dipole_B_Am2_ = dipole_B_Am2_.cwiseMax(-p.maxDipole_Am2).cwiseMin(p.maxDipole_Am2);
+  lastField_B_T_ = b_B_T;
+  lastCommand_B_Am2_ = mCmd_B_Am2;
   return true;
 }
 

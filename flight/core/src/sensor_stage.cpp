@@ -3,8 +3,7 @@
 namespace adcs::flight {
 
 SensedState SensorStage::process(const CycleInputs& in, const FlightParameters& p, double dt_s, bool safe) noexcept {
-  SensedState out;
-  out.sensors = processSensors(in, p.sensor);
+  SensedState out{processSensors(in, p.sensor)};  // built in place (no copy)
   const ProcessedSensors& s = out.sensors;
   // B-dot (eq. 32, eq. 3). A missing sample does not restart the difference: the gap is bridged up to
   // detumble.bdotMaxGap, so 10 % random frame loss keeps the eq. 3 rate estimate alive

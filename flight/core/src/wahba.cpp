@@ -28,7 +28,7 @@ WahbaResult solveWahba(const Vec3& b1, const Vec3& r1, double a1, const Vec3& b2
 
 void InitialBiasEstimator::addGyro(const Vec3& omega, double dt) noexcept {
   if (count_ == 0) return;
-  pendingGyro_ += omega * dt;
+  pendingGyro_rad_ += omega * dt;
   sinceLast_s_ += dt;
 }
 
@@ -40,23 +40,23 @@ void InitialBiasEstimator::addSolution(const Quat& q) noexcept {
   if (count_ > 0 && sinceLast_s_ > 0.0) {
     // Eq. 21: omega_{k-1,k} from the quaternion difference over the interval.
     const Quat dq = multiply(q, conjugate(last_));
-    rotationSum_ += -toRotationVector(dq);
-    gyroIntegral_ += pendingGyro_;
+    rotationSum_rad_ += -toRotationVector(dq);
+    gyroIntegral_rad_ += pendingGyro_rad_;
     span_s_ += sinceLast_s_;
   }
-  pendingGyro_.setZero();
+  pendingGyro_rad_.setZero();
   sinceLast_s_ = 0.0;
   last_ = q;
   ++count_;
 }
 
 Vec3 InitialBiasEstimator::meanRate() const noexcept {
-  return span_s_ > 0.0 ? Vec3(rotationSum_ / span_s_) : Vec3(Vec3::Zero());  // eq. 22 (time-weighted)
+  return span_s_ > 0.0 ? Vec3(rotationSum_rad_ / span_s_) : Vec3(Vec3::Zero());  // eq. 22 (time-weighted)
 }
 
 Vec3 InitialBiasEstimator::bias() const noexcept {
   if (!(span_s_ > 0.0)) return Vec3::Zero();
-  return gyroIntegral_ / span_s_ - meanRate();  // eq. 23 with omega_meas = omega + beta
+  return gyroIntegral_rad_ / span_s_ - meanRate();  // eq. 23 with omega_meas = omega + beta
 }
 
 }  // namespace adcs::flight

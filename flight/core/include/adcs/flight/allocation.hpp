@@ -10,16 +10,16 @@
 namespace adcs::flight {
 
 /// Eq. 38: the part of u normal to b, skew(b_hat)^T skew(b_hat) u = (I - b_hat b_hat^T) u.
-Vec3 projectNormalToField(const Vec3& u_B, const Vec3& b_B) noexcept;
+Vec3 projectNormalToField(const Vec3& u_B, const Vec3& b_B_T) noexcept;
 
 /// Eq. 82: m = (b x T) / |b|^2, the smallest dipole whose torque m x b is T's normal part.
-Vec3 dipoleForTorque(const Vec3& torque_B, const Vec3& b_B) noexcept;
+Vec3 dipoleForTorque(const Vec3& torque_B_Nm, const Vec3& b_B_T) noexcept;
 
 /// Algorithm 6: clip each axis to [-max_i, max_i]. Returns true when any axis was clipped.
-bool clipPerAxis(Vec3& m, const Vec3& max) noexcept;
+bool clipPerAxis(Vec3& m_Am2, const Vec3& max_Am2) noexcept;
 
 /// Eq. 83: scale the whole vector by k = min_i |max_i / m_i| when any axis exceeds (direction kept).
-bool scaleToLimits(Vec3& m, const Vec3& max) noexcept;
+bool scaleToLimits(Vec3& m_Am2, const Vec3& max_Am2) noexcept;
 
 struct CoilTelemetry {
   Vec3 current_A{Vec3::Zero()};  // eq. 87-88: I_i = m_i / (mu_t N_i A_i)
@@ -55,5 +55,7 @@ AllocationResult allocateTorque(const Vec3& torque_B_Nm, const Vec3& magField_B_
 
 /// Saturation only (Detumbling: B-dot dipoles go straight to Algorithm 6 / eq. 83).
 AllocationResult saturateDipole(const Vec3& m_Am2, const ActuatorParameters& p) noexcept;
+/// The same with the method given instead of p.saturation (the LQR always scales, eq. 83).
+AllocationResult saturateDipole(const Vec3& m_Am2, const ActuatorParameters& p, SaturationMethod method) noexcept;
 
 }  // namespace adcs::flight

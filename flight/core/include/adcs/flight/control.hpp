@@ -16,12 +16,12 @@ namespace adcs::flight {
 Quat errorQuaternion(const Quat& q_BI, const Quat& q_TI) noexcept;
 
 /// Eq. 35: T = -sign(dq_w) Kp dq_{2:4} - Kd omega.
-Vec3 pdTorque(const Quat& q_TB, const Vec3& omega_BT_B, const Vec3& kp, const Vec3& kd) noexcept;
+Vec3 pdTorque(const Quat& q_TB, const Vec3& omega_BT_B_radps, const Vec3& kp_Nm, const Vec3& kd_Nms) noexcept;
 
 /// Eq. 3.41: u = -(eps^2 kq q_{1:3} + eps kw J omega), with the same sign handling as eq. 35.
-Vec3 loveraAstolfiTorque(const Quat& q_TB, const Vec3& omega_BT_B, const ControlParameters& p) noexcept;
+Vec3 loveraAstolfiTorque(const Quat& q_TB, const Vec3& omega_BT_B_radps, const ControlParameters& p) noexcept;
 
 /// The law selected by the parameters (eclipse gains applied for eq. 35 when `eclipse`).
-Vec3 attitudeTorque(const Quat& q_TB, const Vec3& omega_BT_B, const ControlParameters& p, bool eclipse) noexcept;
+Vec3 attitudeTorque(const Quat& q_TB, const Vec3& omega_BT_B_radps, const ControlParameters& p, bool eclipse) noexcept;
 
 }  // namespace adcs::flight

@@ -79,6 +79,7 @@ class ControlStage {
   ResidualDipoleEstimator residual_{};
   Vec3 residualBias_B_radps_{Vec3::Zero()};  // the MEKF bias the residual filter's rate state was built on
   Vec3 lastDipole_B_Am2_{Vec3::Zero()};      // the dipole in the coils since the last cycle
+  ActuatorParameters withEstimate_{};        // scratch: the actuator set with the online residual estimate
 };
 
 }  // namespace adcs::flight

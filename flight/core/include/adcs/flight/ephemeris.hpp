@@ -45,8 +45,8 @@ class OnboardEphemeris {
   void invalidate() noexcept { forceFull_ = true; haveFieldRate_ = false; }
 
   /// Evaluate at a UTC Julian date (split), with the GNSS fix of this cycle (ECEF, m and m/s).
-  const EphemerisState& update(double jdUtcDay, double jdUtcFraction, bool gnssUsable, const Vec3& gnssR_E,
-                               const Vec3& gnssV_E, const EphemerisParameters& p) noexcept;
+  const EphemerisState& update(double jdUtcDay, double jdUtcFraction, bool gnssUsable, const Vec3& gnssR_E_m,
+                               const Vec3& gnssV_E_mps, const EphemerisParameters& p) noexcept;
   [[nodiscard]] const EphemerisState& state() const noexcept { return state_; }
 
   /// The orbit and IGRF at a UTC Julian date (split), without touching the cycle's state: SGP4 on the
@@ -55,7 +55,7 @@ class OnboardEphemeris {
   [[nodiscard]] std::optional<PredictedOrbit> predict(double jdUtcDay, double jdUtcFraction) const noexcept;
 
  private:
-  void full(double day, double frac, bool gnssUsable, const Vec3& rE, const Vec3& vE, const EphemerisParameters& p) noexcept;
+  void full(double day, double frac, bool gnssUsable, const Vec3& rE_m, const Vec3& vE_mps, const EphemerisParameters& p) noexcept;
   const astro::IgrfModel* model_;
   std::optional<astro::Sgp4> sgp4_{};
   std::optional<astro::IgrfCoefficients> coeffs_{};
@@ -65,8 +65,8 @@ class OnboardEphemeris {
   double lastFullTime_s_{0.0};  // seconds of the day-count timeline below
   double lastTime_s_{0.0};
   bool haveFieldRate_{false};
-  Vec3 fieldRate_I_Tps{Vec3::Zero()};
-  Vec3 lastFullField_I_T{Vec3::Zero()};
+  Vec3 fieldRate_I_Tps_{Vec3::Zero()};
+  Vec3 lastFullField_I_T_{Vec3::Zero()};
   EphemerisState state_{};
 };
 

@@ -1,8 +1,9 @@
 #pragma once
 // adcs::flight::FlightCore: the JNANAM ADCS flight software as a pure library (ARCHITECTURE.md).
-// step() runs one 10 Hz control cycle: sensor processing, mode manager, on-board ephemeris, B-dot or
-// MEKF + guidance + PD, torque allocation and PWM. No clock, no I/O, no logging, no heap allocation
-// and no exceptions inside step() (tests/flight/test_flight_no_alloc.cpp counts operator new).
+// step() runs one 10 Hz control cycle as a pipeline of stages (docs/flight.md "The cycle as a
+// pipeline"): time, sensor processing, ephemeris, mode management, attitude determination, guidance,
+// control and allocation, telemetry. No clock, no I/O, no logging, no heap allocation and no
+// exceptions inside step() (tests/flight/test_flight_no_alloc.cpp counts operator new).
 //
 // Usage by flight/app (adcs-fsw):
 //   auto core = FlightCore::create(params);                 // validated, typed error naming a field

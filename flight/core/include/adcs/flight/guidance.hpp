@@ -11,11 +11,11 @@ namespace adcs::flight {
 struct OrbitFrameState {
   bool ok{false};
   Quat q_OI{};
-  Vec3 omega_OI_I{Vec3::Zero()};
+  Vec3 omega_OI_I_radps{Vec3::Zero()};
 };
 
 /// JNANAM orbit frame (X nadir, Z along-track, Y orbit normal) from an inertial state.
-OrbitFrameState jnanamOrbitFrame(const Vec3& r_I, const Vec3& v_I) noexcept;
+OrbitFrameState jnanamOrbitFrame(const Vec3& r_I_m, const Vec3& v_I_mps) noexcept;
 
 /// q_PO: the Pegasus orbital frame (x along track, z nadir; Pegasus sec. 2) relative to the JNANAM one.
 Quat pegasusFromJnanamOrbitFrame() noexcept;
@@ -27,7 +27,7 @@ Quat nadirAttitude(const Quat& q_OI, NadirFrame frame) noexcept;
 struct TargetAttitude {
   bool ok{false};
   Quat q_TI{};
-  Vec3 omega_TI_I{Vec3::Zero()};
+  Vec3 omega_TI_I_radps{Vec3::Zero()};
   Quat q_OI{};                  // the JNANAM orbit frame the target was built on (the LQR's q_TO)
   bool fellBackToNadir{false};  // ground target below the horizon
 };

@@ -20,6 +20,7 @@ struct GyroThermalParameters {
   double forgetTime_s{20000.0};    // exponential forgetting, ~3.5 JNANAM orbits
   double minSpan_K{4.0};           // temperature span the samples must cover before k is used
   double maxCoeff_radpsPerK{1.0e-3};  // clamp: the data sheet's 0.05 deg/s/K is 8.7e-4 rad/s/K
+  int minSamples{10};              // and at least this many samples (100 s at the 10 s period) before k is used
 };
 
 class GyroThermalModel {
@@ -27,17 +28,17 @@ class GyroThermalModel {
   void reset() noexcept { *this = GyroThermalModel{}; }
   /// Offer a sample: the MEKF bias [rad/s] at board temperature T [K], taken at time t [s], when the
   /// estimate is well observed (sun and magnetometer in the filter). Returns true if it was used.
-  bool offer(double t_s, double T_K, const Vec3& bias_B, const GyroThermalParameters& p) noexcept;
+  bool offer(double t_s, double T_K, const Vec3& bias_B_radps, const GyroThermalParameters& p) noexcept;
   /// The coefficient to apply (zero until the samples span minSpan_K) [rad/s/K].
   Vec3 coefficient(const GyroThermalParameters& p) const noexcept;
   int samples() const noexcept { return n_; }
-  double span_K() const noexcept { return n_ > 0 ? tMax_ - tMin_ : 0.0; }
+  double span_K() const noexcept { return n_ > 0 ? tMax_K_ - tMin_K_ : 0.0; }
 
  private:
   bool started_{false};
   double tRef_K_{0.0};
   double lastSample_s_{0.0};
-  double tMin_{0.0}, tMax_{0.0};
+  double tMin_K_{0.0}, tMax_K_{0.0};
   int n_{0};
   // Per axis: parameters [c, k] and their 2x2 information inverse (RLS covariance).
   Eigen::Matrix<double, 2, 3> theta_{Eigen::Matrix<double, 2, 3>::Zero()};

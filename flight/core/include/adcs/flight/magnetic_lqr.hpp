@@ -81,7 +81,7 @@ class MagneticLqr {
   [[nodiscard]] bool ready(double t_s) const noexcept;
 
   /// m_B = R_BT (-K(t) [θ; ω_T]) (not saturated, no eq. 86 compensation). Zero when !ready(t).
-  [[nodiscard]] Vec3 dipole_B(double t_s, const Quat& q_TB, const Vec3& omega_BT_B) const noexcept;
+  [[nodiscard]] Vec3 dipole_B(double t_s, const Quat& q_TB, const Vec3& omega_BT_B_radps) const noexcept;
 
   /// K(t) by linear interpolation on the table; zero when !ready(t).
   [[nodiscard]] LqrGain gain(double t_s) const noexcept;
@@ -106,7 +106,7 @@ class MagneticLqr {
   Eigen::Matrix<double, 6, 6> P_{Eigen::Matrix<double, 6, 6>::Zero()};
   Eigen::Matrix<double, 6, 6> Q_{Eigen::Matrix<double, 6, 6>::Zero()};
   Mat3 R_{Mat3::Identity()};
-  Vec3 inertia_{Vec3::Ones()};
+  Vec3 inertia_kgm2_{Vec3::Ones()};
   bool orbitDynamics_{true};
   bool modelReady_{false};
   Eigen::Matrix<double, 6, 6> phi_{Eigen::Matrix<double, 6, 6>::Identity()};    // e^{A h}

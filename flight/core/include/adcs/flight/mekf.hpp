@@ -24,16 +24,16 @@ struct Discrete {
 };
 
 /// Continuous error-state Jacobian F of the propagation (above).
-Mat6 errorStateJacobian(const Vec3& omegaHat_B) noexcept;
+Mat6 errorStateJacobian(const Vec3& omegaHat_B_radps) noexcept;
 
 /// Van Loan (Algorithm 4 lines 3-6): B = expm([[-F, G Q G^T], [0, F^T]] dt), Phi = B22^T, Qd = Phi B12.
 /// (The seed prints Phi = B_{7:12,7:12}; Van Loan's result is its transpose, docs/flight.md.)
 /// The 12x12 exponential is computed by scaling-and-squaring Taylor on its 6x6 blocks (exact in
 /// structure: the lower-left block is zero), no allocation.
-Discrete discretiseVanLoan(const Vec3& omegaHat_B, double sigmaV2, double sigmaU2, double dt) noexcept;
+Discrete discretiseVanLoan(const Vec3& omegaHat_B_radps, double sigmaV2, double sigmaU2, double dt_s) noexcept;
 
 /// First-order alternative: Phi = I + F dt, Qd = Qc dt.
-Discrete discretiseFirstOrder(const Vec3& omegaHat_B, double sigmaV2, double sigmaU2, double dt) noexcept;
+Discrete discretiseFirstOrder(const Vec3& omegaHat_B_radps, double sigmaV2, double sigmaU2, double dt_s) noexcept;
 
 /// Matrix exponential of a 12x12 block upper-triangular matrix [[A11, A12], [0, A22]] (6x6 blocks).
 void expmBlockUpperTriangular(const Mat6& a11, const Mat6& a12, const Mat6& a22, Mat6& e11, Mat6& e12,
@@ -53,14 +53,14 @@ class Mekf {
   void reset() noexcept { initialised_ = false; }
 
   /// Algorithm 4: quaternion on the bias-corrected gyro (eq. 26: bias constant), covariance by Phi/Qd.
-  void propagate(const Vec3& omegaMeas_B, double dt, double sigmaV2, double sigmaU2, Discretisation method) noexcept;
+  void propagate(const Vec3& omegaMeas_B_radps, double dt_s, double sigmaV2, double sigmaU2, Discretisation method) noexcept;
   /// Propagate the quaternion only (no covariance change): the Pegasus "switched off" variant.
-  void propagateStateOnly(const Vec3& omegaMeas_B, double dt) noexcept;
+  void propagateStateOnly(const Vec3& omegaMeas_B_radps, double dt_s) noexcept;
 
   /// Algorithm 5 for one unit-vector measurement z_B = A(q) r_I with isotropic sigma, gated by chi2.
   UpdateResult updateVector(const Vec3& z_B, const Vec3& r_I, double sigma_rad, double gateChi2) noexcept;
   /// Same with a caller-given prediction h and Jacobian H (e.g. the albedo sun model).
-  UpdateResult updateGeneric(const Vec3& z, const Vec3& h, const Mat36& H, double sigma, double gateChi2) noexcept;
+  UpdateResult updateGeneric(const Vec3& z, const Vec3& h, const Mat36& H, double sigma_rad, double gateChi2) noexcept;
 
   /// Raise the attitude-error variance to at least sigma^2 per axis (cross terms kept consistent by
   /// adding, not replacing): used before a divergence reset when the updates keep being gated.
@@ -70,17 +70,17 @@ class Mekf {
   void setAttitude(const Quat& q_BI) noexcept { q_ = normalized(q_BI); }
 
   [[nodiscard]] const Quat& attitude() const noexcept { return q_; }
-  [[nodiscard]] const Vec3& bias() const noexcept { return bias_; }
+  [[nodiscard]] const Vec3& bias() const noexcept { return bias_B_radps_; }
   /// A known change of the gyro bias (the thermal model's k dT): moves the state, not the covariance.
-  void shiftBias(const Vec3& delta_B_radps) noexcept { bias_ += delta_B_radps; }
+  void shiftBias(const Vec3& delta_B_radps) noexcept { bias_B_radps_ += delta_B_radps; }
   [[nodiscard]] const Mat6& covariance() const noexcept { return P_; }
-  [[nodiscard]] Vec3 omegaEstimate(const Vec3& omegaMeas_B) const noexcept { return omegaMeas_B - bias_; }
+  [[nodiscard]] Vec3 omegaEstimate(const Vec3& omegaMeas_B_radps) const noexcept { return omegaMeas_B_radps - bias_B_radps_; }
   [[nodiscard]] bool healthy() const noexcept;  // finite, symmetric, positive diagonal
 
  private:
   bool initialised_{false};
   Quat q_{};
-  Vec3 bias_{Vec3::Zero()};
+  Vec3 bias_B_radps_{Vec3::Zero()};
   Mat6 P_{Mat6::Identity()};
 };
 

@@ -168,8 +168,8 @@ struct ControlParameters {
   // axis ratios but are scaled by 3e-5 and 3e-4: the seed values demand 1e3-1e4 times the 0.3 A m^2
   // the coils can give and, projected normal to b, lock the residual rate onto the field line
   // (docs/flight.md "PD gains"). Scaled: bandwidth below the field rotation rate (averaging regime).
-  Vec3 kp{5.1e-9, 4.83e-8, 4.17e-8};   // = 3e-5 * 1e-5 * (17, 161, 139)  [N m]
-  Vec3 kd{4.56e-6, 3.51e-6, 4.26e-6};  // = 3e-4 * 1e-4 * (152, 117, 142)  [N m s]
+  Vec3 kp_Nm{5.1e-9, 4.83e-8, 4.17e-8};   // = 3e-5 * 1e-5 * (17, 161, 139)  [N m]
+  Vec3 kd_Nms{4.56e-6, 3.51e-6, 4.26e-6};  // = 3e-4 * 1e-4 * (152, 117, 142)  [N m s]
   double eclipseKpScale{1.2};  // "PD Kp gain during eclipse 1.2 Kp"
   double eclipseKdScale{2.0};  // "PD Kd gain during eclipse 2 Kd"
   double laEpsilon{1.0e-5};    // Pegasus table 4.8

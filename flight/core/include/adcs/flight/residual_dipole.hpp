@@ -39,21 +39,21 @@ class ResidualDipoleEstimator {
   /// One cycle. omega_B: gyro minus bias [rad/s]; b_B: measured field [T]; mCmd_B: the dipole commanded
   /// by the previous cycle, in effect since then [A m^2]; m0_B: the prior (eq. 86 m_hat); J: inertia
   /// diagonal [kg m^2]. Returns false (and does nothing) when an input is not finite.
-  bool update(const Vec3& omega_B, const Vec3& b_B, const Vec3& mCmd_B, const Vec3& m0_B, const Vec3& J,
-              double dt, const ResidualDipoleParameters& p) noexcept;
+  bool update(const Vec3& omega_B_radps, const Vec3& b_B_T, const Vec3& mCmd_B_Am2, const Vec3& m0_B_Am2, const Vec3& J_kgm2,
+              double dt_s, const ResidualDipoleParameters& p) noexcept;
 
   bool initialised() const noexcept { return initialised_; }
-  const Vec3& dipole_B() const noexcept { return m_; }
+  const Vec3& dipole_B() const noexcept { return dipole_B_Am2_; }
   Vec3 dipoleSigma_B() const noexcept;
   int rejected() const noexcept { return rejected_; }
 
  private:
   bool initialised_{false};
   bool rateValid_{false};
-  Vec3 w_{Vec3::Zero()};
-  Vec3 m_{Vec3::Zero()};
-  Vec3 lastB_{Vec3::Zero()};
-  Vec3 lastCmd_{Vec3::Zero()};
+  Vec3 rate_B_radps_{Vec3::Zero()};
+  Vec3 dipole_B_Am2_{Vec3::Zero()};
+  Vec3 lastField_B_T_{Vec3::Zero()};
+  Vec3 lastCommand_B_Am2_{Vec3::Zero()};
   Eigen::Matrix<double, 6, 6> P_{Eigen::Matrix<double, 6, 6>::Zero()};
   int rejected_{0};
 };

@@ -25,7 +25,7 @@ class InitialBiasEstimator {
   void reset() noexcept { *this = InitialBiasEstimator{}; }
   /// Feed every cycle: the gyro reading (bias not removed) and dt. A new Wahba solution is requested
   /// (wantsSolution() true) every spacing_s; feed it with addSolution().
-  void addGyro(const Vec3& omegaMeas_B, double dt) noexcept;
+  void addGyro(const Vec3& omegaMeas_B_radps, double dt_s) noexcept;
   [[nodiscard]] bool wantsSolution(double spacing_s) const noexcept;
   void addSolution(const Quat& q_BI) noexcept;
   [[nodiscard]] int solutions() const noexcept { return count_; }
@@ -40,9 +40,9 @@ class InitialBiasEstimator {
   Quat last_{};
   double sinceLast_s_{0.0};
   double span_s_{0.0};
-  Vec3 gyroIntegral_{Vec3::Zero()};     // of gyro readings between the first and last solution
-  Vec3 pendingGyro_{Vec3::Zero()};      // since the last solution
-  Vec3 rotationSum_{Vec3::Zero()};      // sum of omega_{k-1,k} * dt_k
+  Vec3 gyroIntegral_rad_{Vec3::Zero()};     // of gyro readings between the first and last solution
+  Vec3 pendingGyro_rad_{Vec3::Zero()};      // since the last solution
+  Vec3 rotationSum_rad_{Vec3::Zero()};      // sum of omega_{k-1,k} * dt_k
 };
 
 }  // namespace adcs::flight
