@@ -32,6 +32,7 @@ endif()
 enable_testing()
 
 # Module order follows the dependency rules of ARCHITECTURE.md.
+add_subdirectory(paths)      # where the programs find their data tree (issue 16)
 add_subdirectory(protocol)
 add_subdirectory(astro)
 add_subdirectory(plant)
@@ -40,6 +41,7 @@ add_subdirectory(daemon)
 add_subdirectory(bench)
 # The bench's analysis tools (issue 7) are a separate target that adcs-bench links as subcommands.
 add_subdirectory(bench/tools)
+include(AdcsInstall)   # build/share/adcs-hil, `cmake --install`, CPack .deb (issue 16)
 if(ADCS_BUILD_TESTS OR ADCS_BUILD_FUZZERS OR ADCS_BUILD_BENCHMARKS)
   add_subdirectory(tests)
 endif()

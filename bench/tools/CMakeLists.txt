@@ -16,9 +16,7 @@ add_library(adcs_bench_tools STATIC
   src/subcommands.cpp)
 target_include_directories(adcs_bench_tools PUBLIC include)
 target_link_libraries(adcs_bench_tools PUBLIC adcs_bench_support adcs_protocol_codec adcs_protocol_transport CLI11::CLI11 tl::expected
-                                       PRIVATE PkgConfig::TOMLPP spdlog::spdlog)
-target_compile_definitions(adcs_bench_tools PRIVATE
-  ADCS_REPORT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/report.py")
+                                       PRIVATE PkgConfig::TOMLPP spdlog::spdlog adcs_data_paths)
 adcs_set_warnings(adcs_bench_tools)
 
 # Stand-alone host of the same subcommands (the lead registers them in adcs-bench at integration).

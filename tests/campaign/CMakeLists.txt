@@ -16,3 +16,12 @@ if(TARGET adcs-bench AND TARGET adcs-plantd AND TARGET adcs-fsw)
   adcs_set_warnings(test_campaign_tools)
   gtest_discover_tests(test_campaign_tools PROPERTIES LABELS integration TIMEOUT 300)
 endif()
+
+# A real single-node Slurm cluster started by the test (issue 16): the same campaign through
+# --executor local and --executor slurm gives identical per-run metrics. Label `slurm` to run it alone:
+#   ctest --test-dir build -L slurm --output-on-failure
+if(TARGET adcs-bench AND TARGET adcs-plantd AND TARGET adcs-fsw)
+  add_test(NAME campaign_slurm_single_node
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm_campaign.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR} 6 500)
+  set_tests_properties(campaign_slurm_single_node PROPERTIES LABELS "slurm;integration" TIMEOUT 400 RUN_SERIAL TRUE)
+endif()

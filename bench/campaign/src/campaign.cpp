@@ -10,20 +10,20 @@
 #include <fstream>
 #include <unistd.h>
 
+#include "adcs/bench/campaign/campaign_state.hpp"
 #include "adcs/bench/campaign/dispersions.hpp"
 #include "adcs/bench/campaign/run_summary.hpp"
 #include "adcs/bench/campaign/seeds.hpp"
+#include "adcs/bench/campaign/slurm_executor.hpp"
 #include "adcs/bench/json_writer.hpp"
 #include "adcs/daemon/run_config.hpp"
 
-#ifndef ADCS_SPACECRAFT_DIR
-#define ADCS_SPACECRAFT_DIR "config/spacecraft"
-#endif
+#include "adcs/paths/data_dir.hpp"
 
 namespace adcs::bench::campaign {
 namespace fs = std::filesystem;
 
-std::string spacecraftDirectory() { return ADCS_SPACECRAFT_DIR; }
+std::string spacecraftDirectory() { return adcs::paths::dataFile("config/spacecraft").string(); }
 
 namespace {
 
@@ -52,6 +52,16 @@ std::string reproduceLine(const RunRecord& r, const PoolOptions& pool) {
          (pool.fswPath.empty() ? "" : " --fsw " + pool.fswPath) + (pool.plantdPath.empty() ? "" : " --plantd " + pool.plantdPath);
 }
 
+// The same run as a one-run campaign on the same executor (`--run-seed`), e.g. after a Slurm time-out.
+std::string rerunLine(const RunRecord& r, const CampaignOptions& o) {
+  std::string line = fmt::format("adcs-bench campaign {} --run-seed {} --clock {} --executor {} --out {}",
+                                 fs::absolute(o.scenario).lexically_normal().string(), r.seed, o.pool.clock,
+                                 executorName(o.executor.kind),
+                                 (fs::path(r.runDir).parent_path().parent_path() / fmt::format("rerun-{:03}", r.index)).string());
+  if (o.duration_s) line += fmt::format(" --duration {}", *o.duration_s);
+  return line;
+}
+
 // The harness's own first line (what failed) and the last line of the child's log it quoted (why).
 std::string harnessLogSummary(const std::string& logPath) {
   std::ifstream in(logPath);
@@ -77,6 +87,7 @@ void classify(RunRecord& r, const CampaignOptions& o, const std::vector<int>& re
     r.reason = fmt::format("adcs-bench run {}", r.outcome.status.describe());
     if (r.metrics && !r.metrics->failure.empty()) r.reason += ": " + r.metrics->failure;
     if (const auto why = harnessLogSummary(r.outcome.logPath); !why.empty()) r.reason += ": " + why;
+    if (!r.outcome.note.empty()) r.reason += " (" + r.outcome.note + ")";
     return;
   }
   if (!r.metrics) {
@@ -192,7 +203,8 @@ int runCampaign(const CampaignOptions& o) {
       return d;
     }() + ")\n";
     header += fmt::format("# Reproduce: adcs-bench run {} --clock {}\n\n", r.scenarioPath, o.pool.clock);
-    if (auto w = writeRunScenario(*rs, r.scenarioPath, craftPath, header); !w) {
+    // collect: the scenarios were written at submission and tasks may be reading them now.
+    if (auto w = o.collect ? tl::expected<void, std::string>{} : writeRunScenario(*rs, r.scenarioPath, craftPath, header); !w) {
       std::fprintf(stderr, "adcs-bench campaign: %s\n", w.error().c_str());
       return 2;
     }
@@ -212,13 +224,57 @@ int runCampaign(const CampaignOptions& o) {
   PoolOptions pool = o.pool;
   pool.progress = !o.quiet && ::isatty(STDERR_FILENO) == 1;
   const auto wall0 = std::chrono::steady_clock::now();
-  const auto result = runJobs(jobs, pool, [&](std::size_t j, const JobOutcome& out) {
+  const auto onRunDone = [&](std::size_t j, const JobOutcome& out) {
     RunRecord& r = records[jobRecord[j]];
     r.ran = true;
     r.outcome = out;
     classify(r, o, required);
     dropBulkFiles(r, o.keep);
-  });
+  };
+  // Slurm: the tasks run elsewhere, the campaign's options are kept for `campaign collect DIR`.
+  const std::string batchDir = (absDir / "slurm").string();
+  PoolResult result;
+  if (o.executor.kind == ExecutorKind::Slurm) {
+    pool.progress = !o.quiet;  // a line per change in a log, redrawn on a terminal
+    if (o.collect) {
+      auto batch = readSlurmBatch(batchDir);
+      if (!batch) {
+        std::fprintf(stderr, "adcs-bench campaign collect: %s\n", batch.error().c_str());
+        return 2;
+      }
+      if (batch->tasks != jobs.size()) {
+        std::fprintf(stderr, "adcs-bench campaign collect: %s has %zu tasks, the campaign's options give %zu runs\n",
+                     batchDir.c_str(), batch->tasks, jobs.size());
+        return 2;
+      }
+      result = waitSlurmArray(*batch, jobs, pool, o.executor.slurm, onRunDone);
+    } else {
+      CampaignOptions saved = o;
+      saved.scenario = fs::absolute(o.scenario).lexically_normal().string();
+      saved.outDir = absDir.string();
+      for (std::string* p : {&saved.pool.benchExe, &saved.pool.plantdPath, &saved.pool.fswPath}) {
+        if (!p->empty()) *p = fs::absolute(*p).lexically_normal().string();
+      }
+      if (auto w = writeCampaignState((absDir / "campaign-options.json").string(), saved); !w) {
+        std::fprintf(stderr, "adcs-bench campaign: %s\n", w.error().c_str());
+        return 2;
+      }
+      if (!o.executor.slurm.wait) {
+        auto batch = submitSlurmArray(jobs, pool, o.executor.slurm, batchDir);
+        if (!batch) {
+          std::fprintf(stderr, "adcs-bench campaign: %s\n", batch.error().c_str());
+          return 2;
+        }
+        std::fprintf(stdout, "campaign %s: submitted Slurm job %s (%zu tasks); progress: squeue -r -j %s; then\n"
+                     "  adcs-bench campaign collect %s\n", name.c_str(), batch->jobId.c_str(), jobs.size(), batch->jobId.c_str(),
+                     absDir.c_str());
+        return 0;
+      }
+      result = executeJobs(jobs, pool, o.executor, batchDir, onRunDone);
+    }
+  } else {
+    result = runJobs(jobs, pool, onRunDone);
+  }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
 
   // Distributions over the runs that passed (a failed run's numbers would mix in a different case).
@@ -246,6 +302,7 @@ int runCampaign(const CampaignOptions& o) {
   w.value("master_seed", static_cast<std::uint64_t>(o.masterSeed));
   w.value("runs", static_cast<std::uint64_t>(runs));
   w.value("jobs", static_cast<std::int64_t>(o.pool.jobs));
+  w.value("executor", executorName(o.executor.kind));
   w.value("clock", o.pool.clock);
   w.value("duration_s", o.duration_s ? *o.duration_s : tables->run.duration_s);
   w.value("interrupted", result.interrupted);
@@ -292,6 +349,7 @@ int runCampaign(const CampaignOptions& o) {
     w.value("run_dir", r.runDir);
     w.value("reason", r.reason.empty() ? std::string("not run (interrupted)") : r.reason);
     w.value("reproduce", reproduceLine(r, o.pool));
+    w.value("rerun", rerunLine(r, o));
     w.endObject();
   }
   w.endArray();
@@ -373,8 +431,9 @@ int runCampaign(const CampaignOptions& o) {
     if (passed < runs) std::fprintf(stdout, "failures:\n");
     for (const auto& r : records) {
       if (r.ok) continue;
-      std::fprintf(stdout, "  run %03zu seed %llu: %s\n    reproduce: %s\n", r.index, static_cast<unsigned long long>(r.seed),
-                   r.reason.empty() ? "not run (interrupted)" : r.reason.c_str(), reproduceLine(r, o.pool).c_str());
+      std::fprintf(stdout, "  run %03zu seed %llu: %s\n    log: %s\n    reproduce: %s\n    rerun: %s\n", r.index,
+                   static_cast<unsigned long long>(r.seed), r.reason.empty() ? "not run (interrupted)" : r.reason.c_str(),
+                   r.outcome.logPath.c_str(), reproduceLine(r, o.pool).c_str(), rerunLine(r, o).c_str());
     }
     std::fprintf(stdout, "campaign: wrote %s and %s\n", (absDir / "campaign.json").c_str(), (absDir / "campaign.csv").c_str());
   }

@@ -24,8 +24,12 @@ std::function<int()> addCampaignCommand(CLI::App& app, CLI::App*& sub) {
       "  adcs-bench campaign config/scenarios/jnanam-nominal.toml --runs 20 --duration 3000 --require ape_sunlit_deg\n"
       "  adcs-bench campaign config/scenarios/jnanam-detumble.toml --run-seed 4527890011 --out runs/rerun  # one run again\n"
       "  adcs-bench run runs/c1/scenarios/run-007.toml   # reproduces run 7 of campaign runs/c1 exactly (lock-step)\n"
+      "  adcs-bench campaign config/scenarios/jnanam-nominal.toml --runs 200 --executor slurm --partition short --jobs 50 --out /shared/c2\n"
+      "  adcs-bench campaign ... --executor slurm --no-wait --out /shared/c3 ; adcs-bench campaign collect /shared/c3\n"
+      "Slurm (--executor slurm): one job array per campaign, one task per run, --jobs = the array's %P; the campaign\n"
+      "directory and the bench must be on a filesystem the nodes share (docs/bench.md \"On a cluster\").\n"
       "Dispersion schema: docs/bench.md \"campaign\".");
-  sub->add_option("scenario", o->scenario, "scenario file with a [dispersions] table")->required();
+  sub->add_option("scenario", o->scenario, "scenario file with a [dispersions] table (required unless `collect`)");
   sub->add_option("--runs,-n", o->runs, "number of runs")->capture_default_str();
   sub->add_option("--jobs,-j", o->pool.jobs, "runs in parallel (each is two processes: adcs-plantd + adcs-fsw)")->capture_default_str();
   sub->add_option("--seed", o->masterSeed, "master seed: run i uses the derived seed printed in the summary")->capture_default_str();
@@ -41,7 +45,22 @@ std::function<int()> addCampaignCommand(CLI::App& app, CLI::App*& sub) {
   sub->add_option("--fsw", o->pool.fswPath, "adcs-fsw executable (default: next to adcs-bench)");
   sub->add_option("--bench", o->pool.benchExe, "adcs-bench executable for the runs (default: this one)");
   sub->add_flag("--quiet", o->quiet, "no progress bar and no summary (campaign.json is still written)");
-  return [o, keep, require, duration]() {
+  auto executor = std::make_shared<std::string>("local");
+  addExecutorOptions(*sub, *executor, o->executor.slurm, true);
+  auto collectDir = std::make_shared<std::string>();
+  CLI::App* collect = sub->add_subcommand("collect", "wait for a Slurm campaign submitted with --no-wait and gather campaign.json/csv");
+  collect->add_option("dir", *collectDir, "the campaign directory (--out of the submission)")->required();
+  collect->footer("Example: adcs-bench campaign collect runs/c1   (the options come from DIR/campaign-options.json)");
+  return [o, keep, require, duration, executor, collect, collectDir]() {
+    if (collect->parsed()) return collectCampaign(*collectDir, o->quiet);
+    if (o->scenario.empty()) {
+      std::fprintf(stderr, "adcs-bench campaign: a scenario file is required (see --help)\n");
+      return 2;
+    }
+    if (!parseExecutorKind(*executor, o->executor.kind)) {
+      std::fprintf(stderr, "adcs-bench campaign: --executor %s: expected local or slurm\n", executor->c_str());
+      return 2;
+    }
     if (*duration != 0.0) o->duration_s = *duration;
     if (*keep == "all") {
       o->keep = KeepFiles::All;

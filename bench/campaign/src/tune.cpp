@@ -14,6 +14,7 @@
 #include <toml++/toml.h>
 
 #include "adcs/bench/campaign/dispersions.hpp"
+#include "adcs/bench/campaign/executor.hpp"
 #include "adcs/bench/campaign/nelder_mead.hpp"
 #include "adcs/bench/campaign/run_summary.hpp"
 #include "adcs/bench/json_writer.hpp"
@@ -143,12 +144,13 @@ int runTune(const TuneOptions& o) {
     }
   }
   PoolOptions pool = o.pool;
-  pool.progress = false;
+  pool.progress = o.executor.kind == ExecutorKind::Slurm && !o.quiet;  // Slurm: the array's task counts
   pool.label = "candidates";
   const bool tty = !o.quiet && ::isatty(STDERR_FILENO) == 1;
   std::vector<Evaluation> evals;
   std::map<Point, double> cache;  // identical points (projection onto a bound) run once
   bool interrupted = false;
+  int batches = 0;
 
   const auto toMultipliers = [&](const Point& z) {
     Multipliers m{};
@@ -191,12 +193,15 @@ int runTune(const TuneOptions& o) {
       evals.push_back(e);
     }
     if (!jobs.empty()) {
-      const auto res = runJobs(jobs, pool, [&](std::size_t j, const JobOutcome& out) {
+      // One batch = one local pool pass or one Slurm job array (DIR/slurm/batch-NNN).
+      const std::string batchDir = (dir / "slurm" / fmt::format("batch-{:03}", ++batches)).string();
+      const auto res = executeJobs(jobs, pool, o.executor, batchDir, [&](std::size_t j, const JobOutcome& out) {
         Evaluation& e = evals[jobEval[j]];
         const std::string mp = (fs::path(e.runDir) / "metrics.json").string();
         auto m = fs::exists(mp) ? readRunMetricValues(mp) : tl::expected<RunMetricValues, std::string>(tl::unexpected(std::string("no metrics.json")));
         if (!out.ok()) {
           e.reason = out.started ? "adcs-bench run " + out.status.describe() : out.error;
+          if (!out.note.empty()) e.reason += " (" + out.note + ")";
         } else if (!m) {
           e.reason = m.error();
         } else if (!m->values[2] || !m->apeSunlitAxis_deg[0] || !m->apeSunlitAxis_deg[1] || !m->apeSunlitAxis_deg[2]) {

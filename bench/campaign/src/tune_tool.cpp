@@ -72,7 +72,13 @@ std::function<int()> addTuneCommand(CLI::App& app, CLI::App*& sub) {
   sub->add_option("--fsw", o->pool.fswPath, "adcs-fsw executable (default: next to adcs-bench)");
   sub->add_option("--bench", o->pool.benchExe, "adcs-bench executable for the runs (default: this one)");
   sub->add_flag("--quiet", o->quiet, "no progress and no summary");
-  return [o, t]() {
+  auto executor = std::make_shared<std::string>("local");
+  addExecutorOptions(*sub, *executor, o->executor.slurm, false);
+  return [o, t, executor]() {
+    if (!parseExecutorKind(*executor, o->executor.kind)) {
+      std::fprintf(stderr, "adcs-bench tune: --executor %s: expected local or slurm\n", executor->c_str());
+      return 2;
+    }
     if (!t->lower.empty() && !parseSix(t->lower, o->lower)) {
       std::fprintf(stderr, "adcs-bench tune: --lower: expected 6 comma-separated numbers or one\n");
       return 2;

@@ -13,6 +13,7 @@
 #include <sys/wait.h>
 
 #include "adcs/bench/tools/metrics_tool.hpp"
+#include "adcs/paths/data_dir.hpp"
 #include "adcs/bench/tools/tool_registry.hpp"
 
 extern char** environ;
@@ -25,7 +26,7 @@ struct ReportOptions {
   std::string dir;
   bool recompute = false;
   std::string python = "/usr/bin/python3";
-  std::string script = ADCS_REPORT_SCRIPT;
+  std::string script = adcs::paths::dataFile("bench/report.py").string();  // DATA/bench/report.py
   std::vector<std::string> only;
 };
 

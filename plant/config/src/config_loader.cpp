@@ -13,8 +13,9 @@
 #include "adcs/plant/plant.hpp"
 #include "adcs/astro/tle.hpp"
 
-#ifndef ADCS_SPACECRAFT_DIR
-#define ADCS_SPACECRAFT_DIR "config/spacecraft"
+#include "adcs/paths/data_dir.hpp"
+#ifdef ADCS_SPACECRAFT_DIR
+#error "the spacecraft directory comes from adcs::paths::dataDir(), never from a compiled-in path"
 #endif
 
 namespace adcs::plant {
@@ -568,7 +569,8 @@ tl::expected<SpacecraftConfig, ConfigError> loadSpacecraftFile(const std::filesy
   return loadSpacecraft(*t);
 }
 
-std::filesystem::path defaultSpacecraftDir() { return std::filesystem::path(ADCS_SPACECRAFT_DIR); }
+// The data tree of the installed or built programs (paths/data_dir.hpp), so a moved tree still finds it.
+std::filesystem::path defaultSpacecraftDir() { return adcs::paths::dataFile("config/spacecraft"); }
 
 namespace {
 tl::expected<PlantConfig, ConfigError> loadScenario(const toml::table& scenario, const std::filesystem::path& spacecraftDir,

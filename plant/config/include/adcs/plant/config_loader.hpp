@@ -20,7 +20,8 @@ namespace adcs::plant {
 [[nodiscard]] tl::expected<SpacecraftConfig, ConfigError> loadSpacecraft(const toml::table& table);
 [[nodiscard]] tl::expected<SpacecraftConfig, ConfigError> loadSpacecraftFile(const std::filesystem::path& file);
 
-// The directory holding <name>.toml spacecraft files (default: the source tree's config/spacecraft).
+// The directory holding <name>.toml spacecraft files: DATA/config/spacecraft, DATA = $ADCS_HIL_DATA_DIR or
+// <executable>/../share/adcs-hil (paths/data_dir.hpp).
 [[nodiscard]] std::filesystem::path defaultSpacecraftDir();
 
 // Plant part of a scenario: [spacecraft] (name or file, resolved against spacecraftDir, plus overrides of

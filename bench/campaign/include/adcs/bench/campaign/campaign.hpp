@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "adcs/bench/campaign/executor.hpp"
 #include "adcs/bench/campaign/run_pool.hpp"
 
 namespace adcs::bench::campaign {
@@ -28,13 +29,20 @@ struct CampaignOptions {
   KeepFiles keep = KeepFiles::Failed;
   bool quiet = false;
   PoolOptions pool;
+  ExecutorOptions executor;             // local pool (default) or a Slurm job array (issue 16)
+  bool collect = false;                 // `campaign collect DIR`: the runs were submitted before (--no-wait):
+                                        // wait for that Slurm job and gather, writing no scenario again
 };
 
 // Exit status: 0 every run passed, 1 at least one run failed, 2 bad command line / scenario / dispersions,
 // 130 interrupted (campaign.json written with the runs that ended).
 int runCampaign(const CampaignOptions& options);
 
-// The directory of the plant's spacecraft files (config/spacecraft of the source tree).
+// `adcs-bench campaign collect DIR`: the options of a Slurm campaign (DIR/campaign-options.json, written
+// at submission) and then runCampaign with collect = true. Exit status as runCampaign's.
+int collectCampaign(const std::string& dir, bool quiet);
+
+// The directory of the plant's spacecraft files (DATA/config/spacecraft, paths/data_dir.hpp).
 std::string spacecraftDirectory();
 
 }  // namespace adcs::bench::campaign

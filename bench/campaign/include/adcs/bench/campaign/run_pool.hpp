@@ -37,6 +37,7 @@ struct JobOutcome {
   double wall_s = 0.0;
   std::string logPath;
   std::string error;  // spawn failure
+  std::string note;   // the executor's own words on how the job ended (Slurm: job id, state, Slurm log)
   bool ok() const { return started && status.success(); }
 };
 

@@ -53,6 +53,7 @@ struct TuneOptions {
   KeepFiles keep = KeepFiles::None;
   bool quiet = false;
   PoolOptions pool;
+  ExecutorOptions executor;                // local pool or one Slurm job array per batch of candidates
 };
 
 // Exit status: 0 a best candidate was found and written, 1 every evaluation failed, 2 bad input, 130 interrupted.
