@@ -34,7 +34,10 @@ struct Captured {
 // Slurm's client programs (sbatch, squeue, scancel): short-lived, their output is what we need.
 Captured capture(const std::vector<std::string>& argv) {
   std::string cmd;
-  for (const auto& a : argv) cmd += (cmd.empty() ? "" : " ") + shellQuote(a);
+  for (const auto& a : argv) {
+    if (!cmd.empty()) cmd += ' ';
+    cmd += shellQuote(a);
+  }
   cmd += " 2>&1";
   Captured c;
   FILE* p = ::popen(cmd.c_str(), "r");
