@@ -18,6 +18,9 @@ packages=(
   qemu-system-x86 busybox-static iproute2 kmod cpio gzip
   # timing reference (cyclictest)
   rt-tests
+  # issue 16: JSON (campaign-options.json), tune's optimisers, the single-node Slurm cluster of the
+  # campaign_slurm_single_node test and the .deb's dependency list (dpkg-shlibdeps)
+  nlohmann-json3-dev libnlopt-cxx-dev slurmctld slurmd slurm-client munge dpkg-dev
 )
 
 missing=()

@@ -6,6 +6,8 @@
 if(NOT TARGET nlohmann_json::nlohmann_json)
   find_package(nlohmann_json 3.10 REQUIRED)
 endif()
+# NLopt (Debian libnlopt-cxx-dev): the bounded derivative-free optimisers of tune (issue 16).
+pkg_check_modules(NLOPT_CXX REQUIRED IMPORTED_TARGET nlopt_cxx)
 add_library(adcs_bench_campaign STATIC
   src/seeds.cpp
   src/dispersions.cpp
@@ -17,6 +19,7 @@ add_library(adcs_bench_campaign STATIC
   src/slurm_executor.cpp
   src/campaign_state.cpp
   src/nelder_mead.cpp
+  src/nlopt_minimiser.cpp
   src/campaign.cpp
   src/tune.cpp
   src/campaign_tool.cpp
@@ -24,7 +27,7 @@ add_library(adcs_bench_campaign STATIC
   src/subcommands.cpp)
 target_include_directories(adcs_bench_campaign PUBLIC include)
 target_link_libraries(adcs_bench_campaign PUBLIC adcs_bench_support adcs_run_config adcs_astro CLI11::CLI11 tl::expected PkgConfig::TOMLPP
-                                          PRIVATE spdlog::spdlog nlohmann_json::nlohmann_json)
+                                          PRIVATE spdlog::spdlog nlohmann_json::nlohmann_json PkgConfig::NLOPT_CXX)
 # Where [spacecraft] name = "X" is found, as the plant loader does: the data tree (paths/data_dir.hpp).
 target_link_libraries(adcs_bench_campaign PRIVATE adcs_data_paths)
 adcs_set_warnings(adcs_bench_campaign)

@@ -245,10 +245,19 @@ int runTune(const TuneOptions& o) {
     z0[i] = std::log(x0[i]);
   }
   if (!o.quiet) {
-    std::fprintf(stderr, "adcs-bench tune: %s, Nelder-Mead over 6 gain multipliers, budget %d evaluations, %d jobs, directory %s\n",
-                 name.c_str(), o.maxEvaluations, o.pool.jobs, dir.c_str());
+    std::fprintf(stderr, "adcs-bench tune: %s, %s over 6 gain multipliers, budget %d evaluations, %d jobs, directory %s\n",
+                 name.c_str(), tuneOptimizerName(o.optimizer), o.maxEvaluations, o.pool.jobs, dir.c_str());
   }
-  const NelderMeadResult res = nelderMead(objective, z0, nm);
+  NloptOptions nl;
+  nl.algorithm = o.optimizer;
+  nl.maxEvaluations = o.maxEvaluations;
+  nl.fTolerance = o.fTolerance_deg;
+  nl.xTolerance = o.xTolerance;
+  nl.initialStep = nm.initialStep;
+  nl.lower = nm.lower;
+  nl.upper = nm.upper;
+  const NelderMeadResult res =
+      o.optimizer == TuneOptimizer::BuiltinNelderMead ? nelderMead(objective, z0, nm) : minimiseNlopt(objective, z0, nl);
   if (tty) std::fprintf(stderr, "\n");
 
   // The best evaluated candidate (the simplex's best vertex is one of them).
@@ -317,6 +326,7 @@ int runTune(const TuneOptions& o) {
     w.value("optimizer_evaluations", static_cast<std::int64_t>(res.evaluations));
     w.value("iterations", static_cast<std::int64_t>(res.iterations));
     w.value("stop", res.stopReason);
+    w.value("optimizer", tuneOptimizerName(o.optimizer));
     w.value("interrupted", interrupted);
     if (best != nullptr) {
       w.beginObject("best");

@@ -36,7 +36,7 @@ std::function<int()> addTuneCommand(CLI::App& app, CLI::App*& sub) {
   };
   auto t = std::make_shared<Text>();
   o->pool.jobs = static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
-  sub = app.add_subcommand("tune", "PD gain tuning (JNANAM \"Gain Tuning\"): Nelder-Mead over the Kp/Kd multipliers, writes an adcs-fsw parameter file");
+  sub = app.add_subcommand("tune", "PD gain tuning (JNANAM \"Gain Tuning\"): NLopt (Subplex by default) over the Kp/Kd multipliers, writes an adcs-fsw parameter file");
   sub->footer(
       "Minimises the mean sunlit APE of a run over the six multipliers of Kp = kp_base diag(Kp_x, Kp_y, Kp_z),\n"
       "Kd = kd_base diag(Kd_x, Kd_y, Kd_z), each in [1, 500], with every per-axis mean APE <= 20 deg (penalty); the\n"
@@ -50,8 +50,8 @@ std::function<int()> addTuneCommand(CLI::App& app, CLI::App*& sub) {
       "See docs/bench.md \"tune\".");
   sub->add_option("scenario", o->scenario, "scenario to tune on (e.g. config/scenarios/jnanam-nominal.toml)")->required();
   sub->add_option("--jobs,-j", o->pool.jobs, "simulations in parallel")->capture_default_str();
-  sub->add_option("--max-evals", o->maxEvaluations, "budget of objective evaluations (Nelder-Mead points)")->capture_default_str();
-  sub->add_option("--max-iter", o->maxIterations, "Nelder-Mead iterations")->capture_default_str();
+  sub->add_option("--max-evals", o->maxEvaluations, "budget of objective evaluations (simulations asked by the optimiser)")->capture_default_str();
+  sub->add_option("--max-iter", o->maxIterations, "builtin-nm: Nelder-Mead iterations")->capture_default_str();
   sub->add_option("--duration", t->duration, "shorten each run to this sim time [s]");
   sub->add_option("--metrics-start", t->metricsStart, "start of the APE window [s] (default: the scenario's metrics_start_s)");
   sub->add_option("--kp-base", o->bases.kp, "Kp_base [N m] (the document's 1e-5)")->capture_default_str();
@@ -66,7 +66,7 @@ std::function<int()> addTuneCommand(CLI::App& app, CLI::App*& sub) {
   sub->add_option("--out", o->outDir, "tuning directory (default runs/tune-<scenario>-<UTC time>)");
   sub->add_option("--keep", t->keep, "keep truth.csv and bus.log of: all, failed or none (default) of the runs")->capture_default_str();
   sub->add_flag("--sequential", [o](std::int64_t) { o->speculative = false; },
-                "evaluate one Nelder-Mead point at a time (default: the 4 trial points of a step in parallel)");
+                "builtin-nm: one point at a time (default: the 4 trial points of a step in parallel; NLopt is always sequential)");
   sub->add_option("--clock", o->pool.clock, "pacing of the runs")->capture_default_str();
   sub->add_option("--plantd", o->pool.plantdPath, "adcs-plantd executable (default: next to adcs-bench)");
   sub->add_option("--fsw", o->pool.fswPath, "adcs-fsw executable (default: next to adcs-bench)");
@@ -74,7 +74,16 @@ std::function<int()> addTuneCommand(CLI::App& app, CLI::App*& sub) {
   sub->add_flag("--quiet", o->quiet, "no progress and no summary");
   auto executor = std::make_shared<std::string>("local");
   addExecutorOptions(*sub, *executor, o->executor.slurm, false);
-  return [o, t, executor]() {
+  auto optimizer = std::make_shared<std::string>(tuneOptimizerName(o->optimizer));
+  sub->add_option("--optimizer", *optimizer,
+                  "sbplx (NLopt Subplex), bobyqa (NLopt BOBYQA), neldermead (NLopt) or builtin-nm (the former "
+                  "hand-written Nelder-Mead, for comparison; docs/bench.md \"tune\")")
+      ->capture_default_str();
+  return [o, t, executor, optimizer]() {
+    if (!parseTuneOptimizer(*optimizer, o->optimizer)) {
+      std::fprintf(stderr, "adcs-bench tune: --optimizer %s: expected sbplx, bobyqa, neldermead or builtin-nm\n", optimizer->c_str());
+      return 2;
+    }
     if (!parseExecutorKind(*executor, o->executor.kind)) {
       std::fprintf(stderr, "adcs-bench tune: --executor %s: expected local or slurm\n", executor->c_str());
       return 2;

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "adcs/bench/campaign/campaign.hpp"
+#include "adcs/bench/campaign/nlopt_minimiser.hpp"
 
 namespace adcs::bench::campaign {
 
@@ -48,7 +49,8 @@ struct TuneOptions {
   int maxIterations = 30;
   double fTolerance_deg = 0.01;
   double xTolerance = 0.01;                // in log(multiplier): 1 %
-  bool speculative = true;
+  bool speculative = true;                 // builtin-nm only: the 4 trial points of a step as one batch
+  TuneOptimizer optimizer = TuneOptimizer::NloptSubplex;  // choice measured in docs/bench.md "tune"
   std::string paramsOut;                   // default DIR/tuned-gains.toml
   KeepFiles keep = KeepFiles::None;
   bool quiet = false;
