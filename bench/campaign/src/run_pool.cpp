@@ -25,14 +25,7 @@ namespace {
 std::atomic<int> gSignal{0};
 void onSignal(int sig) { gSignal.store(sig); }
 
-
-std::string duration(double s) {
-  if (!(s >= 0.0) || s > 1e7) return "--";
-  const long t = static_cast<long>(s + 0.5);
-  if (t >= 3600) return fmt::format("{}h{:02}m", t / 3600, (t / 60) % 60);
-  if (t >= 60) return fmt::format("{}m{:02}s", t / 60, t % 60);
-  return fmt::format("{}s", t);
-}
+std::string duration(double s) { return formatDuration(s); }
 
 void drawBar(const std::string& label, std::size_t done, std::size_t total, std::size_t failed, std::size_t running,
              double elapsed) {
@@ -46,6 +39,30 @@ void drawBar(const std::string& label, std::size_t done, std::size_t total, std:
 }
 }  // namespace
 
+
+InterruptCatcher::InterruptCatcher() {
+  struct sigaction sa {};
+  sa.sa_handler = onSignal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, &oldInt_);
+  sigaction(SIGTERM, &sa, &oldTerm_);
+  gSignal.store(0);
+}
+
+InterruptCatcher::~InterruptCatcher() {
+  sigaction(SIGINT, &oldInt_, nullptr);
+  sigaction(SIGTERM, &oldTerm_, nullptr);
+}
+
+bool InterruptCatcher::caught() const { return gSignal.load() != 0; }
+
+std::string formatDuration(double s) {
+  if (!(s >= 0.0) || s > 1e7) return "--";
+  const long t = static_cast<long>(s + 0.5);
+  if (t >= 3600) return fmt::format("{}h{:02}m", t / 3600, (t / 60) % 60);
+  if (t >= 60) return fmt::format("{}m{:02}s", t / 60, t % 60);
+  return fmt::format("{}s", t);
+}
 
 std::vector<std::string> runArguments(const RunJob& job, const PoolOptions& o, const std::string& bus) {
   std::vector<std::string> a{"run", job.scenario, "--bus", bus, "--clock", o.clock, "--out", job.outDir, "--quiet"};
@@ -63,12 +80,7 @@ PoolResult runJobs(const std::vector<RunJob>& jobs, const PoolOptions& o,
   const std::string exe = !o.benchExe.empty() ? o.benchExe : (::access("/proc/self/exe", X_OK) == 0 ? "/proc/self/exe" : selfExecutable("adcs-bench"));
   const std::size_t parallel = static_cast<std::size_t>(std::max(1, o.jobs));
 
-  struct sigaction sa {}, oldInt{}, oldTerm{};
-  sa.sa_handler = onSignal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, &oldInt);
-  sigaction(SIGTERM, &sa, &oldTerm);
-  gSignal.store(0);
+  const InterruptCatcher interrupts;
 
   struct Running {
     std::size_t index;
@@ -103,7 +115,7 @@ PoolResult runJobs(const std::vector<RunJob>& jobs, const PoolOptions& o,
     if (onDone) onDone(idx, result.outcomes[idx]);
   };
   while (done < jobs.size()) {
-    if (gSignal.load() != 0) {
+    if (interrupts.caught()) {
       result.interrupted = true;
       break;
     }
@@ -164,8 +176,6 @@ PoolResult runJobs(const std::vector<RunJob>& jobs, const PoolOptions& o,
     drawBar(o.label, done, jobs.size(), failed, 0, monotonic_s() - t0);
     std::fprintf(stderr, "\n");
   }
-  sigaction(SIGINT, &oldInt, nullptr);
-  sigaction(SIGTERM, &oldTerm, nullptr);
   return result;
 }
 

@@ -2,9 +2,7 @@
 
 #include "adcs/bench/host.hpp"
 
-#include <atomic>
 #include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fmt/format.h>
@@ -18,9 +16,6 @@ namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 
 namespace {
-std::atomic<int> gSignal{0};
-void onSignal(int sig) { gSignal.store(sig); }
-
 std::string shellQuote(const std::string& s) {
   std::string out = "'";
   for (const char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
@@ -56,13 +51,6 @@ std::string lastLine(const std::string& text) {
     if (!line.empty()) last = line;
   }
   return last;
-}
-
-std::string elapsed(double s) {
-  const long t = static_cast<long>(s + 0.5);
-  if (t >= 3600) return fmt::format("{}h{:02}m", t / 3600, (t / 60) % 60);
-  if (t >= 60) return fmt::format("{}m{:02}s", t / 60, t % 60);
-  return fmt::format("{}s", t);
 }
 
 std::string taskLogPath(const std::string& batchDir, std::size_t k) {
@@ -249,12 +237,7 @@ PoolResult waitSlurmArray(const SlurmBatch& batch, const std::vector<RunJob>& jo
                           const SlurmOptions& slurm, const std::function<void(std::size_t, const JobOutcome&)>& onDone) {
   PoolResult result;
   result.outcomes.resize(jobs.size());
-  struct sigaction sa {}, oldInt{}, oldTerm{};
-  sa.sa_handler = onSignal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, &oldInt);
-  sigaction(SIGTERM, &sa, &oldTerm);
-  gSignal.store(0);
+  const InterruptCatcher interrupts;
 
   std::vector<bool> ended(jobs.size(), false);
   std::vector<double> finalSince(jobs.size(), -1.0);  // first seen ended by Slurm without an exit file
@@ -272,7 +255,7 @@ PoolResult waitSlurmArray(const SlurmBatch& batch, const std::vector<RunJob>& jo
   bool cancelled = false;
   double cancelAt = 0.0;
   while (done < jobs.size()) {
-    if (gSignal.load() != 0 && !cancelled) {
+    if (interrupts.caught() && !cancelled) {
       capture({"scancel", batch.jobId});
       cancelled = true;
       cancelAt = monotonic_s();
@@ -328,7 +311,7 @@ PoolResult waitSlurmArray(const SlurmBatch& batch, const std::vector<RunJob>& jo
     }
     if (pool.progress) {
       const std::string line = fmt::format("  Slurm job {}: {} pending, {} running, {} done, {} failed of {} {}, elapsed {}", batch.jobId,
-                                           pending, running, done - failed, failed, jobs.size(), pool.label, elapsed(now - t0));
+                                           pending, running, done - failed, failed, jobs.size(), pool.label, formatDuration(now - t0));
       // On a terminal the line is redrawn; in a log a new line only when the counts change.
       const std::string counts = line.substr(0, line.find(", elapsed"));
       if (tty) {
@@ -340,11 +323,9 @@ PoolResult waitSlurmArray(const SlurmBatch& batch, const std::vector<RunJob>& jo
       std::fflush(stderr);
     }
     if (done >= jobs.size()) break;
-    for (double s = 0.0; s < slurm.poll_s && gSignal.load() == 0; s += 0.1) std::this_thread::sleep_for(100ms);
+    for (double s = 0.0; s < slurm.poll_s && !interrupts.caught(); s += 0.1) std::this_thread::sleep_for(100ms);
   }
   if (tty) std::fprintf(stderr, "\n");
-  sigaction(SIGINT, &oldInt, nullptr);
-  sigaction(SIGTERM, &oldTerm, nullptr);
   return result;
 }
 

@@ -4,6 +4,7 @@
 // block (16 ports, docs/transports.md) that no other running job of the pool holds and that was free
 // when probed, so concurrent lock-step runs never share a bus. A terminal shows a progress bar
 // (runs done / total, failures, ETA); otherwise the pool is quiet.
+#include <csignal>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -49,6 +50,23 @@ struct PoolResult {
 // onDone(index, outcome) runs in the calling thread as each job ends.
 PoolResult runJobs(const std::vector<RunJob>& jobs, const PoolOptions& options,
                    const std::function<void(std::size_t, const JobOutcome&)>& onDone = {});
+
+// SIGINT / SIGTERM are caught (not fatal) while one of these lives; the previous handlers come back at
+// its end. Used by the pool and the Slurm executor to stop their runs in order.
+class InterruptCatcher {
+ public:
+  InterruptCatcher();
+  ~InterruptCatcher();
+  InterruptCatcher(const InterruptCatcher&) = delete;
+  InterruptCatcher& operator=(const InterruptCatcher&) = delete;
+  bool caught() const;
+
+ private:
+  struct sigaction oldInt_ {}, oldTerm_{};
+};
+
+// "42s", "3m07s", "2h05m"; "--" for a negative or absurd value (progress lines).
+std::string formatDuration(double s);
 
 // The adcs-bench argument vector of one job (without the executable), for the reproduce line.
 std::vector<std::string> runArguments(const RunJob& job, const PoolOptions& options, const std::string& bus);
