@@ -36,11 +36,12 @@ std::function<int()> addTuneCommand(CLI::App& app, CLI::App*& sub) {
   };
   auto t = std::make_shared<Text>();
   o->pool.jobs = static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
-  sub = app.add_subcommand("tune", "PD gain tuning (JNANAM \"Gain Tuning\"): NLopt (Subplex by default) over the Kp/Kd multipliers, writes an adcs-fsw parameter file");
+  sub = app.add_subcommand("tune", "PD gain tuning (JNANAM \"Gain Tuning\"): NLopt (Nelder-Mead by default) over the Kp/Kd multipliers, writes an adcs-fsw parameter file");
   sub->footer(
       "Minimises the mean sunlit APE of a run over the six multipliers of Kp = kp_base diag(Kp_x, Kp_y, Kp_z),\n"
-      "Kd = kd_base diag(Kd_x, Kd_y, Kd_z), each in [1, 500], with every per-axis mean APE <= 20 deg (penalty); the\n"
-      "candidates of one simplex step run in parallel; writes DIR/tuned-gains.toml (adcs-fsw --params),\n"
+      "Kd = kd_base diag(Kd_x, Kd_y, Kd_z), each in [1, 500], with every per-axis mean APE <= 20 deg (penalty), by\n"
+      "NLopt (one simulation at a time; --optimizer builtin-nm runs the 4 trial points of a simplex step in parallel);\n"
+      "--executor slurm submits every batch as a Slurm job array; writes DIR/tuned-gains.toml (adcs-fsw --params),\n"
       "DIR/tuned-scenario.toml, DIR/tune.json and DIR/tune.csv.\n\n"
       "Examples:\n"
       "  adcs-bench tune config/scenarios/jnanam-nominal.toml --jobs 2 --max-evals 80\n"
@@ -76,7 +77,7 @@ std::function<int()> addTuneCommand(CLI::App& app, CLI::App*& sub) {
   addExecutorOptions(*sub, *executor, o->executor.slurm, false);
   auto optimizer = std::make_shared<std::string>(tuneOptimizerName(o->optimizer));
   sub->add_option("--optimizer", *optimizer,
-                  "sbplx (NLopt Subplex), bobyqa (NLopt BOBYQA), neldermead (NLopt) or builtin-nm (the former "
+                  "neldermead (NLopt, the default), sbplx (NLopt Subplex), bobyqa (NLopt BOBYQA) or builtin-nm (the former "
                   "hand-written Nelder-Mead, for comparison; docs/bench.md \"tune\")")
       ->capture_default_str();
   return [o, t, executor, optimizer]() {

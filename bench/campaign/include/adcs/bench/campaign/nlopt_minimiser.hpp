@@ -19,7 +19,7 @@ bool parseTuneOptimizer(const std::string& text, TuneOptimizer& out);
 const char* tuneOptimizerName(TuneOptimizer o);
 
 struct NloptOptions {
-  TuneOptimizer algorithm = TuneOptimizer::NloptSubplex;
+  TuneOptimizer algorithm = TuneOptimizer::NloptNelderMead;
   int maxEvaluations = 60;
   double fTolerance = 1e-8;         // absolute, on f (NLopt ftol_abs)
   double xTolerance = 1e-8;         // absolute, per coordinate (NLopt xtol_abs)

@@ -50,7 +50,7 @@ struct TuneOptions {
   double fTolerance_deg = 0.01;
   double xTolerance = 0.01;                // in log(multiplier): 1 %
   bool speculative = true;                 // builtin-nm only: the 4 trial points of a step as one batch
-  TuneOptimizer optimizer = TuneOptimizer::NloptSubplex;  // choice measured in docs/bench.md "tune"
+  TuneOptimizer optimizer = TuneOptimizer::NloptNelderMead;  // chosen by measurement: docs/bench.md "tune"
   std::string paramsOut;                   // default DIR/tuned-gains.toml
   KeepFiles keep = KeepFiles::None;
   bool quiet = false;
