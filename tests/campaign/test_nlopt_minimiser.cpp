@@ -9,7 +9,7 @@
 namespace c = adcs::bench::campaign;
 
 namespace {
-c::BatchObjective counted(double (*f)(const c::Point&), int& calls, const c::NloptOptions& o, bool& outOfBounds) {
+c::BatchObjective counted(double (*f)(const c::Point&), int& calls, const c::NelderMeadOptions& o, bool& outOfBounds) {
   return [f, &calls, o, &outOfBounds](const std::vector<c::Point>& pts) {
     std::vector<double> v;
     for (const auto& p : pts) {
@@ -34,15 +34,14 @@ double cornerPlane(const c::Point& x) { return x[0] + 2.0 * x[1]; }  // box mini
 
 TEST(TuneNlopt, EveryAlgorithmFindsTheSixDimensionalQuadraticMinimum) {
   for (const auto algo : {c::TuneOptimizer::NloptSubplex, c::TuneOptimizer::NloptBobyqa, c::TuneOptimizer::NloptNelderMead}) {
-    c::NloptOptions o;
-    o.algorithm = algo;
+    c::NelderMeadOptions o;
     o.maxEvaluations = 3000;
     o.lower.assign(6, -5.0);
     o.upper.assign(6, 5.0);
     o.initialStep.assign(6, 1.0);
     int calls = 0;
     bool outside = false;
-    const auto r = c::minimiseNlopt(counted(quadratic6, calls, o, outside), c::Point(6, 0.0), o);
+    const auto r = c::minimiseNlopt(counted(quadratic6, calls, o, outside), c::Point(6, 0.0), algo, o);
     EXPECT_LT(r.f, 1e-6) << c::tuneOptimizerName(algo) << " stop " << r.stopReason;
     EXPECT_NEAR(r.x[2], 3.0, 1e-3) << c::tuneOptimizerName(algo);
     EXPECT_EQ(r.evaluations, calls);
@@ -54,15 +53,14 @@ TEST(TuneNlopt, EveryAlgorithmFindsTheSixDimensionalQuadraticMinimum) {
 
 TEST(TuneNlopt, BudgetBoundsAndCornerMinimum) {
   for (const auto algo : {c::TuneOptimizer::NloptSubplex, c::TuneOptimizer::NloptBobyqa, c::TuneOptimizer::NloptNelderMead}) {
-    c::NloptOptions o;
-    o.algorithm = algo;
+    c::NelderMeadOptions o;
     o.maxEvaluations = 17;
     o.lower = {-1.5, -0.5};
     o.upper = {2.0, 3.0};
     o.initialStep = {0.5, 0.5};
     int calls = 0;
     bool outside = false;
-    const auto r = c::minimiseNlopt(counted(rosenbrock, calls, o, outside), {-1.2, 1.0}, o);
+    const auto r = c::minimiseNlopt(counted(rosenbrock, calls, o, outside), {-1.2, 1.0}, algo, o);
     EXPECT_LE(calls, 17) << c::tuneOptimizerName(algo);
     EXPECT_EQ(r.stopReason, "max-evaluations") << c::tuneOptimizerName(algo);
     EXPECT_LT(r.f, rosenbrock({-1.2, 1.0})) << c::tuneOptimizerName(algo);
@@ -70,7 +68,7 @@ TEST(TuneNlopt, BudgetBoundsAndCornerMinimum) {
 
     o.maxEvaluations = 400;
     calls = 0;
-    const auto k = c::minimiseNlopt(counted(cornerPlane, calls, o, outside), {1.0, 1.0}, o);
+    const auto k = c::minimiseNlopt(counted(cornerPlane, calls, o, outside), {1.0, 1.0}, algo, o);
     EXPECT_NEAR(k.x[0], -1.5, 1e-4) << c::tuneOptimizerName(algo);
     EXPECT_NEAR(k.x[1], -0.5, 1e-4) << c::tuneOptimizerName(algo);
     EXPECT_FALSE(outside);

@@ -67,10 +67,11 @@ std::string resultName(nlopt::result r) {
 }
 }  // namespace
 
-NelderMeadResult minimiseNlopt(const BatchObjective& objective, const Point& x0, const NloptOptions& o) {
-  const nlopt::algorithm algo = o.algorithm == TuneOptimizer::NloptBobyqa       ? nlopt::LN_BOBYQA
-                                : o.algorithm == TuneOptimizer::NloptNelderMead ? nlopt::LN_NELDERMEAD
-                                                                                : nlopt::LN_SBPLX;
+NelderMeadResult minimiseNlopt(const BatchObjective& objective, const Point& x0, TuneOptimizer algorithm,
+                               const NelderMeadOptions& o) {
+  const nlopt::algorithm algo = algorithm == TuneOptimizer::NloptBobyqa       ? nlopt::LN_BOBYQA
+                                : algorithm == TuneOptimizer::NloptNelderMead ? nlopt::LN_NELDERMEAD
+                                                                              : nlopt::LN_SBPLX;
   const auto n = static_cast<unsigned>(x0.size());
   NelderMeadResult result;
   result.x = x0;

@@ -248,16 +248,8 @@ int runTune(const TuneOptions& o) {
     std::fprintf(stderr, "adcs-bench tune: %s, %s over 6 gain multipliers, budget %d evaluations, %d jobs, directory %s\n",
                  name.c_str(), tuneOptimizerName(o.optimizer), o.maxEvaluations, o.pool.jobs, dir.c_str());
   }
-  NloptOptions nl;
-  nl.algorithm = o.optimizer;
-  nl.maxEvaluations = o.maxEvaluations;
-  nl.fTolerance = o.fTolerance_deg;
-  nl.xTolerance = o.xTolerance;
-  nl.initialStep = nm.initialStep;
-  nl.lower = nm.lower;
-  nl.upper = nm.upper;
   const NelderMeadResult res =
-      o.optimizer == TuneOptimizer::BuiltinNelderMead ? nelderMead(objective, z0, nm) : minimiseNlopt(objective, z0, nl);
+      o.optimizer == TuneOptimizer::BuiltinNelderMead ? nelderMead(objective, z0, nm) : minimiseNlopt(objective, z0, o.optimizer, nm);
   if (tty) std::fprintf(stderr, "\n");
 
   // The best evaluated candidate (the simplex's best vertex is one of them).

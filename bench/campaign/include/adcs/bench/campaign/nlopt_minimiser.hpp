@@ -18,18 +18,12 @@ enum class TuneOptimizer { NloptSubplex, NloptBobyqa, NloptNelderMead, BuiltinNe
 bool parseTuneOptimizer(const std::string& text, TuneOptimizer& out);
 const char* tuneOptimizerName(TuneOptimizer o);
 
-struct NloptOptions {
-  TuneOptimizer algorithm = TuneOptimizer::NloptNelderMead;
-  int maxEvaluations = 60;
-  double fTolerance = 1e-8;         // absolute, on f (NLopt ftol_abs)
-  double xTolerance = 1e-8;         // absolute, per coordinate (NLopt xtol_abs)
-  std::vector<double> initialStep;  // per coordinate
-  std::vector<double> lower, upper; // bounds (required by BOBYQA; all three honour them)
-};
-
-// Minimises objective (called with batches of one point) from x0 within the bounds. The result's
+// Minimises objective (called with batches of one point) from x0 within options.lower/upper (required
+// by BOBYQA; all three honour them). Of the Nelder-Mead options it uses maxEvaluations (NLopt maxeval),
+// fTolerance (ftol_abs), xTolerance (xtol_abs, every coordinate) and initialStep. The result's
 // history has one entry per evaluation (step "eval"); stopReason is NLopt's result code in words
 // (ftol-reached, xtol-reached, max-evaluations, roundoff-limited, failure: ...).
-NelderMeadResult minimiseNlopt(const BatchObjective& objective, const Point& x0, const NloptOptions& options);
+NelderMeadResult minimiseNlopt(const BatchObjective& objective, const Point& x0, TuneOptimizer algorithm,
+                               const NelderMeadOptions& options);
 
 }  // namespace adcs::bench::campaign
