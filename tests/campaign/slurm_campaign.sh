@@ -28,6 +28,12 @@ if [[ -z $scenario ]]; then
       "$src/config/scenarios/jnanam-nominal.toml" >"$scenario"
   grep -q "^metrics_start_s = 200.0" "$scenario" && grep -q "parameters_file = \"$src/config/flight/" "$scenario" ||
     { echo "FAIL: cannot derive the short scenario from jnanam-nominal.toml" >&2; exit 1; }
+  ! grep -q '^\[bus\]' "$scenario" || { echo "FAIL: jnanam-nominal.toml has a [bus] table now: merge the one below" >&2; exit 1; }
+  # Lock-step's wall-clock watchdogs (adcs-fsw's 0.5 s sensor deadline, the plant's 2 s echo timeout) are
+  # there to catch a dead process; on a CI machine whose cores other jobs hold they fire on a merely
+  # starved one and change a run's numbers (docs/bench.md "On a cluster"): relaxed here, as for campaigns
+  # on shared nodes.
+  printf '\n[bus]\nlockstep_timeout_s = 60.0\nlockstep_sensor_deadline_s = 20.0\nlockstep_sync_loss_s = 120.0\n' >>"$scenario"
 fi
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
@@ -58,9 +64,15 @@ a, b = (json.load(open(p)) for p in sys.argv[1:3])
 assert a["executor"] != b["executor"] or sys.argv[1] != sys.argv[2]
 ra, rb = a["results"], b["results"]
 assert len(ra) == len(rb) > 0, (len(ra), len(rb))
+def misses(run):
+    try:
+        return json.load(open(run["run_dir"] + "/fsw.json")).get("deadline_misses")
+    except OSError:
+        return "no fsw.json"
 for x, y in zip(ra, rb):
     for key in ("index", "seed", "ok", "metrics", "dispersions"):
-        assert x[key] == y[key], f"run {x['index']}: {key} differs: {x[key]} vs {y[key]}"
+        assert x[key] == y[key], (f"run {x['index']}: {key} differs: {x[key]} vs {y[key]} "
+                                  f"(adcs-fsw deadline_misses {misses(x)} vs {misses(y)}; {x['reason']} / {y['reason']})")
     assert x["ok"], f"run {x['index']} failed: {x['reason']}"
     present = [k for k, v in x["metrics"].items() if v is not None]
     assert len(present) >= 3, f"run {x['index']}: too few metrics to compare: {x['metrics']}"
