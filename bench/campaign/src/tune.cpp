@@ -14,6 +14,7 @@
 #include <toml++/toml.h>
 
 #include "adcs/bench/campaign/dispersions.hpp"
+#include "adcs/bench/campaign/executor.hpp"
 #include "adcs/bench/campaign/nelder_mead.hpp"
 #include "adcs/bench/campaign/run_summary.hpp"
 #include "adcs/bench/json_writer.hpp"
@@ -143,12 +144,13 @@ int runTune(const TuneOptions& o) {
     }
   }
   PoolOptions pool = o.pool;
-  pool.progress = false;
+  pool.progress = o.executor.kind == ExecutorKind::Slurm && !o.quiet;  // Slurm: the array's task counts
   pool.label = "candidates";
   const bool tty = !o.quiet && ::isatty(STDERR_FILENO) == 1;
   std::vector<Evaluation> evals;
   std::map<Point, double> cache;  // identical points (projection onto a bound) run once
   bool interrupted = false;
+  int batches = 0;
 
   const auto toMultipliers = [&](const Point& z) {
     Multipliers m{};
@@ -191,12 +193,15 @@ int runTune(const TuneOptions& o) {
       evals.push_back(e);
     }
     if (!jobs.empty()) {
-      const auto res = runJobs(jobs, pool, [&](std::size_t j, const JobOutcome& out) {
+      // One batch = one local pool pass or one Slurm job array (DIR/slurm/batch-NNN).
+      const std::string batchDir = (dir / "slurm" / fmt::format("batch-{:03}", ++batches)).string();
+      const auto res = executeJobs(jobs, pool, o.executor, batchDir, [&](std::size_t j, const JobOutcome& out) {
         Evaluation& e = evals[jobEval[j]];
         const std::string mp = (fs::path(e.runDir) / "metrics.json").string();
         auto m = fs::exists(mp) ? readRunMetricValues(mp) : tl::expected<RunMetricValues, std::string>(tl::unexpected(std::string("no metrics.json")));
         if (!out.ok()) {
           e.reason = out.started ? "adcs-bench run " + out.status.describe() : out.error;
+          if (!out.note.empty()) e.reason += " (" + out.note + ")";
         } else if (!m) {
           e.reason = m.error();
         } else if (!m->values[2] || !m->apeSunlitAxis_deg[0] || !m->apeSunlitAxis_deg[1] || !m->apeSunlitAxis_deg[2]) {
@@ -240,10 +245,11 @@ int runTune(const TuneOptions& o) {
     z0[i] = std::log(x0[i]);
   }
   if (!o.quiet) {
-    std::fprintf(stderr, "adcs-bench tune: %s, Nelder-Mead over 6 gain multipliers, budget %d evaluations, %d jobs, directory %s\n",
-                 name.c_str(), o.maxEvaluations, o.pool.jobs, dir.c_str());
+    std::fprintf(stderr, "adcs-bench tune: %s, %s over 6 gain multipliers, budget %d evaluations, %d jobs, directory %s\n",
+                 name.c_str(), tuneOptimizerName(o.optimizer), o.maxEvaluations, o.pool.jobs, dir.c_str());
   }
-  const NelderMeadResult res = nelderMead(objective, z0, nm);
+  const NelderMeadResult res =
+      o.optimizer == TuneOptimizer::BuiltinNelderMead ? nelderMead(objective, z0, nm) : minimiseNlopt(objective, z0, o.optimizer, nm);
   if (tty) std::fprintf(stderr, "\n");
 
   // The best evaluated candidate (the simplex's best vertex is one of them).
@@ -312,6 +318,7 @@ int runTune(const TuneOptions& o) {
     w.value("optimizer_evaluations", static_cast<std::int64_t>(res.evaluations));
     w.value("iterations", static_cast<std::int64_t>(res.iterations));
     w.value("stop", res.stopReason);
+    w.value("optimizer", tuneOptimizerName(o.optimizer));
     w.value("interrupted", interrupted);
     if (best != nullptr) {
       w.beginObject("best");

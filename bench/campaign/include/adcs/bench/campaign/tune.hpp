@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "adcs/bench/campaign/campaign.hpp"
+#include "adcs/bench/campaign/nlopt_minimiser.hpp"
 
 namespace adcs::bench::campaign {
 
@@ -48,11 +49,13 @@ struct TuneOptions {
   int maxIterations = 30;
   double fTolerance_deg = 0.01;
   double xTolerance = 0.01;                // in log(multiplier): 1 %
-  bool speculative = true;
+  bool speculative = true;                 // builtin-nm only: the 4 trial points of a step as one batch
+  TuneOptimizer optimizer = TuneOptimizer::NloptNelderMead;  // chosen by measurement: docs/bench.md "tune"
   std::string paramsOut;                   // default DIR/tuned-gains.toml
   KeepFiles keep = KeepFiles::None;
   bool quiet = false;
   PoolOptions pool;
+  ExecutorOptions executor;                // local pool or one Slurm job array per batch of candidates
 };
 
 // Exit status: 0 a best candidate was found and written, 1 every evaluation failed, 2 bad input, 130 interrupted.
