@@ -6,7 +6,7 @@ add_library(adcs_bench_support STATIC
   src/host.cpp
   src/metrics.cpp)
 target_include_directories(adcs_bench_support PUBLIC include)
-target_link_libraries(adcs_bench_support PUBLIC tl::expected spdlog::spdlog)
+target_link_libraries(adcs_bench_support PUBLIC tl::expected spdlog::spdlog nlohmann_json::nlohmann_json)
 adcs_set_warnings(adcs_bench_support)
 
 # Reading a run directory (codec) and the run harness (transport URIs, scenario tables).
@@ -17,7 +17,7 @@ if(TARGET adcs_protocol_transport)
     src/run_harness.cpp
     src/run_attach.cpp)
   target_include_directories(adcs_bench_run PUBLIC include)
-  target_link_libraries(adcs_bench_run PUBLIC adcs_bench_support adcs_run_config adcs_protocol_codec adcs_protocol_transport)
+  target_link_libraries(adcs_bench_run PUBLIC adcs_bench_support adcs_run_config adcs_daemon_support adcs_protocol_codec adcs_protocol_transport)
   adcs_set_warnings(adcs_bench_run)
 
   add_executable(adcs-bench app/bench_main.cpp)

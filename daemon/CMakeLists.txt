@@ -30,6 +30,6 @@ adcs_set_warnings(adcs_daemon_session)
 # configure never breaks while they land.
 if(TARGET adcs_protocol_transport AND TARGET adcs_plant_config)
   add_executable(adcs-plantd app/plantd_main.cpp)
-  target_link_libraries(adcs-plantd PRIVATE adcs_daemon_session adcs_plant_config adcs_process_bus CLI11::CLI11)
+  target_link_libraries(adcs-plantd PRIVATE adcs_daemon_session adcs_plant_config adcs_process_bus CLI11::CLI11 nlohmann_json::nlohmann_json)
   adcs_set_warnings(adcs-plantd)
 endif()

@@ -9,7 +9,7 @@ packages=(
   g++ clang cmake ninja-build pkg-config
   # libraries (ARCHITECTURE.md "Build")
   libeigen3-dev libboost-dev libspdlog-dev libgtest-dev libgmock-dev libbenchmark-dev
-  libsocketcan-dev libtomlplusplus-dev libcli11-dev libexpected-dev
+  libsocketcan-dev libtomlplusplus-dev libcli11-dev libexpected-dev nlohmann-json3-dev
   # the fuzzer runtime (libFuzzer ships with clang 14)
   libclang-rt-14-dev
   # independent CAN peers for the vcan suite and the DBC check

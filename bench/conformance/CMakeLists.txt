@@ -15,7 +15,7 @@ add_library(adcs_bench_conformance STATIC
   src/conformance_tool.cpp)
 target_include_directories(adcs_bench_conformance PUBLIC include)
 target_link_libraries(adcs_bench_conformance PUBLIC adcs_protocol_codec adcs_protocol_transport CLI11::CLI11 tl::expected
-                                             PRIVATE spdlog::spdlog)
+                                             PRIVATE adcs_bench_support spdlog::spdlog)
 adcs_set_warnings(adcs_bench_conformance)
 
 # adcs-bench (bench/CMakeLists.txt) hosts the subcommand.

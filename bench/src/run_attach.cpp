@@ -11,6 +11,7 @@
 #include <fstream>
 #include <unistd.h>
 
+#include "adcs/bench/json_writer.hpp"
 #include "adcs/bench/run_metrics.hpp"
 #include "adcs/daemon/run_config.hpp"
 #include "adcs/protocol/codec.hpp"
@@ -76,14 +77,6 @@ bool copyTruth(const fs::path& from, const fs::path& to, double maxT_s) {
     out << line << '\n';
   }
   return static_cast<bool>(out);
-}
-
-double jsonNumber(const fs::path& file, const std::string& key, double fallback) {
-  std::ifstream in(file);
-  std::string text;
-  for (std::string line; std::getline(in, line);) text += line + "\n";
-  const auto pos = text.find("\"" + key + "\": ");
-  return pos == std::string::npos ? fallback : std::atof(text.c_str() + pos + key.size() + 4);
 }
 
 }  // namespace
@@ -261,15 +254,18 @@ int runAttached(const RunOptions& o) {
   if (!o.quiet || rc != 0) std::fprintf(stderr, "adcs-bench: %s\n", reason.c_str());
 
   {
+    const Json attach{{"bus", uri},
+                      {"frames", frames},
+                      {"syncs", syncs},
+                      {"bus_received", counters.received},
+                      {"bus_dropped", counters.dropped},
+                      {"bus_errors", counters.errors},
+                      {"from_start", fromStart},
+                      {"wall_s", wall},
+                      {"first_sync_after_s", firstSync < 0 ? -1.0 : firstSync - t0},
+                      {"stopped", reason}};
     std::ofstream aj(dir / "attach.json");
-    aj << "{\n"
-       << fmt::format("  \"bus\": \"{}\",\n", uri) << fmt::format("  \"frames\": {},\n", frames)
-       << fmt::format("  \"syncs\": {},\n", syncs) << fmt::format("  \"bus_received\": {},\n", counters.received)
-       << fmt::format("  \"bus_dropped\": {},\n", counters.dropped) << fmt::format("  \"bus_errors\": {},\n", counters.errors)
-       << fmt::format("  \"from_start\": {},\n", fromStart ? "true" : "false")
-       << fmt::format("  \"wall_s\": {:.3f},\n", wall)
-       << fmt::format("  \"first_sync_after_s\": {:.3f},\n", firstSync < 0 ? -1.0 : firstSync - t0)
-       << fmt::format("  \"stopped\": \"{}\"\n", reason) << "}\n";
+    aj << dumpJson(attach) << "\n";
   }
   if (rc != 0) return rc;
   copyIfThere(plantStats, dir / "plantd.json");
@@ -290,8 +286,8 @@ int runAttached(const RunOptions& o) {
   info.bus = uri;
   info.clock = "attached";  // the plant's pacing is its own; plantd.json (embedded) names it
   // The plant's own wall time when it wrote its stats; otherwise the recording's first to last SYNC.
-  info.wallDuration_s = jsonNumber(dir / "plantd.json", "wall_time_s", firstSync < 0 ? wall : lastFrame - firstSync);
-  info.simDuration_s = jsonNumber(dir / "plantd.json", "sim_time_s", static_cast<double>(syncs) * period_s);
+  info.wallDuration_s = readJsonNumber((dir / "plantd.json").string(), "wall_time_s").value_or(firstSync < 0 ? wall : lastFrame - firstSync);
+  info.simDuration_s = readJsonNumber((dir / "plantd.json").string(), "sim_time_s").value_or(static_cast<double>(syncs) * period_s);
   info.completed = reason.rfind("stopped by signal", 0) != 0;
   info.failure = info.completed ? "" : reason;
   auto metrics = writeRunMetrics(dir.string(), *tables, info);

@@ -19,8 +19,10 @@
 #include <unistd.h>
 
 #include "adcs/bench/child_process.hpp"
+#include "adcs/bench/json_writer.hpp"
 #include "adcs/bench/run_attach.hpp"
 #include "adcs/bench/run_metrics.hpp"
+#include "adcs/daemon/clock_spec.hpp"
 #include "adcs/daemon/run_config.hpp"
 #include <toml++/toml.h>
 #include "adcs/protocol/transport/open_bus.hpp"
@@ -265,136 +267,143 @@ tl::expected<daemon::ScenarioTables, std::string> loadRunScenarioTables(const fs
   return *tables;
 }
 
-int runScenario(const RunOptions& o) {
-  if (o.attach) return runAttached(o);  // record running processes (run_attach.cpp)
+// ---- runScenario: prepare, spawn, supervise, report ----
+
+namespace {
+// What a run needs before any process starts: the checked scenario tables, the run directory with its
+// scenario copy, the bus, and both command lines.
+struct PreparedRun {
+  daemon::ScenarioTables tables;
+  fs::path dir;
+  std::string bus;
+  std::vector<std::string> plantdArgs;
+  std::vector<std::string> fswArgs;
+};
+
+struct RunChildren {
+  ChildProcess plant;
+  ChildProcess flight;
+  double t0 = 0.0;  // monotonic_s() before the plant was started
+};
+
+struct RunOutcome {
+  std::string failure;  // empty: the plant completed the run
+  bool interrupted = false;
+  double wall_s = 0.0;
+};
+
+// Checks the options and the scenario, creates the run directory (stale products removed, the scenario
+// copied) and builds both command lines. An error is printed; its value is the exit code.
+tl::expected<PreparedRun, int> prepareRun(const RunOptions& o) {
+  const auto fail = [](const std::string& what) {
+    std::fprintf(stderr, "adcs-bench: %s\n", what.c_str());
+    return tl::make_unexpected(2);
+  };
   auto tables = daemon::loadScenarioTables(o.scenario);
-  if (!tables) {
-    std::fprintf(stderr, "adcs-bench: %s\n", tables.error().message.c_str());
-    return 2;
-  }
+  if (!tables) return fail(tables.error().message);
   if (o.duration_s) {
-    if (!(*o.duration_s > 0.0)) {
-      std::fprintf(stderr, "adcs-bench: --duration must be > 0\n");
-      return 2;
-    }
+    if (!(*o.duration_s > 0.0)) return fail("--duration must be > 0");
     tables->run.duration_s = *o.duration_s;
   }
-  if (o.clock != "realtime" && o.clock != "lockstep" && o.clock.rfind("scaled:", 0) != 0) {
-    std::fprintf(stderr, "adcs-bench: bad clock '%s': expected realtime, scaled:K or lockstep\n", o.clock.c_str());
-    return 2;
-  }
+  if (auto clock = daemon::parseClockSpec(o.clock); !clock) return fail(clock.error());
   if (o.bus.rfind("mem:", 0) == 0 || o.bus == "mem") {
-    std::fprintf(stderr, "adcs-bench: bus '%s': an in-memory bus lives inside one process; a run needs "
-                 "socketcan:IFACE, udp[:PORT] or auto\n", o.bus.c_str());
-    return 2;
+    return fail(fmt::format("bus '{}': an in-memory bus lives inside one process; a run needs socketcan:IFACE, "
+                            "udp[:PORT] or auto", o.bus));
   }
   const fs::path self = selfExecutable("");
   const std::string binDir = self.empty() ? std::string(".") : self.parent_path().string();  // next to adcs-bench
   const std::string plantd = o.plantdPath.empty() ? binDir + "/adcs-plantd" : o.plantdPath;
   const std::string fsw = o.fswPath.empty() ? binDir + "/adcs-fsw" : o.fswPath;
   for (const auto& exe : {plantd, fsw}) {
-    if (::access(exe.c_str(), X_OK) != 0) {
-      std::fprintf(stderr, "adcs-bench: %s is not an executable (build the project first)\n", exe.c_str());
-      return 2;
-    }
+    if (::access(exe.c_str(), X_OK) != 0) return fail(fmt::format("{} is not an executable (build the project first)", exe));
   }
-  const fs::path dir = o.outDir.empty() ? fs::path("runs") / (tables->run.name + "-" + utcStamp()) : fs::path(o.outDir);
+  PreparedRun r;
+  r.dir = o.outDir.empty() ? fs::path("runs") / (tables->run.name + "-" + utcStamp()) : fs::path(o.outDir);
   std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) {
-    std::fprintf(stderr, "adcs-bench: cannot create %s: %s\n", dir.c_str(), ec.message().c_str());
-    return 2;
-  }
+  fs::create_directories(r.dir, ec);
+  if (ec) return fail(fmt::format("cannot create {}: {}", r.dir.string(), ec.message()));
   for (const char* stale : {"metrics.json", "plantd.json", "fsw.json", "progress", "truth.csv", "bus.log", "faults-plantd.csv"}) {
-    fs::remove(dir / stale, ec);
+    fs::remove(r.dir / stale, ec);
   }
   // The scenario as run, self-contained: the files its path-valued keys name are copied next to it and
   // the keys point at the copies (writeRunScenarioCopy). The plant reads the original scenario (its
-  // errors then name the user's file and line); the flight software reads the copied parameter file, so
-  // the record is exactly what it loaded.
-  auto scenarioCopy = writeRunScenarioCopy(o.scenario, dir);
-  if (!scenarioCopy) {
-    std::fprintf(stderr, "adcs-bench: %s\n", scenarioCopy.error().c_str());
-    return 2;
-  }
+  // errors then name the user's file and line); the flight software reads the copy, so the record is
+  // exactly what it loaded: [bus] and [flight] (the copied parameter file and the parameters).
+  auto scenarioCopy = writeRunScenarioCopy(o.scenario, r.dir);
+  if (!scenarioCopy) return fail(scenarioCopy.error());
   std::string note;
-  const std::string bus = resolveRunBus(o.bus, note);
+  r.bus = resolveRunBus(o.bus, note);
   if (!note.empty() && !o.quiet) std::fprintf(stderr, "adcs-bench: %s\n", note.c_str());
 
-  // Flight parameters of the scenario: [flight] parameters_file (its copy in the run directory) + overrides.
-  std::vector<std::string> fswArgs{fsw, "--bus", bus, "--clock", o.clock, "--stats", (dir / "fsw.json").string()};
-  if (scenarioCopy->parametersFile) fswArgs.insert(fswArgs.end(), {"--params", scenarioCopy->parametersFile->string()});
-  for (const auto& [name, value] : tables->flight.parameters) {
-    fswArgs.insert(fswArgs.end(), {"--param", fmt::format("{}={:.17g}", name, value)});
-  }
-  fswArgs.insert(fswArgs.end(), {"--sensor-deadline", fmt::format("{}", tables->bus.sensorDeadline_s),
-                                 "--sync-loss-periods", fmt::format("{}", tables->bus.syncLossPeriods),
-                                 "--sync-standby-periods", fmt::format("{}", tables->bus.syncStandbyPeriods),
-                                 "--lockstep-sensor-deadline", fmt::format("{}", tables->bus.lockstepSensorDeadline_s),
-                                 "--lockstep-sync-loss", fmt::format("{}", tables->bus.lockstepSyncLoss_s),
-                                 "--heartbeat-timeout", fmt::format("{}", tables->bus.heartbeatTimeout_s)});
-  fswArgs.insert(fswArgs.end(), o.fswArgs.begin(), o.fswArgs.end());
-  std::vector<std::string> plantdArgs{plantd,      o.scenario, "--bus",     bus,
-                                      "--clock",   o.clock,    "--truth",   (dir / "truth.csv").string(),
-                                      "--bus-log", (dir / "bus.log").string(), "--stats", (dir / "plantd.json").string(),
-                                      "--progress", (dir / "progress").string(),
-                                      // written only when the scenario's [bus_faults] injects faults
-                                      "--fault-log", (dir / "faults-plantd.csv").string()};
-  if (o.duration_s) plantdArgs.insert(plantdArgs.end(), {"--duration", fmt::format("{:.17g}", *o.duration_s)});
+  r.fswArgs = {fsw, "--bus", r.bus, "--clock", o.clock, "--scenario", scenarioCopy->scenario.string(),
+               "--stats", (r.dir / "fsw.json").string()};
+  r.fswArgs.insert(r.fswArgs.end(), o.fswArgs.begin(), o.fswArgs.end());
+  r.plantdArgs = {plantd,      o.scenario, "--bus",     r.bus,
+                  "--clock",   o.clock,    "--truth",   (r.dir / "truth.csv").string(),
+                  "--bus-log", (r.dir / "bus.log").string(), "--stats", (r.dir / "plantd.json").string(),
+                  "--progress", (r.dir / "progress").string(),
+                  // written only when the scenario's [bus_faults] injects faults
+                  "--fault-log", (r.dir / "faults-plantd.csv").string()};
+  if (o.duration_s) r.plantdArgs.insert(r.plantdArgs.end(), {"--duration", fmt::format("{:.17g}", *o.duration_s)});
   // Real time: the plant asks for SCHED_FIFO and mlockall by default (issue 6: zero deadline misses over
   // 10^4 cycles). Both are best-effort: without CAP_SYS_NICE / CAP_IPC_LOCK the plant says so in its log
   // and plantd.json (sched_fifo, mlockall) and runs on the normal scheduler. docs/performance.md "Timing".
-  if (o.clock == "realtime") plantdArgs.insert(plantdArgs.end(), {"--fifo", "--mlock"});
-  plantdArgs.insert(plantdArgs.end(), o.plantdArgs.begin(), o.plantdArgs.end());
+  if (o.clock == "realtime") r.plantdArgs.insert(r.plantdArgs.end(), {"--fifo", "--mlock"});
+  r.plantdArgs.insert(r.plantdArgs.end(), o.plantdArgs.begin(), o.plantdArgs.end());
+  r.tables = std::move(*tables);
+  return r;
+}
 
-  struct sigaction sa {};
-  sa.sa_handler = onSignal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
-  gSignal.store(0);
-
-  const double t0 = monotonic_s();
-  // The plant first (it waits for the ADCS heartbeat), then the flight software.
-  auto plant = ChildProcess::spawn("adcs-plantd", plantdArgs, (dir / "plantd.log").string());
+// The plant first (it waits for the ADCS heartbeat), then the flight software. Error: the exit code.
+tl::expected<RunChildren, int> spawnRun(const RunOptions& o, const PreparedRun& r) {
+  RunChildren c;
+  c.t0 = monotonic_s();
+  auto plant = ChildProcess::spawn("adcs-plantd", r.plantdArgs, (r.dir / "plantd.log").string());
   if (!plant) {
     std::fprintf(stderr, "adcs-bench: %s\n", plant.error().c_str());
-    return 1;
+    return tl::make_unexpected(1);
   }
   std::this_thread::sleep_for(50ms);
-  auto flight = ChildProcess::spawn("adcs-fsw", fswArgs, (dir / "fsw.log").string());
+  auto flight = ChildProcess::spawn("adcs-fsw", r.fswArgs, (r.dir / "fsw.log").string());
   if (!flight) {
     std::fprintf(stderr, "adcs-bench: %s\n", flight.error().c_str());
     plant->stop(5000ms);
-    return 1;
+    return tl::make_unexpected(1);
   }
   if (!o.quiet) {
-    std::fprintf(stderr, "adcs-bench: running %s (%s, clock %s), run directory %s\n", tables->run.name.c_str(),
-                 bus.c_str(), o.clock.c_str(), dir.c_str());
+    std::fprintf(stderr, "adcs-bench: running %s (%s, clock %s), run directory %s\n", r.tables.run.name.c_str(),
+                 r.bus.c_str(), o.clock.c_str(), r.dir.c_str());
   }
+  c.plant = std::move(*plant);
+  c.flight = std::move(*flight);
+  return c;
+}
+
+// Waits for the plant to end the run (or a child to die, or a signal), showing progress on a terminal;
+// then stops both children, the plant first (it flushes truth.csv and bus.log on SIGTERM).
+RunOutcome superviseRun(const RunOptions& o, const PreparedRun& r, RunChildren& c) {
   const bool tty = !o.quiet && ::isatty(STDERR_FILENO) == 1;
   const auto grace = std::chrono::milliseconds(static_cast<long>(o.childGrace_s * 1000));
-  std::string failure;
-  bool interrupted = false;
+  RunOutcome out;
   double lastPrint = 0.0;
   while (true) {
     if (gSignal.load() != 0) {
-      interrupted = true;
-      failure = fmt::format("interrupted by signal {}", gSignal.load());
+      out.interrupted = true;
+      out.failure = fmt::format("interrupted by signal {}", gSignal.load());
       break;
     }
-    if (auto st = plant->poll()) {
-      if (!st->success()) failure = fmt::format("adcs-plantd failed ({})", st->describe());
+    if (auto st = c.plant.poll()) {
+      if (!st->success()) out.failure = fmt::format("adcs-plantd failed ({})", st->describe());
       break;
     }
-    if (auto st = flight->poll()) {
-      failure = fmt::format("adcs-fsw died during the run ({})", st->describe());
+    if (auto st = c.flight.poll()) {
+      out.failure = fmt::format("adcs-fsw died during the run ({})", st->describe());
       break;
     }
     const double now = monotonic_s();
     if (tty && now - lastPrint > 0.5) {
       lastPrint = now;
-      if (auto g = readProgress(dir / "progress")) {
+      if (auto g = readProgress(r.dir / "progress")) {
         std::fprintf(stderr, "\r  sim %9.1f / %.0f s   %7.0fx real time   mode %-10s", g->sim, g->total,
                      g->wall > 0 ? g->sim / g->wall : 0.0, adcsModeName(g->mode));
         std::fflush(stderr);
@@ -403,49 +412,43 @@ int runScenario(const RunOptions& o) {
     std::this_thread::sleep_for(20ms);
   }
   if (tty) std::fprintf(stderr, "\n");
-  // Stop order: the plant first (it flushes truth.csv and bus.log on SIGTERM), then the flight software.
-  const ExitStatus plantStatus = plant->stop(grace);
-  const ExitStatus flightStatus = flight->stop(grace);
-  const double wall = monotonic_s() - t0;
-  if (!failure.empty() && !interrupted) {
-    std::fprintf(stderr, "adcs-bench: %s\n", failure.c_str());
-    if (failure.rfind("adcs-plantd", 0) == 0) printTail(*plant);
-    if (failure.rfind("adcs-fsw", 0) == 0) {
-      printTail(*flight);
-      printTail(*plant);
+  (void)c.plant.stop(grace);
+  (void)c.flight.stop(grace);
+  out.wall_s = monotonic_s() - c.t0;
+  if (!out.failure.empty() && !out.interrupted) {
+    std::fprintf(stderr, "adcs-bench: %s\n", out.failure.c_str());
+    if (out.failure.rfind("adcs-plantd", 0) == 0) printTail(c.plant);
+    if (out.failure.rfind("adcs-fsw", 0) == 0) {
+      printTail(c.flight);
+      printTail(c.plant);
     }
   }
-  (void)plantStatus;
-  (void)flightStatus;
+  return out;
+}
 
+// metrics.json from the run directory, and the summary on stderr. Returns the exit code of the run.
+int reportRun(const RunOptions& o, const PreparedRun& r, const RunOutcome& out) {
   RunInfo info;
-  info.scenario = tables->run.name;
-  info.bus = bus;
+  info.scenario = r.tables.run.name;
+  info.bus = r.bus;
   info.clock = o.clock;
-  info.wallDuration_s = wall;
-  info.completed = failure.empty();
-  info.failure = failure;
+  info.wallDuration_s = out.wall_s;
+  info.completed = out.failure.empty();
+  info.failure = out.failure;
   // The wall time of the run proper is the plant's (it excludes process start-up and the ADCS wait).
-  {
-    std::ifstream ps(dir / "plantd.json");
-    std::string text;
-    for (std::string line; std::getline(ps, line);) text += line + "\n";
-    const auto pos = text.find("\"wall_time_s\": ");
-    if (pos != std::string::npos) info.wallDuration_s = std::atof(text.c_str() + pos + 15);
-    const auto sp = text.find("\"sim_time_s\": ");
-    if (sp != std::string::npos) info.simDuration_s = std::atof(text.c_str() + sp + 14);
-  }
-  auto metrics = writeRunMetrics(dir.string(), *tables, info);
+  if (const auto wall_s = readJsonNumber((r.dir / "plantd.json").string(), "wall_time_s")) info.wallDuration_s = *wall_s;
+  info.simDuration_s = readJsonNumber((r.dir / "plantd.json").string(), "sim_time_s");
+  auto metrics = writeRunMetrics(r.dir.string(), r.tables, info);
   if (!metrics) {
     std::fprintf(stderr, "adcs-bench: metrics: %s\n", metrics.error().c_str());
-    return failure.empty() ? 1 : (interrupted ? 130 : 1);
+    return out.interrupted ? 130 : 1;
   }
   if (!o.quiet) {
     const auto& m = metrics->metrics;
     const auto opt = [](const std::optional<double>& v) { return v ? fmt::format("{:.1f} s", *v) : std::string("never"); };
     std::fprintf(stderr, "adcs-bench: %s: %.1f s simulated in %.2f s (%.0fx real time)\n",
-                 failure.empty() ? "run complete" : (interrupted ? "run interrupted" : "run FAILED"), metrics->simDuration_s, info.wallDuration_s,
-                 metrics->realtimeFactor);
+                 out.failure.empty() ? "run complete" : (out.interrupted ? "run interrupted" : "run FAILED"),
+                 metrics->simDuration_s, info.wallDuration_s, metrics->realtimeFactor);
     // An empty evaluation window (e.g. Nominal never reached) has no mean: say so instead of printing 0.
     const auto deg = [](std::size_t n, double v) { return n ? fmt::format("{:.3f} deg", v) : std::string("n/a (no samples)"); };
     std::fprintf(stderr, "adcs-bench: detumble end %s, first Nominal %s; APE mean sunlit %s, eclipse %s; "
@@ -453,10 +456,27 @@ int runScenario(const RunOptions& o) {
                  opt(m.detumbleEnd_s).c_str(), opt(m.nominalEntry_s).c_str(), deg(m.sunlit.samples, m.sunlit.apeMean_deg).c_str(),
                  deg(m.eclipse.samples, m.eclipse.apeMean_deg).c_str(), deg(m.sunlit.akeSamples, m.sunlit.akeMean_deg).c_str(),
                  deg(m.eclipse.akeSamples, m.eclipse.akeMean_deg).c_str());
-    std::fprintf(stderr, "adcs-bench: run directory %s, metrics %s\n", dir.c_str(), (dir / "metrics.json").c_str());
+    std::fprintf(stderr, "adcs-bench: run directory %s, metrics %s\n", r.dir.c_str(), (r.dir / "metrics.json").c_str());
   }
-  if (interrupted) return 130;
-  return failure.empty() ? 0 : 1;
+  if (out.interrupted) return 130;
+  return out.failure.empty() ? 0 : 1;
+}
+}  // namespace
+
+int runScenario(const RunOptions& o) {
+  if (o.attach) return runAttached(o);  // record running processes (run_attach.cpp)
+  auto prepared = prepareRun(o);
+  if (!prepared) return prepared.error();
+  struct sigaction sa {};
+  sa.sa_handler = onSignal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  gSignal.store(0);
+  auto children = spawnRun(o, *prepared);
+  if (!children) return children.error();
+  const RunOutcome outcome = superviseRun(o, *prepared, *children);
+  return reportRun(o, *prepared, outcome);
 }
 
 }  // namespace adcs::bench

@@ -2,6 +2,7 @@
 // and actuator nodes on the bus, paces the plant (real time, scaled, lock-step), writes truth.csv,
 // bus.log and a stats file. docs/running.md describes every option and file.
 #include <atomic>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -15,6 +16,7 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include "adcs/daemon/bus_log.hpp"
 #include "adcs/daemon/clock_spec.hpp"
@@ -297,54 +299,52 @@ void Daemon::writeStats(bool completed, const std::string& failure) {
   log_.flush();
   writePlantFaultLog();
   if (o_.statsPath.empty()) return;
-  std::ofstream f(o_.statsPath);
   const auto& nc = session_.nodeCounters();
   const auto& sc = session_.counters();
   const auto& pc = session_.plant().counters();
   const double wall = static_cast<double>(d::monotonicNow_ns() - wallStart_ns_) * 1e-9;
   const double sim = static_cast<double>(session_.t_ns()) * 1e-9;
-  f << "{\n";
-  f << fmt::format("  \"completed\": {},\n", completed ? "true" : "false");
-  f << fmt::format("  \"failure\": \"{}\",\n", failure);
-  f << fmt::format("  \"clock\": \"{}\",\n", d::toString(clock_));
-  f << fmt::format("  \"bus\": \"{}\",\n", bus_.description());
-  f << fmt::format("  \"cycles\": {},\n", nc.cycles);
-  f << fmt::format("  \"sim_time_s\": {:.3f},\n", sim);
-  f << fmt::format("  \"wall_time_s\": {:.3f},\n", wall);
-  f << fmt::format("  \"frames_sent\": {},\n", framesSent_);
-  f << fmt::format("  \"frames_received\": {},\n", sc.framesReceived);
-  f << fmt::format("  \"send_errors\": {},\n", sendErrors_);
-  f << fmt::format("  \"decode_errors\": {},\n", sc.decodeErrors);
-  f << fmt::format("  \"commands_applied\": {},\n", nc.commandsApplied);
-  f << fmt::format("  \"commands_stale\": {},\n", nc.commandsStale);
-  f << fmt::format("  \"command_timeouts\": {},\n", nc.commandTimeouts);
-  f << fmt::format("  \"late_commands\": {},\n", sc.lateCommands);
-  f << fmt::format("  \"lockstep_timeouts\": {},\n", lockstepTimeouts_);
-  f << fmt::format("  \"adcs_emcy\": {},\n", sc.adcsEmcy);
-  f << fmt::format("  \"adcs_heartbeat_losses\": {},\n", sc.adcsHeartbeatLosses);
-  f << fmt::format("  \"adcs_restarts\": {},\n", sc.adcsRestarts);
-  f << fmt::format("  \"plant_duty_clipped\": {},\n", pc.dutyClipped);
-  f << fmt::format("  \"plant_coil_saturated\": {},\n", pc.coilSaturated);
+  // nlohmann-json as in the bench (adcs/bench/json_writer.hpp): members in this order, text escaped.
+  nlohmann::ordered_json j;
+  j["completed"] = completed;
+  j["failure"] = failure;
+  j["clock"] = d::toString(clock_);
+  j["bus"] = bus_.description();
+  j["cycles"] = nc.cycles;
+  const auto rounded = [](double v, double unit) { return std::round(v / unit) * unit; };  // as printed before
+  j["sim_time_s"] = rounded(sim, 1e-3);
+  j["wall_time_s"] = rounded(wall, 1e-3);
+  j["frames_sent"] = framesSent_;
+  j["frames_received"] = sc.framesReceived;
+  j["send_errors"] = sendErrors_;
+  j["decode_errors"] = sc.decodeErrors;
+  j["commands_applied"] = nc.commandsApplied;
+  j["commands_stale"] = nc.commandsStale;
+  j["command_timeouts"] = nc.commandTimeouts;
+  j["late_commands"] = sc.lateCommands;
+  j["lockstep_timeouts"] = lockstepTimeouts_;
+  j["adcs_emcy"] = sc.adcsEmcy;
+  j["adcs_heartbeat_losses"] = sc.adcsHeartbeatLosses;
+  j["adcs_restarts"] = sc.adcsRestarts;
+  j["plant_duty_clipped"] = pc.dutyClipped;
+  j["plant_coil_saturated"] = pc.coilSaturated;
   if (pacer_) {
     const auto& ls = pacer_->stats();
-    f << fmt::format("  \"deadline_misses\": {},\n", ls.misses);
-    f << fmt::format("  \"lateness_mean_ms\": {:.4f},\n", ls.meanLateness_ns() * 1e-6);
-    f << fmt::format("  \"lateness_max_ms\": {:.4f},\n", static_cast<double>(ls.maxLateness_ns) * 1e-6);
-    f << fmt::format("  \"sched_fifo\": {},\n", rt_.fifo ? "true" : "false");
-    f << fmt::format("  \"mlockall\": {},\n", rt_.locked ? "true" : "false");
+    j["deadline_misses"] = ls.misses;
+    j["lateness_mean_ms"] = rounded(ls.meanLateness_ns() * 1e-6, 1e-4);
+    j["lateness_max_ms"] = rounded(static_cast<double>(ls.maxLateness_ns) * 1e-6, 1e-4);
+    j["sched_fifo"] = rt_.fifo;
+    j["mlockall"] = rt_.locked;
   } else {
-    f << "  \"deadline_misses\": 0,\n";
+    j["deadline_misses"] = 0;
   }
-  f << "  \"obc_commands\": [";
-  bool first = true;
+  j["obc_commands"] = nlohmann::ordered_json::array();
   for (const auto& oc : session_.obc().outcomes()) {
-    f << (first ? "\n" : ",\n");
-    first = false;
-    f << fmt::format("    {{\"t_s\": {:.1f}, \"command\": \"{}\", \"ok\": {}, \"error\": \"{}\"}}", oc.t_s, oc.what,
-                     oc.ok ? "true" : "false", oc.error);
+    j["obc_commands"].push_back({{"t_s", oc.t_s}, {"command", oc.what}, {"ok", oc.ok}, {"error", oc.error}});
   }
-  f << (first ? "]\n" : "\n  ]\n");
-  f << "}\n";
+  std::ofstream f(o_.statsPath);
+  f << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
+  if (!f.flush()) spdlog::error("cannot write {}", o_.statsPath);
 }
 
 int Daemon::run() {

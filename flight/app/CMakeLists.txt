@@ -13,10 +13,19 @@ target_include_directories(adcs_fsw_executive PUBLIC include)
 target_link_libraries(adcs_fsw_executive PUBLIC adcs_fsw_cycle adcs_flight_core adcs_protocol_codec spdlog::spdlog)
 adcs_set_warnings(adcs_fsw_executive)
 
+# Flight parameter files and overrides (config/flight/*.toml, --param): adcs-fsw and the closed-loop tests.
+add_library(adcs_fsw_param_file STATIC src/param_file.cpp)
+target_include_directories(adcs_fsw_param_file PUBLIC include)
+target_link_libraries(adcs_fsw_param_file PUBLIC adcs_flight_core tl::expected PRIVATE PkgConfig::TOMLPP)
+adcs_set_warnings(adcs_fsw_param_file)
+
 # adcs-fsw: defined once the transports and the FlightCore implementation are built.
 get_target_property(_adcs_flight_sources adcs_flight_core SOURCES)
 if(TARGET adcs_protocol_transport AND "src/flight_core.cpp" IN_LIST _adcs_flight_sources)
-  add_executable(adcs-fsw src/fsw_main.cpp src/param_file.cpp)
-  target_link_libraries(adcs-fsw PRIVATE adcs_fsw_executive adcs_process_bus PkgConfig::TOMLPP CLI11::CLI11)
+  add_executable(adcs-fsw src/fsw_main.cpp)
+  # The run's configuration ([bus], [flight], the clock spec) and the monotonic clock are the daemon's
+  # process-side libraries (adcs_run_config, adcs_daemon_support), shared so both processes read a run alike.
+  target_link_libraries(adcs-fsw PRIVATE adcs_fsw_executive adcs_fsw_param_file adcs_process_bus adcs_run_config
+                                         adcs_daemon_support CLI11::CLI11 nlohmann_json::nlohmann_json)
   adcs_set_warnings(adcs-fsw)
 endif()

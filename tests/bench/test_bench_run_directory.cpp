@@ -71,9 +71,12 @@ TEST(BenchRunDirectory, ShortRunIsReanalysedFromAnotherPlaceAndDirectory) {
   const auto st = run->waitFor(120s);
   ASSERT_TRUE(st.has_value() && st->success()) << slurp(t / "run.log") << slurp(t / "runs" / "r" / "fsw.log");
   EXPECT_EQ(slurp(t / "runs" / "r" / "flight-parameters.toml"), slurp(t / "scen" / "params" / "jnanam.toml"));
-  EXPECT_NE(slurp(t / "fsw-args").find("--params " + (t / "runs" / "r" / "flight-parameters.toml").string()),
+  EXPECT_NE(slurp(t / "fsw-args").find("--scenario " + (t / "runs" / "r" / "scenario.toml").string()),
             std::string::npos)
-      << "adcs-fsw is given the run directory's copy: " << slurp(t / "fsw-args");
+      << "adcs-fsw is given the run directory's scenario: " << slurp(t / "fsw-args");
+  EXPECT_NE(slurp(t / "runs" / "r" / "fsw.log").find("flight parameters from " + (t / "runs" / "r" / "flight-parameters.toml").string()),
+            std::string::npos)
+      << "adcs-fsw loads the run directory's copy of the parameter file: " << slurp(t / "runs" / "r" / "fsw.log");
 
   // Nothing of the scenario's folder is left, and the run directory lives somewhere else now.
   fs::remove_all(t / "scen");

@@ -23,9 +23,9 @@ gtest_discover_tests(test_daemon_scenarios PROPERTIES LABELS unit)
 
 # The closed loop in one process over the in-memory bus.
 if(TARGET adcs_protocol_transport AND TARGET adcs_fsw_executive)
-  add_executable(test_integration_closed_loop_mem test_integration_closed_loop_mem.cpp ${PROJECT_SOURCE_DIR}/flight/app/src/param_file.cpp)
+  add_executable(test_integration_closed_loop_mem test_integration_closed_loop_mem.cpp)
   target_link_libraries(test_integration_closed_loop_mem PRIVATE adcs_daemon_session adcs_plant_config adcs_fsw_executive
-                        adcs_protocol_transport PkgConfig::TOMLPP GTest::gtest_main)
+                        adcs_fsw_param_file adcs_protocol_transport PkgConfig::TOMLPP GTest::gtest_main)
   target_compile_definitions(test_integration_closed_loop_mem PRIVATE ADCS_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/config/scenarios")
   adcs_set_warnings(test_integration_closed_loop_mem)
   gtest_discover_tests(test_integration_closed_loop_mem PROPERTIES LABELS integration DISCOVERY_TIMEOUT 30)

@@ -212,6 +212,12 @@ TEST(IntegrationProcesses, BadCommandLinesAndScenariosEndWithOneClearLine) {
       {{kBin + "/adcs-plantd", kScenarios + "/jnanam-nominal.toml", "--bus", "carrier-pigeon:1"}, "adcs-plantd:"},
       {{kBin + "/adcs-fsw", "--param", "control.kp.q=1"}, "unknown flight parameter 'control.kp.q'"},
       {{kBin + "/adcs-fsw", "--clock", "fast"}, "bad clock 'fast'"},
+      // adcs-fsw's run configuration: the scenario's tables and the overrides, with adcs_run_config's bounds.
+      {{kBin + "/adcs-fsw", "--scenario", (dir / "typo.toml").string()}, "fligth: unknown top-level table"},
+      {{kBin + "/adcs-fsw", "--scenario", (dir / "missing.toml").string()}, "no such scenario file"},
+      {{kBin + "/adcs-fsw", "--sensor-deadline", "0.5"}, "bus.sensor_deadline_s: must be in (0, 0.1]"},
+      {{kBin + "/adcs-fsw", "--scenario", kScenarios + "/jnanam-nominal.toml", "--sync-standby-periods", "2"},
+       "bus.sync_standby_periods: must not be below bus.sync_loss_periods"},
   };
   int i = 0;
   for (const auto& c : cases) {

@@ -6,11 +6,11 @@
 #include <charconv>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <sstream>
 
 #include <fmt/format.h>
 
+#include "adcs/bench/json_writer.hpp"
 #include "adcs/protocol/codec.hpp"
 #include "adcs/protocol/frame_text.hpp"
 #include "check_helpers.hpp"
@@ -164,17 +164,14 @@ tl::expected<Trace, std::string> traceFromLogText(std::string_view text, const s
 
 std::optional<LogClock> clockOfRunDirectory(const std::string& dir, std::string* source) {
   const auto file = std::filesystem::path(dir) / "metrics.json";
-  std::ifstream in(file);
-  if (!in) return std::nullopt;
-  std::stringstream ss;
-  ss << in.rdbuf();
-  // A narrow reader of one member (the harness writes `"clock": "lockstep"`); no JSON library here.
-  static const std::regex kClock("\"clock\"\\s*:\\s*\"(lockstep|realtime)\"");
-  std::smatch m;
-  const std::string s = ss.str();
-  if (!std::regex_search(s, m, kClock)) return std::nullopt;
-  if (source != nullptr) *source = fmt::format("\"clock\": \"{}\" in {}", m[1].str(), file.string());
-  return m[1].str() == "lockstep" ? LogClock::Lockstep : LogClock::Realtime;
+  const auto doc = readJsonFile(file.string());  // the harness writes `"clock": "lockstep"`
+  if (!doc || !doc->is_object()) return std::nullopt;
+  const auto it = doc->find("clock");
+  if (it == doc->end() || !it->is_string()) return std::nullopt;
+  const std::string clock = it->get<std::string>();
+  if (clock != "lockstep" && clock != "realtime") return std::nullopt;
+  if (source != nullptr) *source = fmt::format("\"clock\": \"{}\" in {}", clock, file.string());
+  return clock == "lockstep" ? LogClock::Lockstep : LogClock::Realtime;
 }
 
 tl::expected<Trace, std::string> traceFromLogFile(const std::string& path, const LogTraceOptions& o) {

@@ -4,7 +4,7 @@
 
 #include <fmt/format.h>
 
-#include "adcs/bench/tools/json_merge.hpp"
+#include "adcs/bench/json_writer.hpp"
 #include "adcs/protocol/codec.hpp"
 #include "adcs/protocol/schedule.hpp"
 
@@ -147,20 +147,22 @@ std::string formatBusLoad(const BusLoadReport& r) {
 }
 
 std::string busLoadJson(const BusLoadReport& r) {
-  std::string out = fmt::format(
-      "{{\n  \"duration_s\": {},\n  \"bitrate_bps\": {},\n  \"frames\": {},\n  \"error_frames\": {},\n"
-      "  \"load_nominal\": {},\n  \"load_exact\": {},\n  \"load_worst\": {},\n  \"ids\": [",
-      jsonNumber(r.duration_s), jsonNumber(r.bitrate_bps), r.frames, r.errorFrames, jsonNumber(r.nominalLoad),
-      jsonNumber(r.exactLoad), jsonNumber(r.worstLoad));
-  for (std::size_t i = 0; i < r.ids.size(); ++i) {
-    const auto& l = r.ids[i];
-    out += fmt::format(
-        "{}\n    {{\"id\": {}, \"extended\": {}, \"name\": {}, \"frames\": {}, \"dlc\": {}, \"rate_hz\": {}, "
-        "\"nominal_bps\": {}, \"exact_bps\": {}, \"worst_bps\": {}, \"load_worst\": {}}}",
-        i ? "," : "", l.id, l.extended ? "true" : "false", jsonString(l.name), l.frames, l.maxDlc, jsonNumber(l.rate_Hz),
-        jsonNumber(l.nominalBits_s), jsonNumber(l.exactBits_s), jsonNumber(l.worstBits_s), jsonNumber(l.worstLoad));
+  Json out{{"duration_s", r.duration_s},   {"bitrate_bps", r.bitrate_bps}, {"frames", r.frames},
+           {"error_frames", r.errorFrames}, {"load_nominal", r.nominalLoad}, {"load_exact", r.exactLoad},
+           {"load_worst", r.worstLoad},     {"ids", Json::array()}};
+  for (const auto& l : r.ids) {
+    out["ids"].push_back(Json{{"id", l.id},
+                              {"extended", l.extended},
+                              {"name", l.name},
+                              {"frames", l.frames},
+                              {"dlc", l.maxDlc},
+                              {"rate_hz", l.rate_Hz},
+                              {"nominal_bps", l.nominalBits_s},
+                              {"exact_bps", l.exactBits_s},
+                              {"worst_bps", l.worstBits_s},
+                              {"load_worst", l.worstLoad}});
   }
-  return out + "\n  ]\n}\n";
+  return dumpJson(out) + "\n";
 }
 
 }  // namespace adcs::bench::tools

@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "adcs/bench/tools/error_metric.hpp"
+#include "adcs/bench/json_writer.hpp"
 #include "adcs/bench/tools/json_merge.hpp"
 #include "adcs/bench/tools/run_data.hpp"
 #include "adcs/bench/tools/tool_registry.hpp"
@@ -41,24 +42,20 @@ MetricStats statsOf(const std::vector<Row>& rows, Get get, Sunlit sunlit, const 
   return m;
 }
 
-std::string statsJson(const Stats& s) {
-  if (s.n == 0) return R"({"n": 0})";
-  return fmt::format(
-      R"({{"n": {}, "mean_abs_deg": {}, "ci_low_deg": {}, "ci_high_deg": {}, "p95_abs_deg": {}, "max_abs_deg": {}, "rms_deg": {}}})",
-      s.n, jsonNumber(s.meanAbs), jsonNumber(s.ciLow), jsonNumber(s.ciHigh), jsonNumber(s.p95Abs),
-      jsonNumber(s.maxAbs), jsonNumber(s.rms));
+Json statsJson(const Stats& s) {
+  if (s.n == 0) return Json{{"n", 0}};
+  return Json{{"n", s.n},           {"mean_abs_deg", s.meanAbs}, {"ci_low_deg", s.ciLow}, {"ci_high_deg", s.ciHigh},
+              {"p95_abs_deg", s.p95Abs}, {"max_abs_deg", s.maxAbs},   {"rms_deg", s.rms}};
 }
 
-std::string metricJson(const MetricStats& m, const std::string& indent) {
-  std::string out = "{";
+Json metricJson(const MetricStats& m) {
+  Json out = Json::object();
   for (std::size_t cls = 0; cls < 3; ++cls) {
-    out += fmt::format("{}\n{}  {}: {{", cls ? "," : "", indent, jsonString(kIlluminationNames[cls]));
-    for (std::size_t i = 0; i < 4; ++i) {
-      out += fmt::format("{}\n{}    {}: {}", i ? "," : "", indent, jsonString(kComponentNames[i]), statsJson(m[cls].c[i]));
-    }
-    out += fmt::format("\n{}  }}", indent);
+    Json& c = out[kIlluminationNames[cls]];
+    c = Json::object();
+    for (std::size_t i = 0; i < 4; ++i) c[kComponentNames[i]] = statsJson(m[cls].c[i]);
   }
-  return out + fmt::format("\n{}}}", indent);
+  return out;
 }
 
 std::string csvComponents(const Components& c) { return fmt::format("{:.6f},{:.6f},{:.6f},{:.6f}", c[0], c[1], c[2], c[3]); }
@@ -231,27 +228,25 @@ tl::expected<MetricsToolResult, std::string> runErrorMetric(const std::string& r
   MetricsToolResult r;
   r.start_s = start;
   r.end_s = end;
-  const std::string in = "    ";
-  std::string j = "{\n";
-  j += fmt::format(
-      "{}\"definition\": {},\n", in,
-      jsonString("JNANAM 'Error Metric': e_p = rotvec(q_true*conj(q_ref)), e_k = rotvec(q_true*conj(q_est)), body axes; "
-                 "components: angle = |e|, x/y/z signed; statistics over |value|; MKE/MPE/RKE/RPE over consecutive "
-                 "mean windows, DPE = difference of adjacent drift-window means; docs/bench.md"));
-  j += fmt::format("{}\"orbit_frame\": {},\n", in, jsonString(frame == OrbitFrame::Jnanam ? "jnanam" : "pegasus"));
-  j += fmt::format("{}\"evaluation\": {{\"start_s\": {}, \"end_s\": {}}},\n", in, jsonNumber(start >= kInf ? std::nan("") : start), jsonNumber(end));
-  j += fmt::format("{}\"mean_window_s\": {},\n{}\"drift_window_s\": {},\n", in, jsonNumber(o.meanWindow_s), in, jsonNumber(o.driftWindow_s));
-  j += fmt::format(
-      "{}\"bootstrap\": {{\"method\": \"circular moving-block, percentile interval of the mean |value|\", \"resamples\": {}, "
-      "\"seed\": {}, \"block_s\": {}, \"block_samples\": {}, \"confidence\": {}}},\n",
-      in, o.resamples, o.seed, jsonNumber(o.block_s), inst.blockLength, jsonNumber(o.confidence));
+  Json j = Json::object();
+  j["definition"] =
+      "JNANAM 'Error Metric': e_p = rotvec(q_true*conj(q_ref)), e_k = rotvec(q_true*conj(q_est)), body axes; "
+      "components: angle = |e|, x/y/z signed; statistics over |value|; MKE/MPE/RKE/RPE over consecutive "
+      "mean windows, DPE = difference of adjacent drift-window means; docs/bench.md";
+  j["orbit_frame"] = frame == OrbitFrame::Jnanam ? "jnanam" : "pegasus";
+  j["evaluation"] = Json{{"start_s", start >= kInf ? std::nan("") : start}, {"end_s", end}};
+  j["mean_window_s"] = o.meanWindow_s;
+  j["drift_window_s"] = o.driftWindow_s;
+  j["bootstrap"] = Json{{"method", "circular moving-block, percentile interval of the mean |value|"},
+                        {"resamples", o.resamples},
+                        {"seed", o.seed},
+                        {"block_s", o.block_s},
+                        {"block_samples", inst.blockLength},
+                        {"confidence", o.confidence}};
   const std::pair<const char*, const MetricStats*> all[] = {{"ape", &sApe}, {"ake", &sAke}, {"mpe", &sMpe}, {"mke", &sMke},
                                                             {"rpe", &sRpe}, {"rke", &sRke}, {"dpe", &sDpe}};
-  for (std::size_t i = 0; i < std::size(all); ++i) {
-    j += fmt::format("{}\"{}\": {}{}\n", in, all[i].first, metricJson(*all[i].second, in), i + 1 < std::size(all) ? "," : "");
-  }
-  j += "  }";
-  r.json = j;
+  for (const auto& [name, m] : all) j[name] = metricJson(*m);
+  r.json = dumpJson(j);
 
   r.table = fmt::format("error metric over [{:.1f}, {:.1f}] s ({} frame); |value| in deg, 95 % bootstrap CI of the mean\n",
                         start >= kInf ? std::nan("") : start, end, frame == OrbitFrame::Jnanam ? "jnanam" : "pegasus");

@@ -11,7 +11,7 @@
 #include <sys/utsname.h>
 
 #include "adcs/bench/tools/error_metric.hpp"
-#include "adcs/bench/tools/json_merge.hpp"
+#include "adcs/bench/json_writer.hpp"
 #include "adcs/protocol/codec.hpp"
 #include "adcs/protocol/ids.hpp"
 
@@ -143,10 +143,9 @@ std::string statsLine(const char* name, const SeriesStats& s) {
   return fmt::format("  {:<26} n {:>7}  min {:>10.1f}  p50 {:>10.1f}  p99 {:>10.1f}  p99.9 {:>10.1f}  max {:>10.1f} us\n",
                      name, s.n, s.min_us, s.p50_us, s.p99_us, s.p999_us, s.max_us);
 }
-std::string statsJson(const SeriesStats& s) {
-  return fmt::format(R"({{"n": {}, "min_us": {}, "p50_us": {}, "p99_us": {}, "p999_us": {}, "max_us": {}, "mean_us": {}}})", s.n,
-                     jsonNumber(s.min_us), jsonNumber(s.p50_us), jsonNumber(s.p99_us), jsonNumber(s.p999_us),
-                     jsonNumber(s.max_us), jsonNumber(s.mean_us));
+Json statsJson(const SeriesStats& s) {
+  return Json{{"n", s.n},           {"min_us", s.min_us}, {"p50_us", s.p50_us}, {"p99_us", s.p99_us},
+              {"p999_us", s.p999_us}, {"max_us", s.max_us}, {"mean_us", s.mean_us}};
 }
 std::string firstLine(const char* path, const char* key) {
   std::ifstream in(path);
@@ -184,9 +183,12 @@ std::string environmentText() {
 }
 
 std::string environmentJson() {
-  return fmt::format(R"({{"kernel": {}, "cpus": {}, "cpu_model": {}, "sched_policy": {}, "loadavg": {}}})", jsonString(kernel()),
-                     std::thread::hardware_concurrency(), jsonString(cpuModel()), jsonString(policy()),
-                     jsonString(firstLine("/proc/loadavg", nullptr)));
+  const Json env{{"kernel", kernel()},
+                 {"cpus", std::thread::hardware_concurrency()},
+                 {"cpu_model", cpuModel()},
+                 {"sched_policy", policy()},
+                 {"loadavg", firstLine("/proc/loadavg", nullptr)}};
+  return env.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 std::string formatTiming(const TimingReport& r, const std::string& environment) {
@@ -207,20 +209,26 @@ std::string formatTiming(const TimingReport& r, const std::string& environment) 
 }
 
 std::string timingJson(const TimingReport& r, const std::string& env) {
-  std::string out = fmt::format(
-      "{{\n  \"environment\": {},\n  \"frames\": {},\n  \"syncs\": {},\n  \"sync_missing\": {},\n  \"sync_repeated\": {},\n"
-      "  \"sync_out_of_order\": {},\n  \"responses\": {},\n  \"response_missing\": {},\n  \"response_late\": {},\n"
-      "  \"response_stale\": {},\n  \"sync_lateness\": {},\n  \"sync_period_error\": {},\n  \"response_latency\": {},\n"
-      "  \"sensor_burst\": {},\n  \"jitter\": {{",
-      env, r.frames, r.syncs, r.syncMissing, r.syncRepeated, r.syncOutOfOrder, r.responses, r.responseMissing,
-      r.responseLate, r.responseStale, statsJson(r.syncLateness), statsJson(r.syncPeriodError),
-      statsJson(r.responseLatency), statsJson(r.sensorBurst));
-  bool first = true;
-  for (const auto& [id, s] : r.jitterById) {
-    out += fmt::format("{}\n    \"{:03X}\": {}", first ? "" : ",", id, statsJson(s));
-    first = false;
-  }
-  return out + "\n  }\n}\n";
+  Json out = Json::object();
+  const Json e = Json::parse(env, nullptr, false);
+  out["environment"] = e.is_discarded() ? Json() : e;
+  out["frames"] = r.frames;
+  out["syncs"] = r.syncs;
+  out["sync_missing"] = r.syncMissing;
+  out["sync_repeated"] = r.syncRepeated;
+  out["sync_out_of_order"] = r.syncOutOfOrder;
+  out["responses"] = r.responses;
+  out["response_missing"] = r.responseMissing;
+  out["response_late"] = r.responseLate;
+  out["response_stale"] = r.responseStale;
+  out["sync_lateness"] = statsJson(r.syncLateness);
+  out["sync_period_error"] = statsJson(r.syncPeriodError);
+  out["response_latency"] = statsJson(r.responseLatency);
+  out["sensor_burst"] = statsJson(r.sensorBurst);
+  Json& jitter = out["jitter"];
+  jitter = Json::object();
+  for (const auto& [id, s] : r.jitterById) jitter[fmt::format("{:03X}", id)] = statsJson(s);
+  return dumpJson(out) + "\n";
 }
 
 }  // namespace adcs::bench::tools

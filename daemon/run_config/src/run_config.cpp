@@ -195,44 +195,37 @@ tl::expected<void, ScenarioError> parseBus(const Ctx& c, const toml::table& t, B
                           "lockstep_sensor_deadline_s", "heartbeat_timeout_s", "miss_threshold_s"});
       !ok)
     return ok;
-  const auto positive = [&](std::string_view key, double& out, double maxValue) -> tl::expected<void, ScenarioError> {
+  // Values are read here; their bounds are checked once, by checkBusTable (adcs-fsw checks its
+  // command-line overrides with the same function).
+  const auto seconds = [&](std::string_view key, double& out) -> tl::expected<void, ScenarioError> {
     auto v = number(c, t, "bus.", key);
     if (!v) return Err(v.error());
-    if (*v) {
-      if (**v <= 0.0 || **v > maxValue)
-        return Err(c.error("bus." + std::string(key), fmt::format("must be in (0, {}]", maxValue)));
-      out = **v;
-    }
+    if (*v) out = **v;
     return {};
   };
-  if (auto r = positive("lockstep_timeout_s", b.lockstepTimeout_s, 600.0); !r) return r;
-  if (auto r = positive("sensor_deadline_s", b.sensorDeadline_s, 0.1); !r) return r;
-  if (auto r = positive("lockstep_sync_loss_s", b.lockstepSyncLoss_s, 3600.0); !r) return r;
-  if (auto r = positive("lockstep_sensor_deadline_s", b.lockstepSensorDeadline_s, 60.0); !r) return r;
-  if (auto r = positive("heartbeat_timeout_s", b.heartbeatTimeout_s, 60.0); !r) return r;
-  if (auto r = positive("miss_threshold_s", b.missThreshold_s, 0.1); !r) return r;
-  ADCS_TRY(lat, number(c, t, "bus.", "compute_latency_s"));
-  if (lat) {
-    if (*lat < 0.0 || *lat >= 0.1) return Err(c.error("bus.compute_latency_s", "must be in [0, 0.1) s"));
-    b.computeLatency_s = *lat;
+  for (const auto& [key, field] : {std::pair<std::string_view, double*>{"lockstep_timeout_s", &b.lockstepTimeout_s},
+                                   {"sensor_deadline_s", &b.sensorDeadline_s},
+                                   {"lockstep_sync_loss_s", &b.lockstepSyncLoss_s},
+                                   {"lockstep_sensor_deadline_s", &b.lockstepSensorDeadline_s},
+                                   {"heartbeat_timeout_s", &b.heartbeatTimeout_s},
+                                   {"miss_threshold_s", &b.missThreshold_s},
+                                   {"compute_latency_s", &b.computeLatency_s}}) {
+    if (auto r = seconds(key, *field); !r) return r;
   }
-  ADCS_TRY(periods, number(c, t, "bus.", "sync_loss_periods"));
-  if (periods) {
-    if (*periods < 2.0 || *periods > 1000.0 || std::floor(*periods) != *periods)
-      return Err(c.error("bus.sync_loss_periods", "must be a whole number in [2, 1000]"));
-    b.syncLossPeriods = static_cast<int>(*periods);
-  }
-  ADCS_TRY(standby, number(c, t, "bus.", "sync_standby_periods"));
-  if (standby) {
-    if (*standby < 2.0 || *standby > 10000.0 || std::floor(*standby) != *standby)
-      return Err(c.error("bus.sync_standby_periods", "must be a whole number in [2, 10000]"));
-    b.syncStandbyPeriods = static_cast<int>(*standby);
-  }
+  const auto periods = [&](std::string_view key, int& out) -> tl::expected<bool, ScenarioError> {
+    auto v = number(c, t, "bus.", key);
+    if (!v) return Err(v.error());
+    if (!*v) return false;
+    if (std::floor(**v) != **v || std::abs(**v) > 1e6)
+      return Err(c.error("bus." + std::string(key), "must be a whole number"));
+    out = static_cast<int>(**v);
+    return true;
+  };
+  ADCS_TRY(lossGiven, periods("sync_loss_periods", b.syncLossPeriods));
+  ADCS_TRY(standbyGiven, periods("sync_standby_periods", b.syncStandbyPeriods));
+  (void)lossGiven;
   // Stage 2 never before stage 1: an explicit smaller value is an error, the default follows stage 1.
-  if (b.syncStandbyPeriods < b.syncLossPeriods) {
-    if (standby) return Err(c.error("bus.sync_standby_periods", "must not be below bus.sync_loss_periods"));
-    b.syncStandbyPeriods = b.syncLossPeriods;
-  }
+  if (!standbyGiven && b.syncStandbyPeriods < b.syncLossPeriods) b.syncStandbyPeriods = b.syncLossPeriods;
   ADCS_TRY(pol, string(c, t, "bus.", "lockstep_timeout_policy"));
   if (pol) {
     if (*pol == "abort") {
@@ -243,10 +236,42 @@ tl::expected<void, ScenarioError> parseBus(const Ctx& c, const toml::table& t, B
       return Err(c.error("bus.lockstep_timeout_policy", fmt::format("'{}' is not abort or skip", *pol)));
     }
   }
+  if (auto ok = checkBusTable(b); !ok) return Err(c.error(ok.error().key, ok.error().reason));
   return {};
 }
 
 }  // namespace
+
+tl::expected<void, BusTableError> checkBusTable(const BusTable& b) {
+  const auto in = [](double v, double lo, double hi, bool loOpen, bool hiOpen) {
+    return (loOpen ? v > lo : v >= lo) && (hiOpen ? v < hi : v <= hi);
+  };
+  const auto fail = [](const char* key, std::string reason) {
+    return tl::make_unexpected(BusTableError{fmt::format("bus.{}", key), std::move(reason)});
+  };
+  // Upper bounds: the sensor deadline and the miss threshold within the 100 ms control period (ICD);
+  // the wall-time limits generous but finite, so a typo cannot hang a run for hours.
+  const struct {
+    const char* key;
+    double value, maxValue;
+  } positive[] = {{"lockstep_timeout_s", b.lockstepTimeout_s, 600.0},
+                  {"sensor_deadline_s", b.sensorDeadline_s, 0.1},
+                  {"lockstep_sync_loss_s", b.lockstepSyncLoss_s, 3600.0},
+                  {"lockstep_sensor_deadline_s", b.lockstepSensorDeadline_s, 60.0},
+                  {"heartbeat_timeout_s", b.heartbeatTimeout_s, 60.0},
+                  {"miss_threshold_s", b.missThreshold_s, 0.1}};
+  for (const auto& p : positive) {
+    if (!in(p.value, 0.0, p.maxValue, true, false)) return fail(p.key, fmt::format("must be in (0, {}]", p.maxValue));
+  }
+  if (!in(b.computeLatency_s, 0.0, 0.1, false, true)) return fail("compute_latency_s", "must be in [0, 0.1) s");
+  if (b.syncLossPeriods < 2 || b.syncLossPeriods > 1000)
+    return fail("sync_loss_periods", "must be a whole number in [2, 1000]");
+  if (b.syncStandbyPeriods < 2 || b.syncStandbyPeriods > 10000)
+    return fail("sync_standby_periods", "must be a whole number in [2, 10000]");
+  if (b.syncStandbyPeriods < b.syncLossPeriods)
+    return fail("sync_standby_periods", "must not be below bus.sync_loss_periods");
+  return {};
+}
 
 const std::vector<std::string>& plantTopLevelKeys() {
   static const std::vector<std::string> kKeys{"spacecraft", "orbit",  "epoch", "initial",      "integration",

@@ -1,10 +1,11 @@
 // adcs-fsw: the flight software process (issue 6). The SYNC-driven executive around flight/core on the
 // bus. docs/running.md describes the options.
 #include <atomic>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <span>
-#include <ctime>
+#include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
 #include <spdlog/spdlog.h>
@@ -12,7 +13,11 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
+#include "adcs/daemon/clock_spec.hpp"
+#include "adcs/daemon/deadline_pacer.hpp"
+#include "adcs/daemon/run_config.hpp"
 #include "adcs/flight/flight_core.hpp"
 #include "adcs/fsw/executive.hpp"
 #include "adcs/fsw/param_file.hpp"
@@ -22,6 +27,7 @@ namespace {
 namespace p = adcs::protocol;
 namespace f = adcs::flight;
 namespace w = adcs::fsw;
+namespace d = adcs::daemon;
 
 std::atomic<bool> gStop{false};
 void onSignal(int) { gStop.store(true); }
@@ -29,75 +35,82 @@ void onSignal(int) { gStop.store(true); }
 constexpr int kExitUsage = 2;
 constexpr int kExitBus = 3;
 
-std::int64_t monotonicNow_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
-
 void writeStats(const std::string& path, const w::Executive& e, const adcs::protocol::ProcessBus& bus, double wall_s) {
   if (path.empty()) return;
-  std::ofstream out(path);
   const auto& cc = e.cycleCounters();
   const auto& c = e.counters();
   const auto bc = bus.counters();
   const auto& fc = e.core().outputs().faults;
-  out << "{\n";
-  out << fmt::format("  \"wall_time_s\": {:.3f},\n", wall_s);
-  out << fmt::format("  \"cycles_stepped\": {},\n", cc.cycles);
-  out << fmt::format("  \"cycles_complete\": {},\n", cc.complete);
-  out << fmt::format("  \"deadline_misses\": {},\n", cc.deadlineClosed);
-  out << fmt::format("  \"overruns\": {},\n", cc.overrun);
-  out << fmt::format("  \"stale_pdos\": {},\n", cc.stalePdos);
-  out << fmt::format("  \"duplicate_pdos\": {},\n", cc.duplicatePdos);
-  out << fmt::format("  \"frames_received\": {},\n", c.framesReceived);
-  out << fmt::format("  \"decode_errors\": {},\n", c.decodeErrors);
-  out << fmt::format("  \"sync_errors\": {},\n", c.syncErrors);
-  out << fmt::format("  \"sync_silences\": {},\n", c.syncSilences);
-  out << fmt::format("  \"sync_losses\": {},\n", c.syncLosses);
-  out << fmt::format("  \"sync_resyncs\": {},\n", c.syncResyncs);
-  out << fmt::format("  \"time_after_lost_sync\": {},\n", c.timeAfterLostSync);
-  out << fmt::format("  \"sensor_heartbeat_losses\": {},\n", c.sensorHeartbeatLosses);
-  out << fmt::format("  \"emcy_sent\": {},\n", c.emcySent);
-  out << fmt::format("  \"mode_changes\": {},\n", c.modeChanges);
-  out << fmt::format("  \"estimator_resets\": {},\n", fc.estimatorResets);
-  out << fmt::format("  \"mag_gated\": {},\n", fc.magGated);
-  out << fmt::format("  \"sun_gated\": {},\n", fc.sunGated);
-  out << fmt::format("  \"dipole_saturated_cycles\": {},\n", fc.dipoleSaturatedCycles);
+  // nlohmann-json as in the bench (adcs/bench/json_writer.hpp): members in this order.
+  nlohmann::ordered_json j;
+  j["wall_time_s"] = std::round(wall_s * 1e3) / 1e3;  // ms, as printed before
+  j["cycles_stepped"] = cc.cycles;
+  j["cycles_complete"] = cc.complete;
+  j["deadline_misses"] = cc.deadlineClosed;
+  j["overruns"] = cc.overrun;
+  j["stale_pdos"] = cc.stalePdos;
+  j["duplicate_pdos"] = cc.duplicatePdos;
+  j["frames_received"] = c.framesReceived;
+  j["decode_errors"] = c.decodeErrors;
+  j["sync_errors"] = c.syncErrors;
+  j["sync_silences"] = c.syncSilences;
+  j["sync_losses"] = c.syncLosses;
+  j["sync_resyncs"] = c.syncResyncs;
+  j["time_after_lost_sync"] = c.timeAfterLostSync;
+  j["sensor_heartbeat_losses"] = c.sensorHeartbeatLosses;
+  j["emcy_sent"] = c.emcySent;
+  j["mode_changes"] = c.modeChanges;
+  j["estimator_resets"] = fc.estimatorResets;
+  j["mag_gated"] = fc.magGated;
+  j["sun_gated"] = fc.sunGated;
+  j["dipole_saturated_cycles"] = fc.dipoleSaturatedCycles;
   // The magnetic LQR (docs/flight.md "Magnetic LQR"): Nominal cycles without a gain table or above its
   // rate limit (both on rate damping), tables computed, sweeps abandoned for want of a prediction.
-  out << fmt::format("  \"lqr_fallback_cycles\": {},\n", fc.lqrFallbackCycles);
-  out << fmt::format("  \"lqr_rate_limit_cycles\": {},\n", fc.lqrRateLimitCycles);
-  out << fmt::format("  \"lqr_sweeps\": {},\n", fc.lqrSweeps);
-  out << fmt::format("  \"lqr_prediction_failures\": {},\n", fc.lqrPredictionFailures);
-  out << fmt::format("  \"bus_sent\": {},\n", bc.sent);
-  out << fmt::format("  \"bus_received\": {},\n", bc.received);
-  out << fmt::format("  \"bus_dropped\": {},\n", bc.dropped);
-  out << fmt::format("  \"bus_errors\": {},\n", bc.errors);
+  j["lqr_fallback_cycles"] = fc.lqrFallbackCycles;
+  j["lqr_rate_limit_cycles"] = fc.lqrRateLimitCycles;
+  j["lqr_sweeps"] = fc.lqrSweeps;
+  j["lqr_prediction_failures"] = fc.lqrPredictionFailures;
+  j["bus_sent"] = bc.sent;
+  j["bus_received"] = bc.received;
+  j["bus_dropped"] = bc.dropped;
+  j["bus_errors"] = bc.errors;
   // SocketCAN bus-off handling (docs/transports.md "Bus-off"); zero on the other transports.
-  out << fmt::format("  \"bus_off_events\": {},\n", bc.busOff);
-  out << fmt::format("  \"bus_off_restarts_requested\": {},\n", bc.restartsRequested);
-  out << fmt::format("  \"bus_off_restarts_failed\": {},\n", bc.restartsFailed);
-  out << fmt::format("  \"bus_off_restarted\": {}\n", bc.restarted);
-  out << "}\n";
+  j["bus_off_events"] = bc.busOff;
+  j["bus_off_restarts_requested"] = bc.restartsRequested;
+  j["bus_off_restarts_failed"] = bc.restartsFailed;
+  j["bus_off_restarted"] = bc.restarted;
+  std::ofstream out(path);
+  out << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
+  if (!out.flush()) spdlog::error("cannot write {}", path);
+}
+
+// The executive's watchdogs and deadlines from the run's [bus] table (adcs_run_config owns their
+// defaults and bounds) and the plant's pacing.
+w::ExecutiveOptions executiveOptions(const d::BusTable& bus, const d::ClockSpec& clock) {
+  w::ExecutiveOptions eo;
+  eo.lockstep = clock.kind == d::PacingKind::Lockstep;
+  if (!eo.lockstep) eo.scale = clock.scale;
+  eo.sensorDeadline_ns = static_cast<std::int64_t>(bus.sensorDeadline_s * 1e9);
+  eo.syncLossPeriods = bus.syncLossPeriods;
+  eo.syncStandbyPeriods = bus.syncStandbyPeriods;
+  eo.lockstepDeadline_ns = static_cast<std::int64_t>(bus.lockstepSensorDeadline_s * 1e9);
+  eo.lockstepSyncLoss_ns = static_cast<std::int64_t>(bus.lockstepSyncLoss_s * 1e9);
+  eo.heartbeatTimeout_ns = static_cast<std::int64_t>(bus.heartbeatTimeout_s * 1e9);
+  return eo;
 }
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string busUri = "auto";
   std::string clock = "lockstep";
+  std::string scenarioPath;
   std::vector<std::string> paramFiles;
   std::vector<std::string> params;
   std::string statsPath;
   std::vector<std::string> faultSpecs;  // --fault (docs/reliability.md)
   std::string faultLogPath;
   std::string logLevel = "info";
-  double sensorDeadline_s = 0.05;
-  int syncLossPeriods = 3;
-  int syncStandbyPeriods = 10;
-  double lockstepSyncLoss_s = 10.0;
-  double lockstepSensorDeadline_s = 0.5;
-  double heartbeatTimeout_s = 3.0;
+  d::BusTable busTable;  // [bus] defaults; the scenario's values, then the flags below, replace them
   std::int64_t spin_us = 0;
   CLI::App app{"adcs-fsw: the ADCS flight software of adcs-hil as a CANopen node (ID 0x10). SYNC-driven: every "
                "SYNC opens a control cycle, the sensor PDOs are collected, flight/core steps, the magnetorquer "
@@ -105,24 +118,31 @@ int main(int argc, char** argv) {
   app.add_option("--bus", busUri, "bus URI: socketcan:IFACE, udp:PORT, mem:NAME or auto")->capture_default_str();
   app.add_option("--clock", clock, "the plant's pacing (sets the watchdogs): realtime, scaled:K or lockstep")
       ->capture_default_str();
-  app.add_option("--params", paramFiles, "flight parameter file(s) (config/flight/*.toml), applied in order");
+  app.add_option("--scenario", scenarioPath, "read [bus] (watchdogs, deadlines) and [flight] (parameters_file, "
+                 "parameters) from this scenario file, e.g. RUN_DIR/scenario.toml; the options below override it");
+  app.add_option("--params", paramFiles, "flight parameter file(s) (config/flight/*.toml), applied in order after "
+                 "the scenario's");
   app.add_option("--param", params, "one parameter override name=value (after the files)");
   app.add_option("--stats", statsPath, "write the counters here (JSON) at exit");
   app.add_option("--fault", faultSpecs, "inject a bus fault, KIND[:key=value,...], repeatable (docs/reliability.md)");
   app.add_option("--fault-log", faultLogPath, "record every injected fault here (CSV)");
-  app.add_option("--sensor-deadline", sensorDeadline_s, "real time: step at the latest this long after SYNC [s]")
-      ->capture_default_str();
-  app.add_option("--sync-loss-periods", syncLossPeriods, "SYNC watchdog stage 1: magnetorquers off after this many "
-                 "silent control periods")->capture_default_str();
-  app.add_option("--sync-standby-periods", syncStandbyPeriods, "SYNC watchdog stage 2: EMCY and Stand-by after this "
-                 "many silent control periods (>= --sync-loss-periods)")->capture_default_str();
-  app.add_option("--lockstep-sensor-deadline", lockstepSensorDeadline_s, "lock-step: step without a PDO still "
-                 "missing this long after SYNC [s wall]; keep it below the plant's lockstep_timeout_s")
-      ->capture_default_str();
-  app.add_option("--lockstep-sync-loss", lockstepSyncLoss_s, "lock-step: relaxed SYNC watchdog [s wall]")
-      ->capture_default_str();
-  app.add_option("--heartbeat-timeout", heartbeatTimeout_s, "sensor-node heartbeat consumer time [s bus]")
-      ->capture_default_str();
+  // Overrides of [bus]; their defaults (shown) are adcs_run_config's.
+  d::BusTable flags;
+  CLI::Option* oDeadline = app.add_option("--sensor-deadline", flags.sensorDeadline_s,
+                                          "real time: step at the latest this long after SYNC [s] (bus.sensor_deadline_s)")
+                               ->capture_default_str();
+  CLI::Option* oLoss = app.add_option("--sync-loss-periods", flags.syncLossPeriods, "SYNC watchdog stage 1: magnetorquers "
+                                      "off after this many silent control periods (bus.sync_loss_periods)")->capture_default_str();
+  CLI::Option* oStandby = app.add_option("--sync-standby-periods", flags.syncStandbyPeriods, "SYNC watchdog stage 2: EMCY "
+                                         "and Stand-by after this many silent control periods (>= --sync-loss-periods)")
+                              ->capture_default_str();
+  CLI::Option* oLsDeadline = app.add_option("--lockstep-sensor-deadline", flags.lockstepSensorDeadline_s, "lock-step: "
+                                            "step without a PDO still missing this long after SYNC [s wall]; keep it "
+                                            "below the plant's lockstep_timeout_s")->capture_default_str();
+  CLI::Option* oLsLoss = app.add_option("--lockstep-sync-loss", flags.lockstepSyncLoss_s,
+                                        "lock-step: relaxed SYNC watchdog [s wall]")->capture_default_str();
+  CLI::Option* oHeartbeat = app.add_option("--heartbeat-timeout", flags.heartbeatTimeout_s,
+                                           "sensor-node heartbeat consumer time [s bus]")->capture_default_str();
   app.add_option("--spin-us", spin_us, "lock-step: poll this long without sleeping before blocking [us]")
       ->capture_default_str();
   app.add_option("--log-level", logLevel, "trace, debug, info, warn, error")->capture_default_str();
@@ -139,40 +159,49 @@ int main(int argc, char** argv) {
   spdlog::set_level(spdlog::level::from_str(logLevel));
   spdlog::flush_on(spdlog::level::info);  // the log survives a SIGKILL; the harness shows its tail
 
-  w::ExecutiveOptions eo;
-  if (clock == "lockstep") {
-    eo.lockstep = true;
-  } else if (clock == "realtime") {
-    eo.scale = 1.0;
-  } else if (clock.rfind("scaled:", 0) == 0) {
-    try {
-      eo.scale = std::stod(clock.substr(7));
-    } catch (...) {
-      eo.scale = 0.0;
-    }
-    if (!(eo.scale > 0.0)) {
-      std::fprintf(stderr, "adcs-fsw: bad clock '%s': expected realtime, scaled:K or lockstep\n", clock.c_str());
+  const auto clockSpec = d::parseClockSpec(clock);
+  if (!clockSpec) {
+    std::fprintf(stderr, "adcs-fsw: %s\n", clockSpec.error().c_str());
+    return kExitUsage;
+  }
+  f::FlightParameters fp;
+  if (!scenarioPath.empty()) {
+    auto tables = d::loadScenarioTables(scenarioPath);
+    if (!tables) {
+      std::fprintf(stderr, "adcs-fsw: %s\n", tables.error().message.c_str());
       return kExitUsage;
     }
-  } else {
-    std::fprintf(stderr, "adcs-fsw: bad clock '%s': expected realtime, scaled:K or lockstep\n", clock.c_str());
+    busTable = tables->bus;
+    // [flight]: the parameter file (relative to the scenario, as adcs_run_config resolves it), then the
+    // single parameters, before the command line's files and overrides.
+    if (!tables->flight.parametersFile.empty()) {
+      std::filesystem::path pf = tables->flight.parametersFile;
+      if (pf.is_relative()) pf = std::filesystem::path(scenarioPath).parent_path() / pf;
+      if (auto r = w::applyParameterFile(fp, pf.string()); !r) {
+        std::fprintf(stderr, "adcs-fsw: %s\n", r.error().c_str());
+        return kExitUsage;
+      }
+      spdlog::info("flight parameters from {}", pf.string());
+    }
+    for (const auto& [name, value] : tables->flight.parameters) {
+      if (auto r = w::applyParameterValue(fp, name, value, scenarioPath + ": flight.parameters"); !r) {
+        std::fprintf(stderr, "adcs-fsw: %s\n", r.error().c_str());
+        return kExitUsage;
+      }
+    }
+  }
+  if (oDeadline->count() > 0) busTable.sensorDeadline_s = flags.sensorDeadline_s;
+  if (oLoss->count() > 0) busTable.syncLossPeriods = flags.syncLossPeriods;
+  if (oStandby->count() > 0) busTable.syncStandbyPeriods = flags.syncStandbyPeriods;
+  if (oLsDeadline->count() > 0) busTable.lockstepSensorDeadline_s = flags.lockstepSensorDeadline_s;
+  if (oLsLoss->count() > 0) busTable.lockstepSyncLoss_s = flags.lockstepSyncLoss_s;
+  if (oHeartbeat->count() > 0) busTable.heartbeatTimeout_s = flags.heartbeatTimeout_s;
+  if (auto ok = d::checkBusTable(busTable); !ok) {
+    std::fprintf(stderr, "adcs-fsw: %s: %s (see --help)\n", ok.error().key.c_str(), ok.error().reason.c_str());
     return kExitUsage;
   }
-  if (!(sensorDeadline_s > 0.0 && sensorDeadline_s <= 0.1) || syncLossPeriods < 2 ||
-      syncStandbyPeriods < syncLossPeriods || !(lockstepSyncLoss_s > 0.0) ||
-      !(lockstepSensorDeadline_s > 0.0 && lockstepSensorDeadline_s <= 60.0) ||
-      !(heartbeatTimeout_s > 0.0)) {
-    std::fprintf(stderr, "adcs-fsw: watchdog options out of range (see --help)\n");
-    return kExitUsage;
-  }
-  eo.sensorDeadline_ns = static_cast<std::int64_t>(sensorDeadline_s * 1e9);
-  eo.syncLossPeriods = syncLossPeriods;
-  eo.syncStandbyPeriods = syncStandbyPeriods;
-  eo.lockstepDeadline_ns = static_cast<std::int64_t>(lockstepSensorDeadline_s * 1e9);
-  eo.lockstepSyncLoss_ns = static_cast<std::int64_t>(lockstepSyncLoss_s * 1e9);
-  eo.heartbeatTimeout_ns = static_cast<std::int64_t>(heartbeatTimeout_s * 1e9);
+  const w::ExecutiveOptions eo = executiveOptions(busTable, *clockSpec);
 
-  f::FlightParameters fp;
   for (const auto& file : paramFiles) {
     if (auto r = w::applyParameterFile(fp, file); !r) {
       std::fprintf(stderr, "adcs-fsw: %s\n", r.error().c_str());
@@ -209,7 +238,7 @@ int main(int argc, char** argv) {
   spdlog::info("ADCS node 0x10 on {}; clock {}", bus->description(), clock);
   std::vector<p::CanFrame> out;
   out.reserve(64);
-  const std::int64_t start = monotonicNow_ns();
+  const std::int64_t start = d::monotonicNow_ns();
   exec.boot(start, out);
   int rc = 0;
   const auto flush = [&]() -> bool {
@@ -220,7 +249,7 @@ int main(int argc, char** argv) {
   };
   flush();
   while (!gStop.load()) {
-    const std::int64_t now = monotonicNow_ns();
+    const std::int64_t now = d::monotonicNow_ns();
     const std::int64_t wait = exec.wakeup(now) - now;
     auto rx = bus->receiveSpin(std::max<std::int64_t>(wait, 0), eo.lockstep ? spin_us * 1000 : 0);
     if (!rx) {
@@ -228,12 +257,12 @@ int main(int argc, char** argv) {
       rc = kExitBus;
       break;
     }
-    const std::int64_t t = monotonicNow_ns();
+    const std::int64_t t = d::monotonicNow_ns();
     if (*rx) exec.onFrame(**rx, t, out);
     exec.poll(t, out);
     if (!out.empty()) flush();
   }
-  const double wall = static_cast<double>(monotonicNow_ns() - start) * 1e-9;
+  const double wall = static_cast<double>(d::monotonicNow_ns() - start) * 1e-9;
   writeStats(statsPath, exec, *bus, wall);
   spdlog::info("stopped after {} cycles ({:.1f} s wall); {} deadline misses, {} SYNC losses",
                exec.cycleCounters().cycles, wall, exec.cycleCounters().deadlineClosed, exec.counters().syncLosses);

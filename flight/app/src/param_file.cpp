@@ -14,14 +14,15 @@ std::string describe(const f::ParamError& e) {
                      f::paramErrorCodeName(e.code), e.value, e.min, e.max);
 }
 
-namespace {
-tl::expected<void, std::string> setOne(f::FlightParameters& p, const std::string& name, double v, const std::string& where) {
+tl::expected<void, std::string> applyParameterValue(f::FlightParameters& p, const std::string& name, double v,
+                                                    const std::string& where) {
   if (f::findParameter(name) == nullptr) return tl::make_unexpected(fmt::format("{}: unknown flight parameter '{}'", where, name));
   auto r = f::setParameter(p, std::string_view(name), v);
   if (!r) return tl::make_unexpected(fmt::format("{}: {}", where, describe(r.error())));
   return {};
 }
 
+namespace {
 tl::expected<void, std::string> walk(f::FlightParameters& p, const toml::table& t, const std::string& prefix,
                                      const std::string& file) {
   for (const auto& [k, node] : t) {
@@ -29,9 +30,9 @@ tl::expected<void, std::string> walk(f::FlightParameters& p, const toml::table& 
     if (const auto* sub = node.as_table()) {
       if (auto r = walk(p, *sub, name, file); !r) return r;
     } else if (node.is_boolean()) {
-      if (auto r = setOne(p, name, node.value<bool>().value_or(false) ? 1.0 : 0.0, file); !r) return r;
+      if (auto r = applyParameterValue(p, name, node.value<bool>().value_or(false) ? 1.0 : 0.0, file); !r) return r;
     } else if (node.is_integer() || node.is_floating_point()) {
-      if (auto r = setOne(p, name, node.value<double>().value_or(0.0), file); !r) return r;
+      if (auto r = applyParameterValue(p, name, node.value<double>().value_or(0.0), file); !r) return r;
     } else {
       return tl::make_unexpected(fmt::format("{}: {}: must be a number", file, name));
     }
@@ -69,7 +70,7 @@ tl::expected<void, std::string> applyParameterAssignment(f::FlightParameters& p,
       return tl::make_unexpected(fmt::format("--param '{}': '{}' is not a number", a, text));
     }
   }
-  return setOne(p, name, v, "--param " + name);
+  return applyParameterValue(p, name, v, "--param " + name);
 }
 
 }  // namespace adcs::fsw

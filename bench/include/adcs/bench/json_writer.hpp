@@ -1,120 +1,115 @@
 #pragma once
-// A minimal JSON writer for metrics.json and the processes' stats files (no JSON library is among the
-// project's Debian dependencies). Produces indented, valid JSON; non-finite numbers become null.
-#include <cmath>
+// JSON of the bench (metrics.json, campaign.json, tune.json, the tools' --json output): a streaming-style
+// builder over nlohmann::ordered_json (Debian nlohmann-json3-dev; members keep the order they are written
+// in), and the reading of a JSON file. The library does all parsing, escaping and number formatting;
+// non-finite numbers become null. adcs-plantd and adcs-fsw write their stats files with the same library
+// and the same dump settings (kJsonIndent, invalid UTF-8 replaced instead of thrown).
 #include <cstdint>
+#include <fstream>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <string_view>
 #include <vector>
 
-#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <tl/expected.hpp>
 
 namespace adcs::bench {
 
+using Json = nlohmann::ordered_json;
+constexpr int kJsonIndent = 2;
+
+// The document as text, indented, ending in a newline-free closing brace; never throws.
+inline std::string dumpJson(const Json& j) {
+  return j.dump(kJsonIndent, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
+// The whole file parsed; an error names the file and the parser's reason.
+inline tl::expected<Json, std::string> readJsonFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return tl::make_unexpected(path + ": cannot open");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  try {
+    return Json::parse(ss.str());
+  } catch (const Json::exception& e) {  // the reason names the byte offset and what was expected
+    return tl::make_unexpected(path + ": " + e.what());
+  }
+}
+
+// The number member `key` of the object in `path`; nullopt when the file, the member or a number is missing.
+inline std::optional<double> readJsonNumber(const std::string& path, const std::string& key) {
+  const auto j = readJsonFile(path);
+  if (!j || !j->is_object()) return std::nullopt;
+  const auto it = j->find(key);
+  if (it == j->end() || !it->is_number()) return std::nullopt;
+  return it->get<double>();
+}
+
+// Builds a document member by member, in the order written: begin/end nest objects and arrays, value()
+// adds a member (in an object) or an element (in an array; the key is then ignored).
 class JsonWriter {
  public:
-  JsonWriter& beginObject(std::string_view key = {}) { return open(key, '{'); }
-  JsonWriter& endObject() { return close('}'); }
-  JsonWriter& beginArray(std::string_view key = {}) { return open(key, '['); }
-  JsonWriter& endArray() { return close(']'); }
+  JsonWriter& beginObject(std::string_view key = {}) { return open(key, Json::object()); }
+  JsonWriter& endObject() { return close(); }
+  JsonWriter& beginArray(std::string_view key = {}) { return open(key, Json::array()); }
+  JsonWriter& endArray() { return close(); }
 
-  JsonWriter& value(std::string_view key, double v) {
-    prefix(key);
-    if (std::isfinite(v)) {
-      out_ += fmt::format("{:.10g}", v);
-    } else {
-      out_ += "null";
-    }
-    return *this;
-  }
-  JsonWriter& value(std::string_view key, std::optional<double> v) {
-    if (v) return value(key, *v);
-    prefix(key);
-    out_ += "null";
-    return *this;
-  }
-  JsonWriter& value(std::string_view key, std::uint64_t v) {
-    prefix(key);
-    out_ += fmt::format("{}", v);
-    return *this;
-  }
-  JsonWriter& value(std::string_view key, std::int64_t v) {
-    prefix(key);
-    out_ += fmt::format("{}", v);
-    return *this;
-  }
-  JsonWriter& value(std::string_view key, bool v) {
-    prefix(key);
-    out_ += v ? "true" : "false";
-    return *this;
-  }
-  JsonWriter& value(std::string_view key, std::string_view v) {
-    prefix(key);
-    quote(v);
-    return *this;
-  }
+  JsonWriter& value(std::string_view key, double v) { return add(key, Json(v)); }  // NaN, inf -> null
+  JsonWriter& value(std::string_view key, std::optional<double> v) { return add(key, v ? Json(*v) : Json()); }
+  JsonWriter& value(std::string_view key, std::uint64_t v) { return add(key, Json(v)); }
+  JsonWriter& value(std::string_view key, std::int64_t v) { return add(key, Json(v)); }
+  JsonWriter& value(std::string_view key, bool v) { return add(key, Json(v)); }
+  JsonWriter& value(std::string_view key, std::string_view v) { return add(key, Json(std::string(v))); }
   JsonWriter& value(std::string_view key, const char* v) { return value(key, std::string_view(v)); }
-  // Embeds already valid JSON text (e.g. a child's stats file).
+  // Embeds a JSON document given as text (e.g. a child's stats file); empty or invalid text -> null.
   JsonWriter& raw(std::string_view key, std::string_view json) {
-    prefix(key);
-    out_ += json.empty() ? std::string_view("null") : json;
-    return *this;
+    Json j = json.empty() ? Json() : Json::parse(json, nullptr, false);
+    return add(key, j.is_discarded() ? Json() : std::move(j));
   }
+  JsonWriter& json(std::string_view key, Json j) { return add(key, std::move(j)); }
 
-  const std::string& str() const { return out_; }
+  const Json& document() const { return root_; }
+  std::string str() const { return dumpJson(root_); }
 
  private:
-  JsonWriter& open(std::string_view key, char c) {
-    prefix(key);
-    out_ += c;
-    first_.push_back(true);
+  Json* current() { return stack_.empty() ? nullptr : stack_.back(); }
+  JsonWriter& add(std::string_view key, Json v) {
+    Json* c = current();
+    if (c == nullptr) {
+      root_ = std::move(v);
+    } else if (c->is_array()) {
+      c->push_back(std::move(v));
+    } else {
+      (*c)[std::string(key)] = std::move(v);
+    }
     return *this;
   }
-  JsonWriter& close(char c) {
-    const bool empty = first_.back();
-    first_.pop_back();
-    if (!empty) newline();
-    out_ += c;
+  JsonWriter& open(std::string_view key, Json empty) {
+    Json* c = current();
+    Json* child = nullptr;
+    if (c == nullptr) {
+      root_ = std::move(empty);
+      child = &root_;
+    } else if (c->is_array()) {
+      c->push_back(std::move(empty));
+      child = &c->back();
+    } else {
+      Json& slot = (*c)[std::string(key)];
+      slot = std::move(empty);
+      child = &slot;
+    }
+    stack_.push_back(child);
     return *this;
   }
-  void newline() {
-    out_ += '\n';
-    out_.append(2 * first_.size(), ' ');
-  }
-  void prefix(std::string_view key) {
-    if (!first_.empty()) {
-      if (!first_.back()) out_ += ',';
-      first_.back() = false;
-      newline();
-    }
-    if (!key.empty()) {
-      quote(key);
-      out_ += ": ";
-    }
-  }
-  void quote(std::string_view s) {
-    out_ += '"';
-    for (char ch : s) {
-      switch (ch) {
-        case '"': out_ += "\\\""; break;
-        case '\\': out_ += "\\\\"; break;
-        case '\n': out_ += "\\n"; break;
-        case '\t': out_ += "\\t"; break;
-        case '\r': out_ += "\\r"; break;
-        default:
-          if (static_cast<unsigned char>(ch) < 0x20) {
-            out_ += fmt::format("\\u{:04x}", static_cast<unsigned>(ch));
-          } else {
-            out_ += ch;
-          }
-      }
-    }
-    out_ += '"';
+  JsonWriter& close() {
+    if (!stack_.empty()) stack_.pop_back();
+    return *this;
   }
 
-  std::string out_;
-  std::vector<bool> first_;
+  Json root_;
+  std::vector<Json*> stack_;  // pointers stay valid: a container is only appended to while it is on top
 };
 
 }  // namespace adcs::bench

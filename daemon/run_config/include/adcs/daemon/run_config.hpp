@@ -64,6 +64,14 @@ struct BusTable {
   double missThreshold_s = 0.01;            // real time: lateness counted as a deadline miss
 };
 
+// The bounds of every [bus] value (docs/running.md): the one check, used by the scenario reader and by
+// adcs-fsw for its command-line overrides. key: "bus.<key>".
+struct BusTableError {
+  std::string key;
+  std::string reason;
+};
+tl::expected<void, BusTableError> checkBusTable(const BusTable& b);
+
 struct ScenarioTables {
   std::filesystem::path file;
   RunTable run;

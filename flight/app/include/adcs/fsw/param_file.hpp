@@ -15,6 +15,9 @@ namespace adcs::fsw {
 tl::expected<void, std::string> applyParameterFile(flight::FlightParameters& p, const std::string& path);
 // "name=value" (value a number; true/false accepted for booleans).
 tl::expected<void, std::string> applyParameterAssignment(flight::FlightParameters& p, std::string_view assignment);
+// One parameter by name (e.g. a scenario's [flight] parameters); `where` prefixes an error.
+tl::expected<void, std::string> applyParameterValue(flight::FlightParameters& p, const std::string& name, double value,
+                                                    const std::string& where);
 std::string describe(const flight::ParamError& e);
 
 }  // namespace adcs::fsw

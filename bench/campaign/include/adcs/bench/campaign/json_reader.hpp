@@ -1,7 +1,7 @@
 #pragma once
-// A small JSON reader for the metrics.json files of the runs of a campaign (the project has no JSON
-// library among its Debian dependencies). Parses the whole grammar of RFC 8259 into a tree; numbers
-// as double. Only what the campaign needs: look-ups by a dotted path.
+// The campaign's view of a JSON document (the metrics.json files of its runs): nlohmann-json parses
+// (RFC 8259), this tree holds the result with numbers as double and offers what the campaign needs,
+// look-ups by a dotted path.
 #include <map>
 #include <memory>
 #include <optional>
@@ -28,7 +28,7 @@ struct JsonValue {
   std::optional<double> numberAt(std::string_view dottedPath) const;
 };
 
-// Error: "offset N: reason".
+// Error: nlohmann's parse error (byte offset and reason).
 tl::expected<JsonValue, std::string> parseJson(std::string_view text);
 tl::expected<JsonValue, std::string> readJsonFile(const std::string& path);
 

@@ -1,8 +1,8 @@
 #pragma once
-// Merging one member into metrics.json without clobbering the harness's fields (the project has no JSON
-// library among its Debian dependencies): the top-level object is split into members by a small scanner
-// that honours strings and nesting; the member `key` is replaced, or appended when absent; every other
-// member is kept byte for byte.
+// Merging one member into metrics.json without clobbering the harness's fields: the document is parsed
+// (nlohmann-json), the member `key` is replaced in place, or appended when absent, and the document is
+// written again with the bench's dump settings (adcs/bench/json_writer.hpp). Every other member keeps its
+// value and its position.
 #include <string>
 #include <string_view>
 
@@ -10,12 +10,9 @@
 
 namespace adcs::bench::tools {
 
-// json: the existing document (empty or only blanks = a new document). valueJson: valid JSON text.
+// json: the existing document (empty or only blanks = a new document); it must be an object.
+// valueJson: valid JSON text. Returns the merged document, ending in a newline.
 tl::expected<std::string, std::string> mergeTopLevelMember(std::string_view json, std::string_view key,
                                                            std::string_view valueJson);
-
-// JSON string literal (quotes and escapes) and number (non-finite -> null, as the harness writes them).
-std::string jsonString(std::string_view s);
-std::string jsonNumber(double v);
 
 }  // namespace adcs::bench::tools
