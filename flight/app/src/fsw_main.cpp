@@ -4,6 +4,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <optional>
 #include <span>
 #include <filesystem>
 #include <fmt/format.h>
@@ -164,14 +165,30 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "adcs-fsw: %s\n", clockSpec.error().c_str());
     return kExitUsage;
   }
-  f::FlightParameters fp;
+  std::optional<d::ScenarioTables> tables;
   if (!scenarioPath.empty()) {
-    auto tables = d::loadScenarioTables(scenarioPath);
-    if (!tables) {
-      std::fprintf(stderr, "adcs-fsw: %s\n", tables.error().message.c_str());
+    auto loaded = d::loadScenarioTables(scenarioPath);
+    if (!loaded) {
+      std::fprintf(stderr, "adcs-fsw: %s\n", loaded.error().message.c_str());
       return kExitUsage;
     }
+    tables = std::move(*loaded);
     busTable = tables->bus;
+  }
+  if (oDeadline->count() > 0) busTable.sensorDeadline_s = flags.sensorDeadline_s;
+  if (oLoss->count() > 0) busTable.syncLossPeriods = flags.syncLossPeriods;
+  if (oStandby->count() > 0) busTable.syncStandbyPeriods = flags.syncStandbyPeriods;
+  if (oLsDeadline->count() > 0) busTable.lockstepSensorDeadline_s = flags.lockstepSensorDeadline_s;
+  if (oLsLoss->count() > 0) busTable.lockstepSyncLoss_s = flags.lockstepSyncLoss_s;
+  if (oHeartbeat->count() > 0) busTable.heartbeatTimeout_s = flags.heartbeatTimeout_s;
+  if (auto ok = d::checkBusTable(busTable); !ok) {
+    std::fprintf(stderr, "adcs-fsw: %s: %s (see --help)\n", ok.error().key.c_str(), ok.error().reason.c_str());
+    return kExitUsage;
+  }
+  const w::ExecutiveOptions eo = executiveOptions(busTable, *clockSpec);
+
+  f::FlightParameters fp;
+  if (tables) {
     // [flight]: the parameter file (relative to the scenario, as adcs_run_config resolves it), then the
     // single parameters, before the command line's files and overrides.
     if (!tables->flight.parametersFile.empty()) {
@@ -190,18 +207,6 @@ int main(int argc, char** argv) {
       }
     }
   }
-  if (oDeadline->count() > 0) busTable.sensorDeadline_s = flags.sensorDeadline_s;
-  if (oLoss->count() > 0) busTable.syncLossPeriods = flags.syncLossPeriods;
-  if (oStandby->count() > 0) busTable.syncStandbyPeriods = flags.syncStandbyPeriods;
-  if (oLsDeadline->count() > 0) busTable.lockstepSensorDeadline_s = flags.lockstepSensorDeadline_s;
-  if (oLsLoss->count() > 0) busTable.lockstepSyncLoss_s = flags.lockstepSyncLoss_s;
-  if (oHeartbeat->count() > 0) busTable.heartbeatTimeout_s = flags.heartbeatTimeout_s;
-  if (auto ok = d::checkBusTable(busTable); !ok) {
-    std::fprintf(stderr, "adcs-fsw: %s: %s (see --help)\n", ok.error().key.c_str(), ok.error().reason.c_str());
-    return kExitUsage;
-  }
-  const w::ExecutiveOptions eo = executiveOptions(busTable, *clockSpec);
-
   for (const auto& file : paramFiles) {
     if (auto r = w::applyParameterFile(fp, file); !r) {
       std::fprintf(stderr, "adcs-fsw: %s\n", r.error().c_str());
