@@ -142,8 +142,8 @@ Metrics computeMetrics(const MetricsInput& in) {
     std::optional<std::size_t> lastViolation;
     for (std::size_t i = in.truth.size(); i-- > 0;) {
       const auto& w = in.truth[i].omega_BI_B;
-      if (std::abs(w[0]) >= in.detumbleThreshold_rad_s || std::abs(w[1]) >= in.detumbleThreshold_rad_s ||
-          std::abs(w[2]) >= in.detumbleThreshold_rad_s) {
+      if (std::abs(w[0]) >= in.detumbleThreshold_radps || std::abs(w[1]) >= in.detumbleThreshold_radps ||
+          std::abs(w[2]) >= in.detumbleThreshold_radps) {
         lastViolation = i;
         break;
       }

@@ -89,7 +89,7 @@ tl::expected<RunMetricsResult, std::string> computeRunMetrics(const std::string&
   j.value("sim_duration_s", r.simDuration_s);
   j.value("wall_duration_s", info.wallDuration_s);
   j.value("realtime_factor", r.realtimeFactor);
-  j.value("detumble_threshold_rad_s", in.detumbleThreshold_rad_s);
+  j.value("detumble_threshold_rad_s", in.detumbleThreshold_radps);
   j.value("detumble_end_s", r.metrics.detumbleEnd_s);
   j.value("nominal_entry_s", r.metrics.nominalEntry_s);
   j.value("pointing_within_10deg_s", r.metrics.settle_s);

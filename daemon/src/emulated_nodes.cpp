@@ -103,14 +103,14 @@ std::uint8_t EmulatedNodes::openCycle(std::uint64_t k, std::int64_t t_ns, const 
   }
   if (on(p::NodeId::Bmx160)) {
     p::MagnetometerSample mag;
-    for (int i = 0; i < 3; ++i) mag.magField_S[static_cast<std::size_t>(i)] = s.magnetometer.field_T[i];
+    for (int i = 0; i < 3; ++i) mag.magField_S_T[static_cast<std::size_t>(i)] = s.magnetometer.field_T[i];
     mag.status.valid = s.magnetometer.valid;
     mag.status.saturated = anyOf(s.magnetometer.saturated);
     mag.syncCounter = sync_;
     out.push_back(p::encode(mag));
 
     p::GyroSample gyr;
-    for (int i = 0; i < 3; ++i) gyr.omega_S[static_cast<std::size_t>(i)] = s.gyroscope.rate_rad_s[i];
+    for (int i = 0; i < 3; ++i) gyr.omega_S_radps[static_cast<std::size_t>(i)] = s.gyroscope.rate_radps[i];
     gyr.range = toWire(s.gyroscope.range);
     gyr.status.valid = s.gyroscope.valid;
     gyr.status.saturated = anyOf(s.gyroscope.saturated);

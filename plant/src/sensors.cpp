@@ -76,7 +76,7 @@ GyroscopeModel::GyroscopeModel(const GyroscopeConfig& c, std::uint64_t seed, boo
     }
   }
   for (int i = 0; i < 3; ++i) iPlusA_(i, i) += unit.uniformSymmetric(c.scaleErrorBound);
-  for (int i = 0; i < 3; ++i) offset_[i] = unit.uniformSymmetric(c.zeroRateOffsetBound_rad_s);
+  for (int i = 0; i < 3; ++i) offset_[i] = unit.uniformSymmetric(c.zeroRateOffsetBound_radps);
   for (int i = 0; i < 3; ++i) offsetDrift_[i] = unit.uniformSymmetric(c.offsetTempDriftBound_rad_s_K);
   for (int i = 0; i < 3; ++i) sensDrift_[i] = unit.uniform() < 0.5 ? -c.sensitivityTempDrift_per_K : c.sensitivityTempDrift_per_K;
 }
@@ -100,12 +100,12 @@ GyroscopeReading GyroscopeModel::sample(const Eigen::Vector3d& omega_B, double t
   }
   r.range = range_;
   r.lsbPerDps = gyroLsbPerDps(range_);
-  const double lsb_rad_s = kDegToRad / r.lsbPerDps;
+  const double lsb_radps = kDegToRad / r.lsbPerDps;
   for (int i = 0; i < 3; ++i) {
     bool sat = false;
-    r.raw[static_cast<std::size_t>(i)] = quantise(w[i], lsb_rad_s, kInt16Limit, sat);
+    r.raw[static_cast<std::size_t>(i)] = quantise(w[i], lsb_radps, kInt16Limit, sat);
     r.saturated[static_cast<std::size_t>(i)] = sat;
-    r.rate_rad_s[i] = static_cast<double>(r.raw[static_cast<std::size_t>(i)]) * lsb_rad_s;
+    r.rate_radps[i] = static_cast<double>(r.raw[static_cast<std::size_t>(i)]) * lsb_radps;
   }
   r.valid = true;
   return r;

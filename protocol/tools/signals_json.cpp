@@ -187,12 +187,12 @@ std::string messageJson(const Message& msg) {
           o.integer("NmtState", static_cast<int>(m.state));
         } else if constexpr (std::is_same_v<T, MagnetometerSample>) {
           name = "Magnetometer";
-          triple(o, "Mag", m.magField_S);
+          triple(o, "Mag", m.magField_S_T);
           status(o, m.status);
           o.integer("SyncCounter", m.syncCounter);
         } else if constexpr (std::is_same_v<T, GyroSample>) {
           name = "Gyroscope";
-          triple(o, "Gyro", m.omega_S);
+          triple(o, "Gyro", m.omega_S_radps);
           o.integer("GyroRange", static_cast<int>(m.range));
           status(o, m.status);
           o.integer("SyncCounter", m.syncCounter);
@@ -252,7 +252,7 @@ std::string messageJson(const Message& msg) {
           o.integer("SyncCounter", m.syncCounter);
         } else if constexpr (std::is_same_v<T, AdcsGyroBias>) {
           name = "AdcsGyroBias";
-          triple(o, "Bias", m.gyroBias_B);
+          triple(o, "Bias", m.gyroBias_B_radps);
           const auto& v = m.sensorValidity;
           o.flag("MagValid", v.magnetometer);
           o.flag("GyroValid", v.gyroscope);
@@ -263,7 +263,7 @@ std::string messageJson(const Message& msg) {
           o.integer("SyncCounter", m.syncCounter);
         } else if constexpr (std::is_same_v<T, AdcsAttitudeError>) {
           name = "AdcsAttitudeError";
-          triple(o, "Error", m.attitudeError_B);
+          triple(o, "Error", m.attitudeError_B_rad);
           o.flag("ReferenceValid", m.referenceValid);
           o.flag("TorqueSaturated", m.torqueSaturated);
           o.integer("SyncCounter", m.syncCounter);

@@ -26,11 +26,11 @@ namespace {
 // derived from the field (a B-dot-like sign law), and a heartbeat every 10th cycle.
 std::vector<p::CanFrame> answers(std::size_t cycle, const p::MagnetometerSample& m, double dutyOffset) {
   p::AdcsRateEstimate rate;
-  rate.omega_BI_B = {m.magField_S[0] * 100.0, 0.0, 0.0};
+  rate.omega_BI_B = {m.magField_S_T[0] * 100.0, 0.0, 0.0};
   rate.mode = p::AdcsMode::Detumbling;
   rate.syncCounter = m.syncCounter;
   p::MtqCommand cmd;
-  for (std::size_t i = 0; i < 3; ++i) cmd.duty[i] = std::clamp(m.magField_S[i] * 2e4 + dutyOffset, -1.0, 1.0);
+  for (std::size_t i = 0; i < 3; ++i) cmd.duty[i] = std::clamp(m.magField_S_T[i] * 2e4 + dutyOffset, -1.0, 1.0);
   cmd.enabled = {true, true, true};
   cmd.syncCounter = m.syncCounter;
   std::vector<p::CanFrame> out{p::encode(rate), p::encode(cmd)};
@@ -41,7 +41,7 @@ std::vector<p::CanFrame> answers(std::size_t cycle, const p::MagnetometerSample&
 p::MagnetometerSample field(std::size_t cycle, std::uint8_t counter) {
   p::MagnetometerSample m;
   const double x = static_cast<double>(cycle);
-  m.magField_S = {20e-6 * std::sin(0.1 * x), -15e-6 * std::cos(0.07 * x), 30e-6};
+  m.magField_S_T = {20e-6 * std::sin(0.1 * x), -15e-6 * std::cos(0.07 * x), 30e-6};
   m.status.valid = true;
   m.syncCounter = counter;
   return m;

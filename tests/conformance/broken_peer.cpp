@@ -352,7 +352,7 @@ class FakePlant final : public Peer {
     if (bmx) {
       p::MagnetometerSample mag;
       mag.syncCounter = k_;
-      mag.magField_S = {20e-6, 0, 0};
+      mag.magField_S_T = {20e-6, 0, 0};
       p::CanFrame mf = p::encode(mag);
       if (v("ICD-002") && cycle_ == 12) mf.data[0] = 0x00, mf.data[1] = 0x80;  // -32768: reserved
       if (!(v("ICD-007") && dropMag_)) send(mf);

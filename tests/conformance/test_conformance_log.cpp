@@ -70,7 +70,7 @@ Log conformLog(int cycles, bool realtime, const std::function<std::uint8_t(int)>
       pl(p::encode(b));
     }
     p::MagnetometerSample m;
-    m.magField_S = {2e-5, -1e-5, 3e-5};
+    m.magField_S_T = {2e-5, -1e-5, 3e-5};
     m.syncCounter = k;
     pl(p::encode(m));
     p::GyroSample g;

@@ -210,7 +210,7 @@ TEST(PlantPlant, SensorsMatchTruthWithoutNoise) {
   // Sensitivity drift at the board temperature is the only remaining error: 1e-4/K * |dT| * |b|.
   const double drift = 1e-4 * std::abs(t.temperature_K - 298.15) * t.magField_B.norm();
   EXPECT_LT((s.magnetometer.field_T - t.magField_B).cwiseAbs().maxCoeff(), 0.15e-6 + drift + 1e-12);
-  EXPECT_LT((s.gyroscope.rate_rad_s - t.omega_BI_B).cwiseAbs().maxCoeff(), 0.5 * kDeg / 262.4 + 2e-4 * 10.0 * t.omega_BI_B.norm());
+  EXPECT_LT((s.gyroscope.rate_radps - t.omega_BI_B).cwiseAbs().maxCoeff(), 0.5 * kDeg / 262.4 + 2e-4 * 10.0 * t.omega_BI_B.norm());
   EXPECT_TRUE(bitEqual(s.gnss.r_E, t.r_E));
   EXPECT_NEAR(s.temperature.temperature_K, t.temperature_K, 0.001);
   EXPECT_DOUBLE_EQ(s.battery.stateOfCharge, 0.9);

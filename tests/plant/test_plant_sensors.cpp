@@ -79,7 +79,7 @@ TEST(PlantSensors, GyroscopeScalesRangesSaturation) {
   EXPECT_EQ(r.raw[1], -262);
   EXPECT_EQ(r.raw[2], 3);
   EXPECT_DOUBLE_EQ(r.lsbPerDps, 262.4);
-  EXPECT_NEAR(r.rate_rad_s.x(), 2624 / 262.4 * kDeg, 1e-15);
+  EXPECT_NEAR(r.rate_radps.x(), 2624 / 262.4 * kDeg, 1e-15);
   r = g.sample(Eigen::Vector3d(130.0 * kDeg, -200.0 * kDeg, 0.0), 298.15, 0.1, FaultEffect{});
   EXPECT_TRUE(r.saturated[0]);
   EXPECT_TRUE(r.saturated[1]);
@@ -101,7 +101,7 @@ GyroscopeConfig noiseOnlyGyro(double sv, double su) {
   c.range = GyroRange::Dps2000;  // keep quantisation small against the noise
   c.arwDensity_rad_s_sqrtHz = sv;
   c.biasRandomWalk_rad_s2_sqrtHz = su;
-  c.zeroRateOffsetBound_rad_s = 0.0;
+  c.zeroRateOffsetBound_radps = 0.0;
   c.offsetTempDriftBound_rad_s_K = 0.0;
   c.crossAxisBound = 0.0;
   c.sensitivityTempDrift_per_K = 0.0;
@@ -114,7 +114,7 @@ TEST(PlantSensors, GyroscopeAngleRandomWalkSigma) {
   GyroscopeModel g(noiseOnlyGyro(sv, 0.0), 5, true);
   double sumSq = 0.0;
   const int n = 20000;
-  for (int k = 0; k < n; ++k) sumSq += std::pow(g.sample(Eigen::Vector3d::Zero(), 298.15, dt, FaultEffect{}).rate_rad_s.x(), 2);
+  for (int k = 0; k < n; ++k) sumSq += std::pow(g.sample(Eigen::Vector3d::Zero(), 298.15, dt, FaultEffect{}).rate_radps.x(), 2);
   const double lsb = kDeg / 16.4;
   EXPECT_NEAR(std::sqrt(sumSq / n), std::sqrt(sv * sv / dt + lsb * lsb / 12.0), 0.03 * sv / std::sqrt(dt));
 }
@@ -148,8 +148,8 @@ TEST(PlantSensors, GyroscopeUnitErrorsWithinDatasheetBounds) {
   GyroscopeConfig d = noiseOnlyGyro(0.0, 0.0);
   d.offsetTempDriftBound_rad_s_K = 0.05 * kDeg;
   GyroscopeModel g(d, 9, true);
-  const double at25 = g.sample(Eigen::Vector3d::Zero(), 298.15, 0.1, FaultEffect{}).rate_rad_s.x();
-  const double at45 = g.sample(Eigen::Vector3d::Zero(), 318.15, 0.1, FaultEffect{}).rate_rad_s.x();
+  const double at25 = g.sample(Eigen::Vector3d::Zero(), 298.15, 0.1, FaultEffect{}).rate_radps.x();
+  const double at45 = g.sample(Eigen::Vector3d::Zero(), 318.15, 0.1, FaultEffect{}).rate_radps.x();
   EXPECT_NEAR(at25, 0.0, 1e-12);
   EXPECT_LE(std::abs(at45), 20.0 * 0.05 * kDeg + kDeg / 16.4);
   EXPECT_GT(std::abs(at45), 0.0);

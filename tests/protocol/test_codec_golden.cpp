@@ -62,9 +62,9 @@ TEST(ProtocolGolden, Magnetometer) {
   MagnetometerSample m{{30e-6, -15e-6, 45.3e-6}, {true, false, false, false}, 7};
   EXPECT_EQ(formatFrameText(encode(m)), "191#6400CEFF97000107");
   const auto d = decodeAs<MagnetometerSample>("191#6400CEFF97000107");
-  EXPECT_NEAR(d.magField_S[0], 30e-6, 1e-12);
-  EXPECT_NEAR(d.magField_S[1], -15e-6, 1e-12);
-  EXPECT_NEAR(d.magField_S[2], 45.3e-6, 1e-12);
+  EXPECT_NEAR(d.magField_S_T[0], 30e-6, 1e-12);
+  EXPECT_NEAR(d.magField_S_T[1], -15e-6, 1e-12);
+  EXPECT_NEAR(d.magField_S_T[2], 45.3e-6, 1e-12);
   EXPECT_TRUE(d.status.valid);
   EXPECT_EQ(d.syncCounter, 7);
 }
@@ -76,15 +76,15 @@ TEST(ProtocolGolden, GyroAt250dps) {
   EXPECT_EQ(formatFrameText(encode(g)), "291#8300FAFE000031F0");
   const auto d = decodeAs<GyroSample>("291#8300FAFE000031F0");
   EXPECT_EQ(d.range, GyroRange::Dps250);
-  EXPECT_NEAR(d.omega_S[0], 131.0 / 131.2 * kDeg, 1e-12);
-  EXPECT_NEAR(d.omega_S[1], -262.0 / 131.2 * kDeg, 1e-12);
+  EXPECT_NEAR(d.omega_S_radps[0], 131.0 / 131.2 * kDeg, 1e-12);
+  EXPECT_NEAR(d.omega_S_radps[1], -262.0 / 131.2 * kDeg, 1e-12);
 }
 
 TEST(ProtocolGolden, GyroAt125dpsUsesJnanamSensitivity) {
   // 262.4 LSB/(deg/s) (JNANAM "Gyroscope"): 262 counts = 0.99848 deg/s.
   const auto d = decodeAs<GyroSample>("291#0601000000004101");
   EXPECT_EQ(d.range, GyroRange::Dps125);
-  EXPECT_NEAR(d.omega_S[0], 262.0 / 262.4 * kDeg, 1e-12);
+  EXPECT_NEAR(d.omega_S_radps[0], 262.0 / 262.4 * kDeg, 1e-12);
 }
 
 TEST(ProtocolGolden, DetumbleTriggerNeedsWiderRange) {

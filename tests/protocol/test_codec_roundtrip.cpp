@@ -35,7 +35,7 @@ TEST_F(ProtocolRoundTrip, Magnetometer) {
   for (int i = 0; i < kN; ++i) {
     MagnetometerSample m{{uni(-9.8e-3, 9.8e-3), uni(-65e-6, 65e-6), uni(-1e-6, 1e-6)}, {true, false, true, false}, sync()};
     const auto d = roundTrip(m);
-    for (std::size_t k = 0; k < 3; ++k) ASSERT_LE(std::fabs(d.magField_S[k] - m.magField_S[k]), resolution::kMagField_T / 2 + 1e-15);
+    for (std::size_t k = 0; k < 3; ++k) ASSERT_LE(std::fabs(d.magField_S_T[k] - m.magField_S_T[k]), resolution::kMagField_T / 2 + 1e-15);
     ASSERT_EQ(d.status, m.status);
     ASSERT_EQ(d.syncCounter, m.syncCounter);
   }
@@ -50,7 +50,7 @@ TEST_F(ProtocolRoundTrip, GyroEveryRange) {
       GyroSample g{{uni(-fs, fs), uni(-fs, fs), uni(-fs, fs)}, r, {true, false, false, false}, sync()};
       const auto d = roundTrip(g);
       ASSERT_EQ(d.range, r);
-      for (std::size_t k = 0; k < 3; ++k) ASSERT_LE(std::fabs(d.omega_S[k] - g.omega_S[k]), lsb / 2 + 1e-15);
+      for (std::size_t k = 0; k < 3; ++k) ASSERT_LE(std::fabs(d.omega_S_radps[k] - g.omega_S_radps[k]), lsb / 2 + 1e-15);
     }
   }
 }
@@ -146,10 +146,10 @@ TEST_F(ProtocolRoundTrip, AdcsTelemetryAndQuaternionResolution) {
     AdcsGyroBias b{{uni(-0.065, 0.065), uni(-0.01, 0.01), 0.0}, {true, false, true, false, true, false}, sync()};
     const auto db = roundTrip(b);
     ASSERT_EQ(db.sensorValidity, b.sensorValidity);
-    for (std::size_t k = 0; k < 3; ++k) ASSERT_LE(std::fabs(db.gyroBias_B[k] - b.gyroBias_B[k]), resolution::kGyroBias_radps / 2 + 1e-15);
+    for (std::size_t k = 0; k < 3; ++k) ASSERT_LE(std::fabs(db.gyroBias_B_radps[k] - b.gyroBias_B_radps[k]), resolution::kGyroBias_radps / 2 + 1e-15);
     AdcsAttitudeError e{{uni(-3.14, 3.14), uni(-0.01, 0.01), 0.0}, true, false, sync()};
     const auto de = roundTrip(e);
-    for (std::size_t k = 0; k < 3; ++k) ASSERT_LE(std::fabs(de.attitudeError_B[k] - e.attitudeError_B[k]), resolution::kAttitudeError_rad / 2 + 1e-15);
+    for (std::size_t k = 0; k < 3; ++k) ASSERT_LE(std::fabs(de.attitudeError_B_rad[k] - e.attitudeError_B_rad[k]), resolution::kAttitudeError_rad / 2 + 1e-15);
   }
 }
 
@@ -177,11 +177,11 @@ TEST_F(ProtocolRoundTrip, MtqBatteryTemperature) {
 TEST_F(ProtocolRoundTrip, OutOfRangeSaturatesNeverWrapsNorHitsReserved) {
   const double inf = std::numeric_limits<double>::infinity();
   const auto m = roundTrip(MagnetometerSample{{1.0, -1.0, inf}, {}, 1});
-  EXPECT_NEAR(m.magField_S[0], 32767 * 0.3e-6, 1e-12);
-  EXPECT_NEAR(m.magField_S[1], -32767 * 0.3e-6, 1e-12);
-  EXPECT_NEAR(m.magField_S[2], 32767 * 0.3e-6, 1e-12);
+  EXPECT_NEAR(m.magField_S_T[0], 32767 * 0.3e-6, 1e-12);
+  EXPECT_NEAR(m.magField_S_T[1], -32767 * 0.3e-6, 1e-12);
+  EXPECT_NEAR(m.magField_S_T[2], 32767 * 0.3e-6, 1e-12);
   const auto nanMag = roundTrip(MagnetometerSample{{std::nan(""), 0.0, 0.0}, {}, 1});
-  EXPECT_EQ(nanMag.magField_S[0], 0.0);
+  EXPECT_EQ(nanMag.magField_S_T[0], 0.0);
   EXPECT_EQ(roundTrip(MtqCommand{{2.0, -2.0, 0.0}, {}, 1}).duty[0], 1.0);
   EXPECT_EQ(roundTrip(MtqCommand{{2.0, -2.0, 0.0}, {}, 1}).duty[1], -1.0);
   EXPECT_EQ(roundTrip(BatteryState{-1.0, 0, 2.0, 0.0, {}, 1}).stateOfCharge, 1.0);

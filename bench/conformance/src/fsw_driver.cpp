@@ -117,12 +117,12 @@ void FswDriver::sendCycle() {
   }
   // A plausible LEO field, a slow rate, a sunlit +X panel (values inside every range of the ICD).
   p::MagnetometerSample mag;
-  mag.magField_S = {20e-6, -5e-6, 30e-6};
+  mag.magField_S_T = {20e-6, -5e-6, 30e-6};
   mag.status.valid = true;
   mag.syncCounter = counter_;
   loop_.send(p::encode(mag));
   p::GyroSample gyr;
-  gyr.omega_S = {0.001, -0.002, 0.0005};
+  gyr.omega_S_radps = {0.001, -0.002, 0.0005};
   gyr.status.valid = true;
   gyr.syncCounter = counter_;
   loop_.send(p::encode(gyr));

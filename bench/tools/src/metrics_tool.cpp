@@ -109,8 +109,8 @@ std::string telemetryCsv(const BusTelemetry& b) {
   for (const auto& r : b.cycles) {
     auto q = r.haveAttitude ? r.q_BI_est : std::array<double, 4>{nan, nan, nan, nan};
     auto w = r.haveRate ? r.omega_BI_B_est : std::array<double, 3>{nan, nan, nan};
-    auto bias = r.haveBias ? r.gyroBias_B : std::array<double, 3>{nan, nan, nan};
-    auto err = r.haveAttitudeError ? r.attitudeError_B : std::array<double, 3>{nan, nan, nan};
+    auto bias = r.haveBias ? r.gyroBias_B_radps : std::array<double, 3>{nan, nan, nan};
+    auto err = r.haveAttitudeError ? r.attitudeError_B_rad : std::array<double, 3>{nan, nan, nan};
     auto duty = r.haveDuty ? r.duty : std::array<double, 3>{nan, nan, nan};
     out += fmt::format("{:.3f},{},{},{},{},{},{:.6f},{:.6f},{:.6f},{:.6f},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.4f},{:.4f},{:.4f}\n",
                        r.t_s, r.syncCounter, r.mode, r.eclipse ? 1 : 0, r.estimateValid ? 1 : 0, r.controlActive ? 1 : 0,

@@ -143,11 +143,11 @@ tl::expected<BusTelemetry, std::string> readBusTelemetry(const std::string& path
     } else if (const auto* bias = std::get_if<p::AdcsGyroBias>(&*msg)) {
       curUsed = true;
       cur.haveBias = true;
-      cur.gyroBias_B = bias->gyroBias_B;
+      cur.gyroBias_B_radps = bias->gyroBias_B_radps;
     } else if (const auto* err = std::get_if<p::AdcsAttitudeError>(&*msg)) {
       curUsed = true;
       cur.haveAttitudeError = err->referenceValid;
-      cur.attitudeError_B = err->attitudeError_B;
+      cur.attitudeError_B_rad = err->attitudeError_B_rad;
     } else if (const auto* cmd = std::get_if<p::MtqCommand>(&*msg)) {
       curUsed = true;
       cur.haveDuty = true;

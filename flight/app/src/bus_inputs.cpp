@@ -80,19 +80,19 @@ f::CycleInputs BusInputs::build(const ClosedCycle& cycle, const f::MissionTime& 
   in.magnetometer.status.stale = !has(kPdoMagnetometer);
   in.magnetometer.status.valid = bmxAlive && has(kPdoMagnetometer) && mag_.status.valid;
   if (has(kPdoMagnetometer)) {
-    in.magnetometer.magField_S_T[0] = f::Vec3(mag_.magField_S[0], mag_.magField_S[1], mag_.magField_S[2]);
+    in.magnetometer.magField_S_T[0] = f::Vec3(mag_.magField_S_T[0], mag_.magField_S_T[1], mag_.magField_S_T[2]);
     in.magnetometer.sampleCount = 1;
   }
 
   in.gyro.status.stale = !has(kPdoGyroscope);
   in.gyro.status.valid = bmxAlive && has(kPdoGyroscope) && gyro_.status.valid;
   if (has(kPdoGyroscope)) {
-    in.gyro.omega_S_radps[0] = f::Vec3(gyro_.omega_S[0], gyro_.omega_S[1], gyro_.omega_S[2]);
+    in.gyro.omega_S_radps[0] = f::Vec3(gyro_.omega_S_radps[0], gyro_.omega_S_radps[1], gyro_.omega_S_radps[2]);
     in.gyro.sampleCount = 1;
     in.gyro.range_radps = p::gyroFullScale_radps(gyro_.range);
     // The wire has one saturation bit per frame; attribute it to the axes at (or within 1 % of) full scale.
     for (std::size_t i = 0; i < 3; ++i) {
-      in.gyro.saturated[i] = gyro_.status.saturated && std::abs(gyro_.omega_S[i]) >= 0.99 * in.gyro.range_radps;
+      in.gyro.saturated[i] = gyro_.status.saturated && std::abs(gyro_.omega_S_radps[i]) >= 0.99 * in.gyro.range_radps;
     }
   }
 
@@ -148,7 +148,7 @@ void encodeCycleOutputs(const f::CycleOutputs& out, std::uint8_t counter, bool c
   frames.push_back(p::encode(rate));
 
   p::AdcsGyroBias bias;
-  bias.gyroBias_B = {out.gyroBias_B_radps.x(), out.gyroBias_B_radps.y(), out.gyroBias_B_radps.z()};
+  bias.gyroBias_B_radps = {out.gyroBias_B_radps.x(), out.gyroBias_B_radps.y(), out.gyroBias_B_radps.z()};
   bias.sensorValidity.magnetometer = (out.sensorValidity & f::kSensorMag) != 0;
   bias.sensorValidity.gyroscope = (out.sensorValidity & f::kSensorGyro) != 0;
   bias.sensorValidity.sunSensor = (out.sensorValidity & f::kSensorSun) != 0;
@@ -162,7 +162,7 @@ void encodeCycleOutputs(const f::CycleOutputs& out, std::uint8_t counter, bool c
   // Rotation vector of q_BT (estimated body w.r.t. the commanded target), components in B.
   {
     const f::Vec3 e = f::toRotationVector(out.q_BT);
-    err.attitudeError_B = {e.x(), e.y(), e.z()};
+    err.attitudeError_B_rad = {e.x(), e.y(), e.z()};
   }
   err.referenceValid = out.mode == f::Mode::Nominal;
   err.torqueSaturated = (out.diagnostics & f::kDiagDipoleSaturated) != 0;

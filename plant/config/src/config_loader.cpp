@@ -212,7 +212,7 @@ tl::expected<void, ConfigError> readSensors(const toml::table* t, SensorConfig& 
     if (!found) return Unexpected(ConfigError{"sensors.gyroscope.range_dps", "must be 125, 250, 500, 1000 or 2000"});
     ADCS_TRY(r.number("noise_density_dps_sqrtHz", g.arwDensity_rad_s_sqrtHz, kDegToRad));
     ADCS_TRY(r.number("bias_random_walk_rad_s2_sqrtHz", g.biasRandomWalk_rad_s2_sqrtHz));
-    ADCS_TRY(r.number("zero_rate_offset_bound_dps", g.zeroRateOffsetBound_rad_s, kDegToRad));
+    ADCS_TRY(r.number("zero_rate_offset_bound_dps", g.zeroRateOffsetBound_radps, kDegToRad));
     ADCS_TRY(r.number("offset_temp_drift_bound_dps_K", g.offsetTempDriftBound_rad_s_K, kDegToRad));
     ADCS_TRY(r.number("cross_axis_bound", g.crossAxisBound));
     ADCS_TRY(r.number("scale_error_bound", g.scaleErrorBound));

@@ -503,7 +503,7 @@ CanFrame encode(const Heartbeat& m) {
 
 CanFrame encode(const MagnetometerSample& m) {
   Bytes8 b{};
-  putTriplet(b, m.magField_S, resolution::kMagField_T);
+  putTriplet(b, m.magField_S_T, resolution::kMagField_T);
   b[6] = statusBits(m.status);
   b[7] = clampSync(m.syncCounter);
   return makeFrame(cob::kMagnetometer, 8, b);
@@ -512,7 +512,7 @@ CanFrame encode(const MagnetometerSample& m) {
 CanFrame encode(const GyroSample& m) {
   Bytes8 b{};
   const GyroRange range = static_cast<std::uint8_t>(m.range) > 4 ? GyroRange::Dps2000 : m.range;
-  putTriplet(b, m.omega_S, kDegToRad / gyroSensitivity_LsbPerDps(range));
+  putTriplet(b, m.omega_S_radps, kDegToRad / gyroSensitivity_LsbPerDps(range));
   b[6] = static_cast<std::uint8_t>(statusBits(m.status) | (static_cast<std::uint8_t>(range) << 4));
   b[7] = clampSync(m.syncCounter);
   return makeFrame(cob::kGyroscope, 8, b);
@@ -601,7 +601,7 @@ CanFrame encode(const AdcsRateEstimate& m) {
 
 CanFrame encode(const AdcsGyroBias& m) {
   Bytes8 b{};
-  putTriplet(b, m.gyroBias_B, resolution::kGyroBias_radps);
+  putTriplet(b, m.gyroBias_B_radps, resolution::kGyroBias_radps);
   const auto& s = m.sensorValidity;
   b[6] = static_cast<std::uint8_t>((s.magnetometer ? 0x01 : 0) | (s.gyroscope ? 0x02 : 0) | (s.sunSensor ? 0x04 : 0) |
                                    (s.gnss ? 0x08 : 0) | (s.imuTemperature ? 0x10 : 0) | (s.battery ? 0x20 : 0));
@@ -611,7 +611,7 @@ CanFrame encode(const AdcsGyroBias& m) {
 
 CanFrame encode(const AdcsAttitudeError& m) {
   Bytes8 b{};
-  putTriplet(b, m.attitudeError_B, resolution::kAttitudeError_rad);
+  putTriplet(b, m.attitudeError_B_rad, resolution::kAttitudeError_rad);
   b[6] = static_cast<std::uint8_t>((m.referenceValid ? 1 : 0) | (m.torqueSaturated ? 2 : 0));
   b[7] = clampSync(m.syncCounter);
   return makeFrame(cob::kAdcsAttitudeError, 8, b);

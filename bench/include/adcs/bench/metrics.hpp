@@ -71,7 +71,7 @@ struct MetricsInput {
   std::vector<ModeSample> modes;          // sorted by time
   OrbitFrame frame = OrbitFrame::Jnanam;
   int nominalModeCode = 0;
-  double detumbleThreshold_rad_s = 0.035;  // JNANAM "Triggers": Detumbling -> Nominal, each axis
+  double detumbleThreshold_radps = 0.035;  // JNANAM "Triggers": Detumbling -> Nominal, each axis
   double estimateMaxAge_s = 0.15;          // an estimate older than this does not count for a sample
   double windowStart_s = 0.0;
   double windowEnd_s = 1e300;

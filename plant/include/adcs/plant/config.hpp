@@ -119,7 +119,7 @@ struct GyroscopeConfig {
   // sigma_u of eq. 75: from the BMX160 "bias stability 3 deg/h" over a 1000 s correlation time
   // (sigma_u = 3 deg/h / sqrt(1000 s)); docs/plant.md.
   double biasRandomWalk_rad_s2_sqrtHz = 3.0 / 3600.0 * 0.017453292519943295 / 31.622776601683793;
-  double zeroRateOffsetBound_rad_s = 3.0 * 0.017453292519943295;  // BMX160 table +-3 deg/s
+  double zeroRateOffsetBound_radps = 3.0 * 0.017453292519943295;  // BMX160 table +-3 deg/s
   double offsetTempDriftBound_rad_s_K = 0.05 * 0.017453292519943295;  // BMX160 table +-0.05 deg/s/K
   double crossAxisBound = 0.02;        // BMX160 table 2 %
   double scaleErrorBound = 0.0;        // not in the seed table

@@ -88,7 +88,7 @@ struct GyroscopeReading {
   GyroRange range = GyroRange::Dps125;
   double lsbPerDps = 262.4;               // sensitivity of the selected range
   std::array<std::int16_t, 3> raw{};      // rate_dps = raw / lsbPerDps
-  Eigen::Vector3d rate_rad_s = Eigen::Vector3d::Zero();  // raw converted back to rad/s
+  Eigen::Vector3d rate_radps = Eigen::Vector3d::Zero();  // raw converted back to rad/s
   std::array<bool, 3> saturated{};
 };
 

@@ -111,7 +111,7 @@ struct Emergency {  // COB 0x080 + node, DLC 8
 // BMX160 magnetometer: wire int16 counts at 0.3 uT/LSB (JNANAM "Magnetometers", device resolution
 // 0.3 uT), range +-9830.1 uT, -32768 reserved.
 struct MagnetometerSample {  // COB 0x191, DLC 8
-  std::array<double, 3> magField_S{};  // T
+  std::array<double, 3> magField_S_T{};  // T
   SensorStatus status;
   std::uint8_t syncCounter = 1;  // SYNC this sample belongs to
   friend bool operator==(const MagnetometerSample&, const MagnetometerSample&) = default;
@@ -126,7 +126,7 @@ double gyroFullScale_radps(GyroRange r);        // 32767 counts in rad/s
 GyroRange smallestGyroRangeFor(double maxRate_radps);  // finest range whose full scale covers the rate
 
 struct GyroSample {  // COB 0x291, DLC 8
-  std::array<double, 3> omega_S{};  // rad/s (sensor frame == body frame, uncorrected for bias)
+  std::array<double, 3> omega_S_radps{};  // rad/s (sensor frame == body frame, uncorrected for bias)
   GyroRange range = GyroRange::Dps125;
   SensorStatus status;
   std::uint8_t syncCounter = 1;
@@ -260,7 +260,7 @@ struct SensorValidity {  // what the ADCS accepted this cycle
   friend bool operator==(const SensorValidity&, const SensorValidity&) = default;
 };
 struct AdcsGyroBias {  // COB 0x390, DLC 8
-  std::array<double, 3> gyroBias_B{};  // rad/s, int16 2e-6 rad/s/LSB (+-0.065534 rad/s = +-3.75 deg/s)
+  std::array<double, 3> gyroBias_B_radps{};  // rad/s, int16 2e-6 rad/s/LSB (+-0.065534 rad/s = +-3.75 deg/s)
   SensorValidity sensorValidity;
   std::uint8_t syncCounter = 1;
   friend bool operator==(const AdcsGyroBias&, const AdcsGyroBias&) = default;
@@ -268,7 +268,7 @@ struct AdcsGyroBias {  // COB 0x390, DLC 8
 // Attitude (performance) error as the ADCS computes it: rotation vector of q_err = q_BR (estimated body
 // w.r.t. the commanded reference), components in B, rad; int16 1e-4 rad/LSB (+-3.2767 rad).
 struct AdcsAttitudeError {  // COB 0x490, DLC 8
-  std::array<double, 3> attitudeError_B{};  // rad
+  std::array<double, 3> attitudeError_B_rad{};  // rad
   bool referenceValid = false;    // byte 6 bit 0: a reference attitude is defined (nominal mode)
   bool torqueSaturated = false;   // byte 6 bit 1: dipole allocation scaled down (JNANAM eq. 49)
   std::uint8_t syncCounter = 1;

@@ -44,9 +44,9 @@ struct TelemetryRow {
   bool estimateValid = false;
   bool controlActive = false;
   bool haveBias = false;
-  std::array<double, 3> gyroBias_B{};
+  std::array<double, 3> gyroBias_B_radps{};
   bool haveAttitudeError = false;
-  std::array<double, 3> attitudeError_B{};
+  std::array<double, 3> attitudeError_B_rad{};
   bool haveDuty = false;
   std::array<double, 3> duty{};
 };
