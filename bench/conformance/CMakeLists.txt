@@ -5,6 +5,7 @@ add_library(adcs_bench_conformance STATIC
   src/check_helpers.cpp
   src/checks_common.cpp
   src/checks_fsw.cpp
+  src/checks_heartbeat.cpp
   src/checks_plant.cpp
   src/rules.cpp
   src/report.cpp

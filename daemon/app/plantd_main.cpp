@@ -134,7 +134,11 @@ void Daemon::handle(const p::CanFrame& f, std::int64_t offset_ns) {
 }
 
 bool Daemon::waitForAdcs() {
-  // The ADCS announces itself with its heartbeat (boot-up, then every 100 ms until the first SYNC).
+  // A master that starts after a node finds it the CiA 301 way: NMT reset communication to all nodes,
+  // then the boot-up it answers with (or, from an ADCS started later, its own boot-up; in real time also
+  // its heartbeat every 0x1017 ms). docs/icd.md "Heartbeat timing".
+  session_.masterBoot(out_);
+  sendAll(out_);
   const std::int64_t end = d::monotonicNow_ns() + static_cast<std::int64_t>(o_.waitAdcs_s * 1e9);
   while (!gStop.load()) {
     const std::int64_t now = d::monotonicNow_ns();

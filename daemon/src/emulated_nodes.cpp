@@ -44,17 +44,23 @@ std::int64_t unixNsFromEpoch(const plant::UtcEpoch& e) {
 EmulatedNodes::EmulatedNodes(std::int64_t epochUnix_ns, std::int64_t period_ns)
     : epochUnix_ns_(epochUnix_ns), period_ns_(period_ns > 0 ? period_ns : p::kControlPeriod_ns) {}
 
-void EmulatedNodes::bootFrames(std::vector<p::CanFrame>& out) {
-  for (p::NodeId n : {p::NodeId::Obc, p::NodeId::Bmx160, p::NodeId::SunEps, p::NodeId::Mtq, p::NodeId::Gnss}) {
+void EmulatedNodes::masterBootFrames(std::vector<p::CanFrame>& out) {
+  out.push_back(p::encode(p::Heartbeat{p::NodeId::Obc, p::NmtState::BootUp}));
+  out.push_back(p::encode(p::NmtCommand{p::NmtCommandSpecifier::ResetCommunication, 0}));
+}
+
+void EmulatedNodes::bootFrames(std::int64_t t_ns, std::vector<p::CanFrame>& out) {
+  for (p::NodeId n : {p::NodeId::Bmx160, p::NodeId::SunEps, p::NodeId::Mtq, p::NodeId::Gnss}) {
     out.push_back(p::encode(p::Heartbeat{n, p::NmtState::BootUp}));
   }
+  for (auto& hb : heartbeat_) hb.startAt(t_ns);
   // The OBC (NMT master) starts every node; our own nodes follow the same command.
   const p::NmtCommand start{p::NmtCommandSpecifier::Start, 0};
   out.push_back(p::encode(start));
-  onNmt(start);
+  onNmt(start, t_ns, out);
 }
 
-void EmulatedNodes::onNmt(const p::NmtCommand& nmt) {
+void EmulatedNodes::onNmt(const p::NmtCommand& nmt, std::int64_t t_ns, std::vector<p::CanFrame>& out) {
   // Each emulated node follows the NMT commands addressed to it or to all (node 0).
   const std::uint8_t t = nmt.targetNode;
   for (p::NodeId n : {p::NodeId::Bmx160, p::NodeId::SunEps, p::NodeId::Mtq, p::NodeId::Gnss}) {
@@ -65,7 +71,11 @@ void EmulatedNodes::onNmt(const p::NmtCommand& nmt) {
       case p::NmtCommandSpecifier::Stop: st = p::NmtState::Stopped; break;
       case p::NmtCommandSpecifier::EnterPreOperational: st = p::NmtState::PreOperational; break;
       case p::NmtCommandSpecifier::ResetNode:
-      case p::NmtCommandSpecifier::ResetCommunication: st = p::NmtState::PreOperational; break;
+      case p::NmtCommandSpecifier::ResetCommunication:
+        out.push_back(p::encode(p::Heartbeat{n, p::NmtState::BootUp}));
+        heartbeat_[slot(n)].restart(t_ns);
+        st = p::NmtState::PreOperational;
+        break;
     }
   }
 }
@@ -142,11 +152,11 @@ std::uint8_t EmulatedNodes::openCycle(std::uint64_t k, std::int64_t t_ns, const 
     sun.syncCounter = sync_;
     for (const auto& f : p::encodeSunSensor(sun)) out.push_back(f);
   }
+  if (heartbeat_[kObcSlot].due(t_ns)) out.push_back(p::encode(p::Heartbeat{p::NodeId::Obc, p::NmtState::Operational}));
+  for (p::NodeId n : {p::NodeId::Bmx160, p::NodeId::SunEps, p::NodeId::Mtq, p::NodeId::Gnss}) {
+    if (heartbeat_[slot(n)].due(t_ns)) out.push_back(p::encode(p::Heartbeat{n, state_[slot(n)]}));
+  }
   if (wholeSecond) {
-    out.push_back(p::encode(p::Heartbeat{p::NodeId::Obc, p::NmtState::Operational}));
-    for (p::NodeId n : {p::NodeId::Bmx160, p::NodeId::SunEps, p::NodeId::Mtq, p::NodeId::Gnss}) {
-      out.push_back(p::encode(p::Heartbeat{n, state_[slot(n)]}));
-    }
     if (on(p::NodeId::Mtq)) {
       p::MtqStatus st;
       const plant::Truth& tr = plant.truth();

@@ -121,7 +121,7 @@ FrameEvent PlantSession::onFrame(const p::CanFrame& frame, std::int64_t offset_n
   } else if (std::holds_alternative<p::SdoResponse>(*msg)) {
     obc_.onSdoResponse(frame, t_ns(), out);
   } else if (const auto* nmt = std::get_if<p::NmtCommand>(&*msg)) {
-    nodes_.onNmt(*nmt);  // an external OBC tool may command our nodes
+    nodes_.onNmt(*nmt, t_ns(), out);  // an external OBC tool may command our nodes
   }
   return ev;
 }

@@ -1,6 +1,7 @@
 # adcs_protocol_codec: the ICD codec. Standard library only (+ tl::expected for results).
 add_library(adcs_protocol_codec STATIC
   src/codec.cpp
+  src/eds.cpp
   src/frame_text.cpp
   src/object_dictionary.cpp
   src/schedule.cpp

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "adcs/protocol/codec.hpp"
+#include "adcs/protocol/eds.hpp"
 #include "adcs/protocol/frame_text.hpp"
 #include "adcs/protocol/object_dictionary.hpp"
 #include "adcs/protocol/schedule.hpp"
@@ -49,8 +50,8 @@ int runBusload(bool perFrame, bool check, double limit) {
 }
 
 int runOd() {
-  std::printf("| index | sub | name | type | access | raw range | scale | unit | description |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("| index | sub | name | type | access | raw range | default | scale | unit | description |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
   for (const auto& e : adcsObjectDictionary()) {
     std::string range;
     if (e.type == OdType::VisibleString) {
@@ -60,10 +61,44 @@ int runOd() {
     } else {
       range = std::to_string(e.minRaw) + " .. " + std::to_string(e.maxRaw);
     }
-    std::printf("| 0x%04X | %u | %s | %s | %s | %s | %g | %s | %s |\n", e.index, e.subindex,
+    const std::string def = e.type == OdType::VisibleString ? (e.defaultText.empty() ? "-" : "\"" + std::string(e.defaultText) + "\"")
+                                                            : std::to_string(e.access == OdAccess::Const ? e.minRaw : e.defaultRaw);
+    std::printf("| 0x%04X | %u | %s | %s | %s | %s | %s | %g | %s | %s |\n", e.index, e.subindex,
                 std::string(e.name).c_str(), std::string(toString(e.type)).c_str(),
-                std::string(toString(e.access)).c_str(), range.c_str(), e.scale, std::string(e.unit).c_str(),
+                std::string(toString(e.access)).c_str(), range.c_str(), def.c_str(), e.scale, std::string(e.unit).c_str(),
                 std::string(e.description).c_str());
+  }
+  return 0;
+}
+
+// CiA 306 EDS files from the object-dictionary tables (protocol/codec eds.hpp).
+int runEds(const std::string& node, const std::string& dir) {
+  if (!node.empty()) {
+    const EdsDevice* d = findEdsDevice(node);
+    if (d == nullptr) {
+      std::fprintf(stderr, "adcs-icd eds: unknown node '%s' (adcs, obc, bmx160, sun_eps, mtq, gnss)\n", node.c_str());
+      return 2;
+    }
+    std::fputs(writeEds(*d).c_str(), stdout);
+    return 0;
+  }
+  if (dir.empty()) {
+    std::fprintf(stderr, "adcs-icd eds: give --node NAME or --out-dir DIR\n");
+    return 2;
+  }
+  for (const auto& d : icdEdsDevices()) {
+    const std::string path = dir + "/" + std::string(d.fileName);
+    std::FILE* f = std::fopen(path.c_str(), "w");
+    if (f == nullptr) {
+      std::fprintf(stderr, "adcs-icd eds: cannot write %s\n", path.c_str());
+      return 1;
+    }
+    const std::string text = writeEds(d);
+    const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
+    if (std::fclose(f) != 0 || !ok) {
+      std::fprintf(stderr, "adcs-icd eds: write error on %s\n", path.c_str());
+      return 1;
+    }
   }
   return 0;
 }
@@ -121,6 +156,7 @@ int main(int argc, char** argv) {
       "  adcs-icd busload                 bus load at 1 Mbit/s, 500 and 250 kbit/s (worst-case stuffing)\n"
       "  adcs-icd busload --frames        ... plus the per-frame schedule\n"
       "  adcs-icd od                      the ADCS object dictionary as a markdown table\n"
+      "  adcs-icd eds --node adcs         a node's CiA 306 EDS file (--out-dir DIR: all six)\n"
       "  adcs-icd encode > cycle.log      one example cycle as candump -L lines\n"
       "  adcs-icd encode --random 1000 --seed 7\n"
       "  adcs-icd decode < bus.log        physical values as JSON lines, errors as lines\n"
@@ -153,8 +189,14 @@ int main(int argc, char** argv) {
 
   auto* odCmd = app.add_subcommand("od", "print the ADCS object dictionary (markdown table)");
 
+  std::string edsNode, edsDir;
+  auto* edsCmd = app.add_subcommand("eds", "write the CiA 306 EDS file of a node (or of all) from its object dictionary");
+  edsCmd->add_option("--node", edsNode, "adcs, obc, bmx160, sun_eps, mtq or gnss: print that node's EDS to stdout");
+  edsCmd->add_option("--out-dir", edsDir, "write every node's EDS (NAME.eds) into this folder");
+
   CLI11_PARSE(app, argc, argv);
   if (*odCmd) return runOd();
+  if (*edsCmd) return runEds(edsNode, edsDir);
   if (*busload) return runBusload(perFrame, check, limit);
   if (*enc) return runEncode(randomCount, seed, iface, t0);
   if (*dec) return runDecode(strict);

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstring>
 #include <ctime>
+#include <functional>
 #include <map>
 #include <optional>
 #include <set>
@@ -70,6 +71,8 @@ class FakeOd final : public p::OdHandler {
   std::uint8_t lastSync = 0;
   std::uint32_t canErrors = 0;
   int tleReads = 0;
+  std::function<void(std::uint16_t)> onHeartbeatTime;
+  std::vector<std::uint32_t> history;  // 0x1003  // the producer's timer follows 0x1017 writes
 
   tl::expected<std::size_t, p::SdoAbortCode> read(const p::OdEntry& e, std::span<std::uint8_t> out) override {
     if (e.index == 0x3100 && e.subindex == 2) {
@@ -78,7 +81,12 @@ class FakeOd final : public p::OdHandler {
       std::memcpy(out.data(), t.data(), t.size());
       return t.size();
     }
-    std::int64_t value = 0;
+    std::int64_t value = e.defaultRaw;
+    if (e.index == 0x1003) {  // EMCY history, newest first
+      if (e.subindex == 0) value = static_cast<std::int64_t>(history.size());
+      else value = e.subindex <= history.size() ? history[e.subindex - 1u] : 0;
+    }
+    if (e.index == 0x1014 && v("ICD-054")) return std::size_t{2};  // a UNSIGNED32 answered with 2 bytes
     if (e.index == 0x2200 && e.subindex == 3) value = lastSync;
     else if (e.index == 0x2210 && e.subindex == 6) value = canErrors;
     else if (e.index == 0x3100 && e.subindex == 3) value = adcs::bench::conformance::tleEpochUnixMs(tle.c_str()) + (v("ICD-034") ? 5000 : 0);
@@ -94,20 +102,41 @@ class FakeOd final : public p::OdHandler {
     if (e.index == 0x2000 && value.size() == 1 && value[0] == 3) return tl::make_unexpected(p::SdoAbortCode::CannotStoreDeviceState);
     auto r = p::odRawFromBytes(e, value);
     if (!r) return tl::make_unexpected(r.error());
+    if (e.index == 0x1003) {
+      if (*r != 0) return tl::make_unexpected(p::SdoAbortCode::InvalidValue);
+      if (!v("ICD-055")) history.clear();  // ICD-055: "cleared", but the history stays
+      return {};
+    }
+    if (e.index == 0x1016 && !v("ICD-056")) {  // ICD-056: a second entry for one node accepted
+      for (int sub = 1; sub <= 5; ++sub) {
+        const auto it = raw.find({0x1016, sub});
+        const std::int64_t other = it != raw.end() ? it->second : p::findOdEntry(p::adcsObjectDictionary(), {0x1016, static_cast<std::uint8_t>(sub)})->defaultRaw;
+        if (sub != e.subindex && (other >> 16) == (*r >> 16) && (*r & 0xFFFF) != 0) return tl::make_unexpected(p::SdoAbortCode::ParameterIncompatibility);
+      }
+    }
     if (!(v("ICD-016") && e.index == 0x1017)) raw[{e.index, e.subindex}] = *r;
+    if (e.index == 0x1017 && onHeartbeatTime) onHeartbeatTime(static_cast<std::uint16_t>(*r));
     return {};
   }
 };
 
 class FakeFsw final : public Peer {
  public:
-  explicit FakeFsw(tr::Bus& bus) : Peer(bus), sdo_(p::NodeId::Adcs, p::adcsObjectDictionary(), od_) { boot(); }
+  explicit FakeFsw(tr::Bus& bus) : Peer(bus), sdo_(p::NodeId::Adcs, p::adcsObjectDictionary(), od_) {
+    od_.onHeartbeatTime = [this](std::uint16_t ms) {
+      if (v("ICD-053") && ms == 0) return;  // 0 = off ignored: the old period goes on
+      hbPeriod_ns_ = static_cast<std::int64_t>(ms) * 1'000'000;
+      nextHb_ = ms == 0 ? INT64_MAX : nowNs() + hbPeriod_ns_;
+    };
+    boot();
+  }
 
  private:
   void boot() {
     send(p::encode(p::Heartbeat{p::NodeId::Adcs, p::NmtState::BootUp}));
     nmt_ = p::NmtState::PreOperational;
-    nextHb_ = nowNs() + 1'000'000'000;
+    hbPeriod_ns_ = 1'000'000'000;
+    nextHb_ = nowNs() + hbPeriod_ns_;
   }
   void hb() { send(p::encode(p::Heartbeat{p::NodeId::Adcs, (v("ICD-006") && nmt_ == p::NmtState::Stopped) ? p::NmtState::Operational : nmt_})); }
   void sdoOut(std::optional<p::CanFrame> r) {
@@ -138,9 +167,19 @@ class FakeFsw final : public Peer {
   }
   std::int64_t tick(std::int64_t now) override {
     if (now >= nextHb_) {
+      // ICD-052: the old adcs-fsw, no heartbeat in Operational while SYNC is silent.
+      if (!(v("ICD-052") && nmt_ == p::NmtState::Operational && lost_)) hb();
+      // ICD-050 / 051: one extra heartbeat 300 ms after the first one in Pre-operational before any SYNC
+      // / in Stopped.
+      if (v("ICD-050") && !extra050_ && nmt_ == p::NmtState::PreOperational && firstSync_ns_ == 0) extra050_ = true, extraAt_ = now + 300'000'000;
+      if (v("ICD-051") && !extra051_ && nmt_ == p::NmtState::Stopped) extra051_ = true, extraAt_ = now + 300'000'000;
+      // ICD-003: 700 ms in the first Operational phase only.
+      nextHb_ += v("ICD-003") && nmt_ == p::NmtState::Operational && starts_ == 1 ? 700'000'000 : hbPeriod_ns_;
+      if (nextHb_ <= now) nextHb_ = now + hbPeriod_ns_;
+    }
+    if (extraAt_ != 0 && now >= extraAt_) {
+      extraAt_ = 0;
       hb();
-      nextHb_ += v("ICD-003") && nmt_ == p::NmtState::Operational ? 700'000'000 : 1'000'000'000;
-      if (nextHb_ <= now) nextHb_ = now + 1'000'000'000;
     }
     sdoOut(sdo_.poll(now));
     if (delayed_ && now >= delayedAt_) {
@@ -159,6 +198,7 @@ class FakeFsw final : public Peer {
         e.manufacturer[0] = 0x01;
         send(p::encode(e));
       }
+      od_.history.insert(od_.history.begin(), 0x0001'8000u);  // also under ICD-014 (only ICD-014 fails then)
     }
     // Heartbeat consumer of the GNSS node: 3 s without 0x714 after the first SYNC -> EMCY 0x8130 fault 0x02.
     if (firstSync_ns_ != 0 && !gnssLost_ && now - std::max(firstSync_ns_, lastGnssHb_ns_) > 3'000'000'000) {
@@ -170,9 +210,11 @@ class FakeFsw final : public Peer {
         e.manufacturer[0] = 0x02;
         if (v("ICD-036")) e.manufacturer[2] = 0x5A;  // ADCS bytes 4..7 must be 0
         send(p::encode(e));
+        od_.history.insert(od_.history.begin(), 0x0002'8130u);
       }
     }
     std::int64_t next = std::min(nextHb_, now + 20'000'000);
+    if (extraAt_ != 0) next = std::min(next, extraAt_);
     if (delayed_) next = std::min(next, delayedAt_);
     return next;
   }
@@ -236,7 +278,10 @@ class FakeFsw final : public Peer {
       const bool ours = n->targetNode == 0 || n->targetNode == 0x10 || (v("ICD-008") && n->targetNode != 0x10);
       if (!ours) return;
       switch (n->command) {
-        case p::NmtCommandSpecifier::Start: nmt_ = p::NmtState::Operational; break;
+        case p::NmtCommandSpecifier::Start:
+          if (nmt_ != p::NmtState::Operational) ++starts_;
+          nmt_ = p::NmtState::Operational;
+          break;
         case p::NmtCommandSpecifier::Stop: nmt_ = p::NmtState::Stopped; break;
         case p::NmtCommandSpecifier::EnterPreOperational: nmt_ = p::NmtState::PreOperational; break;
         case p::NmtCommandSpecifier::ResetNode:
@@ -263,6 +308,10 @@ class FakeFsw final : public Peer {
   p::SdoServer sdo_;
   p::NmtState nmt_ = p::NmtState::BootUp;
   std::int64_t nextHb_ = 0;
+  std::int64_t hbPeriod_ns_ = 1'000'000'000;
+  std::int64_t extraAt_ = 0;
+  bool extra050_ = false, extra051_ = false;
+  int starts_ = 0;
   std::int64_t lastSync_ns_ = 0;
   std::int64_t firstSync_ns_ = 0;
   std::int64_t lastGnssHb_ns_ = 0;
@@ -375,14 +424,20 @@ class FakePlant final : public Peer {
       f.dlc = 1;
       send(f);
     }
-    const bool hbCycle = v("ICD-003") ? cycle_ % 7 == 1 : whole;
-    if (hbCycle) {
-      send(p::encode(p::Heartbeat{p::NodeId::Obc, p::NmtState::Operational}));
-      for (std::uint8_t n : std::initializer_list<std::uint8_t>{0x11, 0x12, 0x13, 0x14}) {
-        p::NmtState s = state_.at(n);
-        if (v("ICD-006") && n == 0x11 && s == p::NmtState::Stopped) s = p::NmtState::Operational;
-        send(p::encode(p::Heartbeat{*p::nodeIdFromRaw(n), s}));
+    // ICD-003: every 700 ms while Operational. ICD-050 / 051: node 0x11 sends one extra heartbeat in the
+    // first Pre-operational / Stopped cycle but one.
+    const auto hbCycle = [&](std::uint8_t n) { return v("ICD-003") && op(n) ? cycle_ % 7 == 1 : whole; };
+    if (hbCycle(0x01)) send(p::encode(p::Heartbeat{p::NodeId::Obc, p::NmtState::Operational}));
+    for (std::uint8_t n : std::initializer_list<std::uint8_t>{0x11, 0x12, 0x13, 0x14}) {
+      p::NmtState s = state_.at(n);
+      bool extra = false;
+      if (n == 0x11 && s != p::NmtState::Operational) {
+        const bool pre = s == p::NmtState::PreOperational;
+        int& since = pre ? preCycles_ : stopCycles_;
+        extra = ++since == 4 && v(pre ? "ICD-050" : "ICD-051");
       }
+      if (v("ICD-006") && n == 0x11 && s == p::NmtState::Stopped) s = p::NmtState::Operational;
+      if (hbCycle(n) || extra) send(p::encode(p::Heartbeat{*p::nodeIdFromRaw(n), s}));
     }
     if (whole && op(0x13)) {
       p::MtqStatus st;
@@ -431,6 +486,7 @@ class FakePlant final : public Peer {
   std::uint64_t cycle_ = 0;
   std::uint8_t k_ = 0;
   std::uint8_t lastApplied_ = 0;
+  int preCycles_ = 0, stopCycles_ = 0;  // cycles node 0x11 spent in Pre-operational / Stopped
   bool commanded_ = false, inTimeout_ = false, did046_ = false, adcsSeen_ = false, dropMag_ = false;
 };
 }  // namespace

@@ -32,6 +32,9 @@ struct Line {
 };
 using Log = std::vector<Line>;
 
+constexpr int kStoppedTag = 100'000;  // Line::cycle of the frames after the cycles (Stopped, Pre-operational)
+constexpr int kPreOpTag = 200'000;
+
 std::uint8_t defaultCounter(int i) { return static_cast<std::uint8_t>(i % 240 + 1); }
 
 // An ICD-conform recording of `cycles` control cycles. Lock-step: every frame of a cycle at its SYNC's
@@ -113,6 +116,22 @@ Log conformLog(int cycles, bool realtime, const std::function<std::uint8_t(int)>
     cmd.syncCounter = k;
     cmd.enabled = {true, true, true};
     fs_(p::encode(cmd));
+  }
+  // Then every node Stopped for 2 s and Pre-operational for 2 s, no SYNC (CiA 301: the heartbeat timer
+  // runs on), so ICD-050/051 are judged: NMT stop / enter pre-operational to all, two heartbeats of each
+  // node in each state (tagged as "cycles" kStoppedTag/kPreOpTag + 0, 1).
+  const std::int64_t tEnd = t0 + cycles * 100 * kMs;
+  add(tEnd, p::encode(p::NmtCommand{p::NmtCommandSpecifier::Stop, 0}), kStoppedTag - 1);
+  for (int j = 0; j < 2; ++j) {
+    for (p::NodeId n : {p::NodeId::Adcs, p::NodeId::Bmx160, p::NodeId::SunEps, p::NodeId::Mtq, p::NodeId::Gnss}) {
+      add(tEnd + (j + 1) * 1000 * kMs, p::encode(p::Heartbeat{n, p::NmtState::Stopped}), kStoppedTag + j);
+    }
+  }
+  add(tEnd + 2050 * kMs, p::encode(p::NmtCommand{p::NmtCommandSpecifier::EnterPreOperational, 0}), kPreOpTag - 1);
+  for (int j = 0; j < 2; ++j) {
+    for (p::NodeId n : {p::NodeId::Adcs, p::NodeId::Bmx160, p::NodeId::SunEps, p::NodeId::Mtq, p::NodeId::Gnss}) {
+      add(tEnd + (j + 3) * 1000 * kMs, p::encode(p::Heartbeat{n, p::NmtState::PreOperational}), kPreOpTag + j);
+    }
   }
   return log;
 }
@@ -235,6 +254,10 @@ TEST(ConformanceLog, EachViolationFailsExactlyItsRule) {
       {T::Plant, "ICD-044", false, [](Log& l) { l.erase(at(l, 0x492, 20)); }},
       {T::Plant, "ICD-045", false, [](Log& l) { l.erase(at(l, 0x000, -1)); }},
       {T::Plant, "ICD-003", true, [](Log& l) { at(l, 0x711, 30)->t_ns -= 300 * kMs; }},
+      {T::Fsw, "ICD-050", true, [](Log& l) { at(l, 0x710, kPreOpTag + 1)->t_ns -= 300 * kMs; }},
+      {T::Fsw, "ICD-051", true, [](Log& l) { at(l, 0x710, kStoppedTag + 1)->t_ns += 300 * kMs; }},
+      {T::Plant, "ICD-050", true, [](Log& l) { at(l, 0x712, kPreOpTag + 1)->t_ns -= 300 * kMs; }},
+      {T::Plant, "ICD-051", true, [](Log& l) { at(l, 0x714, kStoppedTag + 1)->t_ns += 300 * kMs; }},
       {T::Plant, "ICD-041", true,
        [](Log& l) {
          for (auto& x : l) {

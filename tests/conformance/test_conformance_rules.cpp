@@ -196,6 +196,59 @@ TEST(ConformanceRules, HeartbeatPeriod) {
   EXPECT_FALSE(check(b.t, "ICD-003").passed);
 }
 
+// ICD-050/051/052: a heartbeat timer over a phase (first within a period + tolerance, intervals of one
+// period, none missing at the end); the same timeline passes all three phases and each defect fails one.
+TEST(ConformanceRules, HeartbeatTimerInEveryState) {
+  struct Case { const char* rule; const char* from; const char* to; p::NmtState state; };
+  for (const Case& k : {Case{"ICD-050", "hb.preop.begin", "hb.preop.end", p::NmtState::PreOperational},
+                        Case{"ICD-051", "nmt.stop", "nmt.start2", p::NmtState::Stopped},
+                        Case{"ICD-052", "sync.pause", "sync.resume", p::NmtState::Operational}}) {
+    Builder b(c::Target::Fsw);
+    b.mark(k.from, 0).mark(k.to, 2400);
+    const auto hb = p::encode(p::Heartbeat{p::NodeId::Adcs, k.state});
+    for (double t : {900.0, 1910.0, 2900.0}) b.target(hb, t);
+    EXPECT_TRUE(check(b.t, k.rule).passed) << k.rule << ": " << check(b.t, k.rule).detail;
+    Builder burst = b;  // the old adcs-fsw before its first SYNC: every 100 ms
+    burst.target(hb, 1000.0);
+    EXPECT_FALSE(check(burst.t, k.rule).passed) << k.rule;
+    Builder silent(c::Target::Fsw);  // the old adcs-fsw in Operational without SYNC: none at all
+    silent.mark(k.from, 0).mark(k.to, 2400);
+    EXPECT_FALSE(check(silent.t, k.rule).passed) << k.rule;
+    Builder late = b;  // the first one more than a period after the phase began
+    late.t.frames[0].t_ns = 1200 * kMs;
+    EXPECT_FALSE(check(late.t, k.rule).passed) << k.rule;
+    Builder stops = b;  // the timer stops half-way
+    stops.t.frames.pop_back();
+    EXPECT_FALSE(check(stops.t, k.rule).passed) << k.rule;
+    Builder shortPhase(c::Target::Fsw);  // a phase shorter than two periods proves nothing
+    shortPhase.mark(k.from, 0).mark(k.to, 1500).target(hb, 900.0);
+    EXPECT_FALSE(check(shortPhase.t, k.rule).passed) << k.rule;
+  }
+}
+
+// ICD-053: 0x1017 = 500 -> every 500 ms from the write on; 0x1017 = 0 -> none.
+TEST(ConformanceRules, HeartbeatPeriodChange) {
+  Builder b(c::Target::Fsw);
+  b.mark("hb500", 0).mark("hb0", 1300).mark("hb0.end", 2800);
+  const auto hb = p::encode(p::Heartbeat{p::NodeId::Adcs, p::NmtState::PreOperational});
+  for (double t : {500.0, 1000.0}) b.target(hb, t);
+  EXPECT_TRUE(check(b.t, "ICD-053").passed) << check(b.t, "ICD-053").detail;
+  Builder old = b;  // the period did not change (1000 ms)
+  old.t.frames.clear();
+  old.target(hb, 990.0);
+  EXPECT_FALSE(check(old.t, "ICD-053").passed);
+  Builder notOff = b;  // 0 did not stop the producer
+  notOff.target(hb, 1500.0);
+  EXPECT_FALSE(check(notOff.t, "ICD-053").passed);
+  Builder notDone = b;  // the write was aborted
+  c::SdoProbe pr;
+  pr.rule = "ICD-053";
+  pr.what = "download 0x1017:0 = 0";
+  pr.outcome = c::SdoOutcome::Aborted;
+  notDone.t.probes.push_back(pr);
+  EXPECT_FALSE(check(notDone.t, "ICD-053").passed);
+}
+
 TEST(ConformanceRules, EmcyOnSyncLossTiming) {
   auto make = [](double emcy_ms, std::uint8_t fault) {
     Builder b(c::Target::Fsw);

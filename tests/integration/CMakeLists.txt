@@ -31,6 +31,14 @@ if(TARGET adcs_protocol_transport AND TARGET adcs_fsw_executive)
   gtest_discover_tests(test_integration_closed_loop_mem PROPERTIES LABELS integration DISCOVERY_TIMEOUT 30)
 endif()
 
+# The ADCS object dictionary and CiA 301 communication objects as the executive serves them (issue 15).
+if(TARGET adcs_fsw_executive)
+  add_executable(test_fsw_od test_fsw_od.cpp)
+  target_link_libraries(test_fsw_od PRIVATE adcs_fsw_executive GTest::gtest_main)
+  adcs_set_warnings(test_fsw_od)
+  gtest_discover_tests(test_fsw_od PROPERTIES LABELS unit)
+endif()
+
 # The processes: adcs-bench run, adcs-plantd and adcs-fsw over the UDP fallback.
 if(TARGET adcs-bench AND TARGET adcs-plantd AND TARGET adcs-fsw)
   add_executable(test_integration_processes test_integration_processes.cpp)

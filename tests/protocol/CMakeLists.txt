@@ -8,7 +8,7 @@ target_link_libraries(test_protocol_codec PRIVATE adcs_protocol_codec GTest::gte
 adcs_set_warnings(test_protocol_codec)
 gtest_discover_tests(test_protocol_codec PROPERTIES LABELS unit)
 
-add_executable(test_protocol_sdo test_sdo.cpp test_tle_validator.cpp)
+add_executable(test_protocol_sdo test_sdo.cpp test_tle_validator.cpp test_heartbeat_producer.cpp)
 target_link_libraries(test_protocol_sdo PRIVATE adcs_protocol_codec GTest::gtest_main)
 target_compile_definitions(test_protocol_sdo PRIVATE ADCS_TEST_DATA_DIR="${ADCS_TEST_DATA_DIR}")
 adcs_set_warnings(test_protocol_sdo)
@@ -27,8 +27,17 @@ add_test(NAME test_protocol_decode_robustness
 add_test(NAME test_protocol_doc_tables
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/doc_tables_check.py $<TARGET_FILE:adcs-icd>
                  ${PROJECT_SOURCE_DIR}/docs/icd.md)
+add_test(NAME test_protocol_eds_current
+         COMMAND ${CMAKE_COMMAND} -DICD=$<TARGET_FILE:adcs-icd> -DSRC=${PROJECT_SOURCE_DIR}/protocol/icd
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/eds_current -P ${CMAKE_CURRENT_SOURCE_DIR}/eds_current.cmake)
+# The EDS syntax check: our own CiA 306 parser (test_eds_syntax.cpp) on the committed files.
+add_executable(test_protocol_eds test_eds_syntax.cpp)
+target_link_libraries(test_protocol_eds PRIVATE adcs_protocol_codec GTest::gtest_main)
+target_compile_definitions(test_protocol_eds PRIVATE ADCS_EDS_DIR="${PROJECT_SOURCE_DIR}/protocol/icd")
+adcs_set_warnings(test_protocol_eds)
+gtest_discover_tests(test_protocol_eds PROPERTIES LABELS unit)
 set_tests_properties(test_protocol_dbc_canmatrix test_protocol_busload_limit test_protocol_decode_robustness
-                     test_protocol_doc_tables PROPERTIES LABELS unit)
+                     test_protocol_doc_tables test_protocol_eds_current PROPERTIES LABELS unit)
 
 if(ADCS_BUILD_BENCHMARKS)
   adcs_executable(bench_protocol bench_protocol.cpp)

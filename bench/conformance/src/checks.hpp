@@ -14,6 +14,11 @@ CheckResult heartbeatState(const Trace&, const Rule&);
 CheckResult malformedIgnored(const Trace&, const Rule&);
 CheckResult nmtAddressing(const Trace&, const Rule&);
 CheckResult emcyFormat(const Trace&, const Rule&);
+// heartbeat producer (checks_heartbeat.cpp)
+CheckResult heartbeatPreOperational(const Trace&, const Rule&);  // both
+CheckResult heartbeatStopped(const Trace&, const Rule&);         // both
+CheckResult heartbeatWithoutSync(const Trace&, const Rule&);     // adcs-fsw
+CheckResult heartbeatPeriodChange(const Trace&, const Rule&);    // adcs-fsw
 // adcs-fsw (checks_fsw.cpp)
 CheckResult syncEcho(const Trace&, const Rule&);
 CheckResult telemetryCycle(const Trace&, const Rule&);

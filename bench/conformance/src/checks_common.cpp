@@ -190,7 +190,8 @@ CheckResult heartbeatState(const Trace& tr, const Rule&) {
   struct Span { const char* from; const char* to; std::uint8_t state; };
   const bool fsw = tr.target == Target::Fsw;
   const std::vector<Span> spans = fsw ? std::vector<Span>{{"nmt.reset", "nmt.start", 0x7F}, {"nmt.start", "op.end", 0x05}, {"nmt.stop", "nmt.start2", 0x04}}
-                                      : std::vector<Span>{{"op.begin", "op.end", 0x05}, {"nodes.stop", "nodes.start", 0x04}};
+                                      : std::vector<Span>{{"op.begin", "op.end", 0x05}, {"nodes.stop", "nodes.preop", 0x04},
+                                                          {"nodes.preop", "nodes.start", 0x7F}};
   const std::uint32_t id = fsw ? 0x710 : 0x711;
   constexpr std::int64_t kGrace_ns = 150'000'000;
   std::string summary;

@@ -245,6 +245,9 @@ CheckResult sdoProbes(const Trace& tr, const Rule& rule) {
     if (pr.expectData && pr.data != *pr.expectData) {
       return fail(fmt::format("{}: {} bytes read differ from the {} expected", pr.what, pr.data.size(), pr.expectData->size()));
     }
+    if (pr.expectSize && (pr.data.size() < pr.expectSize->first || pr.data.size() > pr.expectSize->second)) {
+      return fail(fmt::format("{}: {} bytes (declared size {}..{})", pr.what, pr.data.size(), pr.expectSize->first, pr.expectSize->second));
+    }
     if (pr.expectIntRange) {
       if (pr.data.empty() || pr.data.size() > 8) return fail(fmt::format("{}: {} bytes is not an integer", pr.what, pr.data.size()));
       std::uint64_t u = 0;

@@ -1,8 +1,11 @@
 // The fsw suite: the tool plays the OBC and the sensor nodes (docs/icd.md "Nodes") and scripts
-//   reset node -> boot-up; pre-operational with SYNC running: SDO probes; start: operational cycles,
+//   reset node -> boot-up; pre-operational without SYNC: heartbeat timer, 0x1017 = 500 / 0 / 1000;
+//   pre-operational with SYNC running: SDO probes; start: operational cycles,
 //   malformed frames, NMT to another node; stop; start; SYNC pause (watchdog EMCY); SYNC again.
 #include <algorithm>
 #include <cstdio>
+
+#include <fmt/format.h>
 #include <string>
 #include <vector>
 
@@ -161,7 +164,7 @@ void FswDriver::sdoSuite() {
   sdo_.upload("ICD-033", "upload 0x1000:0 in Pre-operational", p::od::kDeviceType).expectData = bytes({0, 0, 0, 0});
   // ICD-015 expedited upload.
   sdo_.upload("ICD-015", "upload 0x1000:0 deviceType = 0", p::od::kDeviceType).expectData = bytes({0, 0, 0, 0});
-  sdo_.upload("ICD-015", "upload 0x1018:0 highest sub = 1", SdoAddress{0x1018, 0}).expectData = bytes({1});
+  sdo_.upload("ICD-015", "upload 0x1018:0 highest sub = 4", SdoAddress{0x1018, 0}).expectData = bytes({4});
   sdo_.upload("ICD-015", "upload 0x1017:0 producerHeartbeatTime = 1000 ms", p::od::kProducerHeartbeatTime).expectData = bytes({0xE8, 0x03});
   {
     const auto k = static_cast<std::int64_t>(counter_);
@@ -196,6 +199,24 @@ void FswDriver::sdoSuite() {
   }
   sdo_.download("ICD-019", "TLE whose lines name different satellites", p::od::kTleUpload, std::vector<std::uint8_t>(otherSat.begin(), otherSat.end())).expectAbort = kInvalid;
   sdo_.upload("ICD-019", "0x3100:2 still the accepted TLE after the rejected ones", p::od::kTleActive).expectData = goodBytes;
+  // ICD-054: every object of the ADCS EDS (= the object-dictionary table it is generated from, checked
+  // equal by test_protocol_eds_current) answers an upload with its declared size; wo ones abort.
+  for (const auto& e : p::adcsObjectDictionary()) {
+    const std::string what = fmt::format("upload 0x{:04X}:{} {} ({})", e.index, e.subindex, e.name, p::toString(e.type));
+    auto& pr = sdo_.upload("ICD-054", what, SdoAddress{e.index, e.subindex});
+    if (e.access == p::OdAccess::WriteOnly) {
+      pr.expectAbort = kWo;
+    } else if (e.type == p::OdType::VisibleString) {
+      pr.expectSize = std::pair<std::size_t, std::size_t>{0, e.maxSize};
+    } else {
+      pr.expectSize = std::pair{p::odTypeSize(e.type), p::odTypeSize(e.type)};
+    }
+  }
+  // ICD-056: 0x1016 consumer heartbeat time of the GNSS node = 3000 ms after boot-up (ICD-035 judges the
+  // EMCY it gives); a second entry for the same node is refused.
+  sdo_.upload("ICD-056", "upload 0x1016:4 = node 0x14, 3000 ms", SdoAddress{0x1016, 4}).expectData = bytes({0xB8, 0x0B, 0x14, 0x00});
+  sdo_.download("ICD-056", "download 0x1016:1 = node 0x14, 3000 ms (GNSS already in sub 4)", SdoAddress{0x1016, 1}, bytes({0xB8, 0x0B, 0x14, 0x00})).expectAbort = 0x0604'0043;
+  sdo_.upload("ICD-056", "upload 0x1016:1 still node 0x11, 3000 ms", SdoAddress{0x1016, 1}).expectData = bytes({0xB8, 0x0B, 0x11, 0x00});
   // Abort codes of the object dictionary.
   sdo_.upload("ICD-020", "upload 0x5000:0 (no such object)", SdoAddress{0x5000, 0}).expectAbort = kNoObject;
   sdo_.download("ICD-020", "download 0x5000:0 (no such object)", SdoAddress{0x5000, 0}, bytes({1})).expectAbort = kNoObject;
@@ -323,6 +344,20 @@ Trace FswDriver::run() {
     trace_.abortReason = "no heartbeat from the ADCS (0x710) after NMT reset node";
     return trace_;
   }
+  // Pre-operational, no SYNC on the bus yet: the heartbeat timer alone (ICD-050), then 0x1017 changed
+  // to 500 ms and to 0 (ICD-053), then the default again.
+  loop_.mark("hb.preop.begin");
+  phase("pre-operational without SYNC: heartbeat timer, 0x1017 changes");
+  loop_.runFor(2'400'000'000);
+  loop_.mark("hb.preop.end");
+  sdo_.download("ICD-053", "download 0x1017:0 = 500 ms", p::od::kProducerHeartbeatTime, bytes({0xF4, 0x01}));
+  loop_.mark("hb500");
+  loop_.runFor(1'300'000'000);
+  sdo_.download("ICD-053", "download 0x1017:0 = 0 (off)", p::od::kProducerHeartbeatTime, bytes({0x00, 0x00}));
+  loop_.mark("hb0");
+  loop_.runFor(1'500'000'000);
+  loop_.mark("hb0.end");
+  sdo_.download("ICD-053", "download 0x1017:0 = 1000 ms", p::od::kProducerHeartbeatTime, bytes({0xE8, 0x03}));
   // Pre-operational with SYNC and sensor data running: no PDOs, SDO answered.
   syncOn_ = true;
   nextCycle_ = steadyNow_ns();
@@ -350,7 +385,7 @@ Trace FswDriver::run() {
   loop_.mark("nmt.stop");
   loop_.runFor(300'000'000);
   sdo_.upload("ICD-033", "upload 0x1000:0 in Stopped (no answer)", p::od::kDeviceType, 300'000'000).expectNoAnswer = true;
-  loop_.runFor(700'000'000);
+  loop_.runFor(1'800'000'000);  // Stopped for 2.4 heartbeat periods in all (ICD-051)
   // Operational again, then SYNC stops.
   phase("operational again, then SYNC pause");
   nmt(p::NmtCommandSpecifier::Start);
@@ -359,11 +394,21 @@ Trace FswDriver::run() {
   settleCycle();
   loop_.mark("sync.pause");
   syncOn_ = false;
-  loop_.runFor(static_cast<std::int64_t>(std::max(o_.checks.syncLossPeriods, o_.checks.syncStandbyPeriods) + 2) * o_.checks.period_ns + o_.checks.emcyTolerance_ns);
+  // Long enough for the watchdog and for 2.4 heartbeat periods (ICD-052: heartbeat while SYNC is silent).
+  loop_.runFor(std::max(static_cast<std::int64_t>(std::max(o_.checks.syncLossPeriods, o_.checks.syncStandbyPeriods) + 2) * o_.checks.period_ns + o_.checks.emcyTolerance_ns,
+                        o_.checks.heartbeatPeriod_ns * 12 / 5));
   loop_.mark("sync.resume");
   syncOn_ = true;
   nextCycle_ = steadyNow_ns();
   loop_.runFor(500'000'000);
+  // ICD-055: the EMCY history holds the SYNC-loss EMCY just provoked as its newest entry (0x8000, fault
+  // 0x01), and the GNSS heartbeat loss (ICD-035) before it; 0 clears it, another value is refused.
+  sdo_.upload("ICD-055", "upload 0x1003:0 = number of errors, 1..8", p::SdoAddress{0x1003, 0}).expectIntRange = std::pair{1, 8};
+  sdo_.upload("ICD-055", "upload 0x1003:1 = 0x00018000 (SYNC lost, fault 0x01)", p::SdoAddress{0x1003, 1}).expectData = bytes({0x00, 0x80, 0x01, 0x00});
+  sdo_.download("ICD-055", "download 0x1003:0 = 1 (only 0 is allowed)", p::SdoAddress{0x1003, 0}, bytes({1})).expectAbort = 0x0609'0030;
+  sdo_.download("ICD-055", "download 0x1003:0 = 0 (clear)", p::SdoAddress{0x1003, 0}, bytes({0}));
+  sdo_.upload("ICD-055", "upload 0x1003:0 = 0 after clearing", p::SdoAddress{0x1003, 0}).expectData = bytes({0});
+  sdo_.upload("ICD-055", "upload 0x1003:1 = 0 after clearing", p::SdoAddress{0x1003, 1}).expectData = bytes({0, 0, 0, 0});
   loop_.mark("end");
   syncOn_ = false;
   loop_.runFor(100'000'000);

@@ -1,7 +1,7 @@
 // The plant suite: the tool plays the ADCS (node 0x10) and scripts
 //   boot-up + pre-operational heartbeats until the OBC's NMT start; operational cycles answered (telemetry,
 //   0x213 echoing SYNC); malformed frames; two SYNCs left unanswered (driver timeout); NMT stop/start of
-//   the BMX160 node; an ADCS restart (boot-up again: the OBC must start it).
+//   the BMX160 node (with Pre-operational between); an ADCS restart (boot-up again: the OBC must start it).
 #include <cstdio>
 
 #include "adcs/bench/conformance/driver.hpp"
@@ -26,12 +26,14 @@ class PlantDriver {
 
  private:
   std::int64_t tick(std::int64_t now) {
+    // Like adcs-fsw: the heartbeat timer (1000 ms, CiA 301) outside Operational; in Operational the tool
+    // sends it with every 10th answered cycle.
     if (state_ == p::NmtState::Operational) return now + 1'000'000'000;
-    if (now - lastAnnounce_ >= 100'000'000) {  // like adcs-fsw before its first SYNC: every 100 ms
+    if (now - lastAnnounce_ >= 1'000'000'000) {
       lastAnnounce_ = now;
       loop_.send(p::encode(p::Heartbeat{p::NodeId::Adcs, state_}));
     }
-    return lastAnnounce_ + 100'000'000;
+    return lastAnnounce_ + 1'000'000'000;
   }
   void react(const TraceFrame& f);
   void answer(std::uint8_t k);
@@ -71,6 +73,8 @@ void PlantDriver::react(const TraceFrame& f) {
         break;
       case 0x02: state_ = p::NmtState::Stopped; break;
       case 0x80: state_ = p::NmtState::PreOperational; break;
+      case 0x81:
+      case 0x82: bootUp(); break;  // CiA 301: reset -> boot-up (how a master started later finds us)
       default: break;
     }
     return;
@@ -172,9 +176,13 @@ Trace PlantDriver::run() {
   loop_.runFor(1'300'000'000, [this](const TraceFrame&) { return !skipArmed_ && skipping_ == 0 && !skipDone_; });
   loop_.runFor(1'300'000'000);
   phase("NMT stop / start of node 0x11");
+  // Each state held for 2.4 heartbeat periods, so ICD-050/051 see the node's heartbeat timer run.
   loop_.send(p::encode(p::NmtCommand{p::NmtCommandSpecifier::Stop, 0x11}));
   loop_.mark("nodes.stop");
-  loop_.runFor(1'300'000'000);
+  loop_.runFor(2'400'000'000);
+  loop_.send(p::encode(p::NmtCommand{p::NmtCommandSpecifier::EnterPreOperational, 0x11}));
+  loop_.mark("nodes.preop");
+  loop_.runFor(2'400'000'000);
   loop_.send(p::encode(p::NmtCommand{p::NmtCommandSpecifier::Start, 0x11}));
   loop_.mark("nodes.start");
   loop_.runFor(1'200'000'000);

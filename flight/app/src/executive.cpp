@@ -39,6 +39,8 @@ constexpr OdBinding kBindings[] = {
     {"nominalToDetumbleRate", "mode.nominalToDetumbleRate", 1.0},
     {"standbyToDetumbleRate", "mode.standbyToDetumbleRate", 1.0},
     {"safeModeStateOfCharge", "mode.safeBatteryEnter", 1.0},
+    {"magSigma", "estimator.magSigma", 1.0},    {"sunSigma", "estimator.sunSigma", 1.0},
+    {"gyroArw", "estimator.gyroArw", 1.0},      {"gyroRrw", "estimator.gyroRrw", 1.0},
 };
 
 const OdBinding* bindingFor(std::string_view odName) {
@@ -127,6 +129,18 @@ class AdcsOdHandler final : public p::OdHandler {
       exec_.setTime(*raw);
       return {};
     }
+    if (e.index == p::od::kErrorHistory && e.subindex == 0) {
+      // CiA 301: writing 0 deletes the history; any other value is refused.
+      if (*raw != 0) return tl::make_unexpected(p::SdoAbortCode::InvalidValue);
+      exec_.clearErrorHistory();
+      return {};
+    }
+    if (e.index == p::od::kConsumerHeartbeatTime && e.subindex >= 1) {
+      if (!exec_.setConsumerHeartbeat(e.subindex - 1u, static_cast<std::uint32_t>(*raw))) {
+        return tl::make_unexpected(p::SdoAbortCode::ParameterIncompatibility);
+      }
+      return {};
+    }
     if (a == p::od::kProducerHeartbeatTime) {
       exec_.setHeartbeatPeriod_ms(static_cast<std::uint16_t>(*raw));
       return {};
@@ -158,6 +172,14 @@ class AdcsOdHandler final : public p::OdHandler {
     const auto fromPhys = [&](double v) { return p::odRawFromPhysical(e, v); };
     const f::CycleOutputs& out = exec_.core().outputs();
     if (a == p::od::kErrorRegister) return exec_.errorRegister();
+    if (e.index == p::od::kErrorHistory) {
+      if (e.subindex == 0) return static_cast<std::int64_t>(exec_.errorCount());
+      return exec_.errorHistory(static_cast<std::size_t>(e.subindex - 1));  // no error recorded there: 0
+    }
+    if (a == p::od::kCobIdSync) return p::cob::kSync;
+    if (a == p::od::kCommunicationCyclePeriod) return exec_.period_ns() / 1000;
+    if (a == p::od::kCobIdEmcy) return p::emcyCobId(p::NodeId::Adcs);
+    if (e.index == p::od::kConsumerHeartbeatTime && e.subindex >= 1) return exec_.consumerHeartbeat(e.subindex - 1u);
     if (a == p::od::kProducerHeartbeatTime) return exec_.heartbeatPeriod_ms();
     if (a == p::od::kModeRequest || a == p::od::kCurrentMode) return modeCode(out.mode);
     if (e.index == p::od::kAttitudeProfile) {
@@ -181,8 +203,7 @@ class AdcsOdHandler final : public p::OdHandler {
     }
     if (e.name == "sensorTimeout") return fromPhys(static_cast<double>(exec_.sensorDeadline_ns()) * 1e-9);
     if (a == p::od::kTleEpoch) {
-      if (!tleEpoch_ms_) return tl::make_unexpected(p::SdoAbortCode::GeneralError);  // no TLE uploaded yet
-      return *tleEpoch_ms_;
+      return tleEpoch_ms_.value_or(0);  // 0: no TLE uploaded yet (0x3100:2 then reads empty)
     }
     if (const OdBinding* b = bindingFor(e.name)) {
       const f::ParamInfo* info = f::findParameter(b->flightName);
@@ -243,6 +264,7 @@ Executive::Executive(f::FlightCore core, ExecutiveOptions options, ExecutiveLog 
                                      : static_cast<std::int64_t>(static_cast<double>(options.syncStandbyPeriods) *
                                                                  static_cast<double>(options.period_ns) / options.scale)),
       heartbeats_(options.heartbeatTimeout_ns) {
+  resetConsumerHeartbeats();
   od_ = new AdcsOdHandler(*this);
   sdo_.emplace(p::NodeId::Adcs, p::adcsObjectDictionary(), *od_);
   scratch_.reserve(32);
@@ -261,12 +283,89 @@ void Executive::setSensorDeadline_ns(std::int64_t d) {
   }
 }
 
-void Executive::boot(std::int64_t now_ns, std::vector<p::CanFrame>& out) {
-  boot_ns_ = now_ns;
-  lastAnnounce_ns_ = now_ns;
-  nmt_ = p::NmtState::BootUp;
+std::int64_t Executive::heartbeatClock_ns(std::int64_t wall_ns) const {
+  return options_.scale == 1.0 ? wall_ns : static_cast<std::int64_t>(static_cast<double>(wall_ns) * options_.scale);
+}
+
+std::int64_t Executive::wallFromHeartbeatClock_ns(std::int64_t t_ns) const {
+  return options_.scale == 1.0 ? t_ns : static_cast<std::int64_t>(std::ceil(static_cast<double>(t_ns) / options_.scale));
+}
+
+void Executive::setHeartbeatPeriod_ms(std::uint16_t ms) {
+  // Takes effect at once (the next heartbeat one new period from now; 0 stops it). In lock-step before
+  // the first SYNC there is no bus time yet: the timer starts with it.
+  if (!options_.lockstep) {
+    hb_.setPeriod_ms(ms, heartbeatClock_ns(lastNow_ns_));
+  } else if (anySync_) {
+    hb_.setPeriod_ms(ms, static_cast<std::int64_t>(cycleIndex_) * options_.period_ns);
+  } else {
+    hb_ = p::HeartbeatProducer(ms);
+    firstSyncOfTimer_ = true;
+  }
+}
+
+void Executive::resetConsumerHeartbeats() {
+  // OD 0x1016 after boot-up / reset communication: the table's defaults, or every time replaced by the
+  // --heartbeat-timeout override.
+  for (std::size_t i = 0; i < consumerHeartbeat_.size(); ++i) {
+    const p::OdEntry* e = p::findOdEntry(p::adcsObjectDictionary(), {p::od::kConsumerHeartbeatTime, static_cast<std::uint8_t>(i + 1)});
+    auto v = static_cast<std::uint32_t>(e != nullptr ? e->defaultRaw : 0);
+    if (options_.heartbeatTimeout_ns > 0) {
+      const auto ms = std::clamp<std::int64_t>(options_.heartbeatTimeout_ns / 1'000'000, 1, 0xFFFF);
+      v = (v & 0x007F'0000u) | static_cast<std::uint32_t>(ms);
+    }
+    consumerHeartbeat_[i] = v;
+  }
+  applyConsumerHeartbeats();
+}
+
+bool Executive::setConsumerHeartbeat(std::size_t entry, std::uint32_t value) {
+  if (entry >= consumerHeartbeat_.size()) return false;
+  const std::uint32_t node = (value >> 16) & 0x7Fu;
+  for (std::size_t i = 0; i < consumerHeartbeat_.size(); ++i) {
+    const std::uint32_t other = consumerHeartbeat_[i];
+    if (i != entry && (value & 0xFFFFu) != 0 && (other & 0xFFFFu) != 0 && ((other >> 16) & 0x7Fu) == node) return false;
+  }
+  consumerHeartbeat_[entry] = value;
+  applyConsumerHeartbeats();
+  return true;
+}
+
+void Executive::applyConsumerHeartbeats() {
+  // Each monitor slot takes the time of the 0x1016 entry naming its node (0 / none: not monitored).
+  static constexpr std::pair<std::size_t, p::NodeId> kSlots[] = {{kSlotBmx160, p::NodeId::Bmx160}, {kSlotSunEps, p::NodeId::SunEps},
+                                                                 {kSlotMtq, p::NodeId::Mtq},       {kSlotGnss, p::NodeId::Gnss},
+                                                                 {kSlotObc, p::NodeId::Obc}};
+  for (const auto& [slot, node] : kSlots) {
+    std::int64_t t = 0;
+    for (std::uint32_t v : consumerHeartbeat_) {
+      if (((v >> 16) & 0x7Fu) == p::toRaw(node) && (v & 0xFFFFu) != 0) t = static_cast<std::int64_t>(v & 0xFFFFu) * 1'000'000;
+    }
+    heartbeats_.setTimeout(slot, t);
+  }
+}
+
+void Executive::bootUp(std::int64_t now_ns, std::vector<p::CanFrame>& out) {
+  // CiA 301: the boot-up message once on entering Pre-operational; communication objects (0x1017 among
+  // them) back to their defaults; the heartbeat timer restarts from the boot-up.
   out.push_back(p::encode(p::Heartbeat{p::NodeId::Adcs, p::NmtState::BootUp}));
   nmt_ = p::NmtState::PreOperational;
+  hb_ = p::HeartbeatProducer(kDefaultHeartbeat_ms);
+  resetConsumerHeartbeats();
+  if (!options_.lockstep) {
+    hb_.restart(heartbeatClock_ns(now_ns));
+  } else if (anySync_) {
+    hb_.restart(static_cast<std::int64_t>(cycleIndex_) * options_.period_ns);
+  } else {
+    firstSyncOfTimer_ = true;
+  }
+}
+
+void Executive::boot(std::int64_t now_ns, std::vector<p::CanFrame>& out) {
+  boot_ns_ = now_ns;
+  lastNow_ns_ = now_ns;
+  nmt_ = p::NmtState::BootUp;
+  bootUp(now_ns, out);
   if (options_.lockstep) {
     log(0, fmt::format("lock-step: both SYNC watchdog stages relaxed to {:.1f} s of wall time (the plant may "
                        "pause), sensor deadline {:.2f} s",
@@ -319,6 +418,11 @@ void Executive::emcy(std::uint16_t code, std::uint8_t reg, std::uint8_t fault, s
   e.manufacturer[0] = fault;
   out.push_back(p::encode(e));
   ++counters_.emcySent;
+  // OD 0x1003 (CiA 301 pre-defined error field): newest first, the oldest dropped beyond the depth.
+  static_assert(std::tuple_size_v<decltype(errorHistory_)> == p::od::kErrorHistoryDepth);
+  std::copy_backward(errorHistory_.begin(), errorHistory_.end() - 1, errorHistory_.end());
+  errorHistory_[0] = static_cast<std::uint32_t>(code) | (static_cast<std::uint32_t>(fault) << 16);
+  errorCount_ = std::min(errorCount_ + 1, errorHistory_.size());
 }
 
 void Executive::onSync(std::uint8_t counter, std::int64_t now_ns, std::vector<p::CanFrame>& out) {
@@ -375,21 +479,21 @@ void Executive::onSync(std::uint8_t counter, std::int64_t now_ns, std::vector<p:
     if (!heartbeats_.alive(n.slot)) expected &= ~n.mask;
   }
   collector_.setExpectedMask(expected);
+  // Lock-step: the heartbeat producer runs on bus time (docs/icd.md "Heartbeat timing"), which starts
+  // with the first SYNC (bus time 0 of the fsw: the first heartbeat goes with that cycle).
+  if (options_.lockstep && !hb_.running() && firstSyncOfTimer_) hb_.startAt(busNow);
+  firstSyncOfTimer_ = false;
+  const bool hbDue = options_.lockstep && hb_.due(busNow);
   if (nmt_ != p::NmtState::Operational) {
     ++counters_.notOperationalSyncs;
-    // CiA 301: the heartbeat producer runs in Pre-operational and Stopped too (ICD-006), on the same
-    // bus-time schedule as in Operational, reporting the state.
-    const std::int64_t hbCycles =
-        heartbeatPeriod_ms_ == 0 ? 0 : std::max<std::int64_t>(1, heartbeatPeriod_ms_ * 1'000'000LL / options_.period_ns);
-    if (hbCycles > 0 && static_cast<std::int64_t>(cycleIndex_) % hbCycles == 0) {
-      out.push_back(p::encode(p::Heartbeat{p::NodeId::Adcs, nmt_}));
-    }
+    if (hbDue) out.push_back(p::encode(p::Heartbeat{p::NodeId::Adcs, nmt_}));
     return;
   }
   if (auto previous = collector_.onSync(counter, now_ns)) {
     // The previous cycle never completed: step it now with what it had (counted as an overrun).
     stepCycle(*previous, out);
   }
+  if (hbDue) out.push_back(p::encode(p::Heartbeat{p::NodeId::Adcs, nmt_}));
   inputs_.newCycle();
   if (collector_.due(now_ns)) {  // nothing expected (all sensor nodes lost): step at once
     if (auto c = collector_.close(now_ns)) stepCycle(*c, out);
@@ -423,11 +527,6 @@ void Executive::stepCycle(const ClosedCycle& c, std::vector<p::CanFrame>& out) {
   }
   const std::int64_t perSecond = kNsPerS / options_.period_ns;
   const bool slow = perSecond > 0 && static_cast<std::int64_t>(cycleIndex_) % perSecond == 0;
-  const std::int64_t hbCycles =
-      heartbeatPeriod_ms_ == 0 ? 0 : std::max<std::int64_t>(1, heartbeatPeriod_ms_ * 1'000'000LL / options_.period_ns);
-  if (hbCycles > 0 && static_cast<std::int64_t>(cycleIndex_) % hbCycles == 0) {
-    out.push_back(p::encode(p::Heartbeat{p::NodeId::Adcs, nmt_}));
-  }
   const bool coilsAllowed = !coilsInhibited_;
   coilsInhibited_ = false;
   encodeCycleOutputs(o, c.syncCounter, coilsAllowed, slow, telemetryCounters(), out);
@@ -435,6 +534,7 @@ void Executive::stepCycle(const ClosedCycle& c, std::vector<p::CanFrame>& out) {
 
 void Executive::onFrame(const p::CanFrame& frame, std::int64_t now_ns, std::vector<p::CanFrame>& out) {
   ++counters_.framesReceived;
+  lastNow_ns_ = now_ns;
   const auto msg = p::decode(frame);
   if (!msg) {
     ++counters_.decodeErrors;
@@ -508,8 +608,7 @@ void Executive::onFrame(const p::CanFrame& frame, std::int64_t now_ns, std::vect
         core_.reset();
         [[fallthrough]];
       case p::NmtCommandSpecifier::ResetCommunication:
-        out.push_back(p::encode(p::Heartbeat{p::NodeId::Adcs, p::NmtState::BootUp}));
-        nmt_ = p::NmtState::PreOperational;
+        bootUp(now_ns, out);
         break;
     }
     log(0, fmt::format("NMT: state now 0x{:02X}", static_cast<unsigned>(nmt_)));
@@ -548,22 +647,20 @@ void Executive::poll(std::int64_t now_ns, std::vector<p::CanFrame>& out) {
                        static_cast<double>(syncWatchdog_.timeout_ns()) * 1e-9));
     emcy(p::emcy::kMonitoring, p::emcy::kRegCommunication, kFaultSyncLost, out);
   }
-  // Before the first SYNC (and while SYNC is lost) the heartbeat runs on wall time; before the first
-  // SYNC it repeats every 100 ms so a plant started after us finds the node.
-  // Once started (NMT Operational) it waits for SYNC silently, so the frames of a lock-step run do not
-  // depend on process start-up timing.
-  const std::int64_t every = !anySync_ ? 100'000'000 : 1'000'000'000;
-  const bool announce = !anySync_ ? nmt_ != p::NmtState::Operational : syncWatchdog_.lost();
-  if (announce && now_ns - lastAnnounce_ns_ >= every) {
-    lastAnnounce_ns_ = now_ns;
+  // Real time and scaled time: the heartbeat producer's own timer on CLOCK_MONOTONIC scaled by K, in
+  // every NMT state and whatever SYNC does (CiA 301; docs/icd.md "Heartbeat timing").
+  if (!options_.lockstep && hb_.due(heartbeatClock_ns(now_ns))) {
     out.push_back(p::encode(p::Heartbeat{p::NodeId::Adcs, nmt_}));
   }
 }
 
 std::int64_t Executive::wakeup(std::int64_t now_ns) const {
-  std::int64_t next = now_ns + (anySync_ ? 50'000'000 : 20'000'000);
+  std::int64_t next = now_ns + 50'000'000;
   if (auto d = collector_.deadline_ns()) next = std::min(next, *d);
   if (auto w = syncWatchdog_.nextCheck_ns()) next = std::min(next, *w);
+  if (!options_.lockstep) {
+    if (auto h = hb_.next_ns()) next = std::min(next, wallFromHeartbeatClock_ns(*h));
+  }
   return std::max(next, now_ns);
 }
 

@@ -97,7 +97,7 @@ int main(int argc, char** argv) {
   int syncStandbyPeriods = 10;
   double lockstepSyncLoss_s = 10.0;
   double lockstepSensorDeadline_s = 0.5;
-  double heartbeatTimeout_s = 3.0;
+  double heartbeatTimeout_s = 0.0;  // 0: OD 0x1016 (3000 ms per node)
   std::int64_t spin_us = 0;
   CLI::App app{"adcs-fsw: the ADCS flight software of adcs-hil as a CANopen node (ID 0x10). SYNC-driven: every "
                "SYNC opens a control cycle, the sensor PDOs are collected, flight/core steps, the magnetorquer "
@@ -121,7 +121,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--lockstep-sync-loss", lockstepSyncLoss_s, "lock-step: relaxed SYNC watchdog [s wall]")
       ->capture_default_str();
-  app.add_option("--heartbeat-timeout", heartbeatTimeout_s, "sensor-node heartbeat consumer time [s bus]")
+  app.add_option("--heartbeat-timeout", heartbeatTimeout_s, "override of every OD 0x1016 consumer heartbeat time [s bus] (default: 0x1016, 3 s per node)")
       ->capture_default_str();
   app.add_option("--spin-us", spin_us, "lock-step: poll this long without sleeping before blocking [us]")
       ->capture_default_str();
@@ -161,7 +161,7 @@ int main(int argc, char** argv) {
   if (!(sensorDeadline_s > 0.0 && sensorDeadline_s <= 0.1) || syncLossPeriods < 2 ||
       syncStandbyPeriods < syncLossPeriods || !(lockstepSyncLoss_s > 0.0) ||
       !(lockstepSensorDeadline_s > 0.0 && lockstepSensorDeadline_s <= 60.0) ||
-      !(heartbeatTimeout_s > 0.0)) {
+      !(heartbeatTimeout_s >= 0.0 && heartbeatTimeout_s <= 65.535)) {
     std::fprintf(stderr, "adcs-fsw: watchdog options out of range (see --help)\n");
     return kExitUsage;
   }

@@ -20,42 +20,66 @@ constexpr std::int64_t kI64Max = std::numeric_limits<std::int64_t>::max();
 constexpr OdEntry kAdcsOd[] = {
     {0x1000, 0, "deviceType", T::U32, A::Const, 0, 0, 1, "-", 0, OdValidator::None, "CiA 301 device type: no standard profile"},
     {0x1001, 0, "errorRegister", T::U8, A::ReadOnly, 0, 0xBF, 1, "-", 0, OdValidator::None, "CiA 301 error register (bit 6 reserved)"},
-    {0x1017, 0, "producerHeartbeatTime", T::U16, A::ReadWrite, 0, 65535, 1e-3, "s", 0, OdValidator::None, "heartbeat period, 1000 ms default, 0 = off"},
-    {0x1018, 0, "identityHighestSub", T::U8, A::Const, 1, 1, 1, "-", 0, OdValidator::None, "highest sub-index of 0x1018"},
+    {0x1003, 0, "preDefinedErrorFieldHighestSub", T::U8, A::ReadWrite, 0, 8, 1, "-", 0, OdValidator::None, "CiA 301 error history: number of errors recorded (0..8); write 0 clears it, any other value is refused (0x06090030)"},
+    {0x1003, 1, "errorHistory1", T::U32, A::ReadOnly, 0, kU32Max, 1, "-", 0, OdValidator::None, "newest EMCY: bits 0..15 error code, 16..23 ADCS fault code (EMCY byte 3); 0 = none"},
+    {0x1003, 2, "errorHistory2", T::U32, A::ReadOnly, 0, kU32Max, 1, "-", 0, OdValidator::None, "the EMCY before, same coding"},
+    {0x1003, 3, "errorHistory3", T::U32, A::ReadOnly, 0, kU32Max, 1, "-", 0, OdValidator::None, "older EMCY, same coding"},
+    {0x1003, 4, "errorHistory4", T::U32, A::ReadOnly, 0, kU32Max, 1, "-", 0, OdValidator::None, "older EMCY, same coding"},
+    {0x1003, 5, "errorHistory5", T::U32, A::ReadOnly, 0, kU32Max, 1, "-", 0, OdValidator::None, "older EMCY, same coding"},
+    {0x1003, 6, "errorHistory6", T::U32, A::ReadOnly, 0, kU32Max, 1, "-", 0, OdValidator::None, "older EMCY, same coding"},
+    {0x1003, 7, "errorHistory7", T::U32, A::ReadOnly, 0, kU32Max, 1, "-", 0, OdValidator::None, "older EMCY, same coding"},
+    {0x1003, 8, "errorHistory8", T::U32, A::ReadOnly, 0, kU32Max, 1, "-", 0, OdValidator::None, "oldest EMCY kept, same coding"},
+    {0x1005, 0, "cobIdSync", T::U32, A::ReadOnly, 0x80, 0x80, 1, "-", 0, OdValidator::None, "CiA 301 COB-ID SYNC: 0x080, consumer (bit 30 = 0); fixed in this ICD (ro)", 0x80},
+    {0x1006, 0, "communicationCyclePeriod", T::U32, A::ReadOnly, 100000, 100000, 1e-6, "s", 0, OdValidator::None, "CiA 301 communication cycle period: 100 ms (JNANAM 'Sampling frequency' 10 Hz), the period the SYNC watchdog counts in; fixed (ro)", 100000},
+    {0x1008, 0, "manufacturerDeviceName", T::VisibleString, A::Const, 0, 0, 1, "-", 8, OdValidator::None, "CiA 301 device name", 0, "adcs-fsw"},
+    {0x1009, 0, "manufacturerHardwareVersion", T::VisibleString, A::Const, 0, 0, 1, "-", 8, OdValidator::None, "CiA 301 hardware version (the HIL bench's emulated board)", 0, "hil-1"},
+    {0x100A, 0, "manufacturerSoftwareVersion", T::VisibleString, A::Const, 0, 0, 1, "-", 8, OdValidator::None, "CiA 301 software version", 0, "1.15"},
+    {0x1014, 0, "cobIdEmcy", T::U32, A::ReadOnly, 0x90, 0x90, 1, "-", 0, OdValidator::None, "CiA 301 COB-ID EMCY: 0x080 + node ID; fixed (ro)", 0x90},
+    {0x1016, 0, "consumerHeartbeatTimeHighestSub", T::U8, A::Const, 5, 5, 1, "-", 0, OdValidator::None, "highest sub-index of 0x1016"},
+    {0x1016, 1, "consumerHeartbeatBmx160", T::U32, A::ReadWrite, 0, 0x7F'FFFF, 1, "-", 0, OdValidator::None, "CiA 301 consumer heartbeat time: bits 16..22 node ID, 0..15 time in ms (0 = not monitored); BMX160, 3000 ms", 0x11'0BB8},
+    {0x1016, 2, "consumerHeartbeatSunEps", T::U32, A::ReadWrite, 0, 0x7F'FFFF, 1, "-", 0, OdValidator::None, "sun-sensor/EPS node, 3000 ms", 0x12'0BB8},
+    {0x1016, 3, "consumerHeartbeatMtq", T::U32, A::ReadWrite, 0, 0x7F'FFFF, 1, "-", 0, OdValidator::None, "magnetorquer driver, 3000 ms", 0x13'0BB8},
+    {0x1016, 4, "consumerHeartbeatGnss", T::U32, A::ReadWrite, 0, 0x7F'FFFF, 1, "-", 0, OdValidator::None, "GNSS receiver, 3000 ms", 0x14'0BB8},
+    {0x1016, 5, "consumerHeartbeatObc", T::U32, A::ReadWrite, 0, 0x7F'FFFF, 1, "-", 0, OdValidator::None, "OBC, 3000 ms", 0x01'0BB8},
+    {0x1017, 0, "producerHeartbeatTime", T::U16, A::ReadWrite, 0, 65535, 1e-3, "s", 0, OdValidator::None, "heartbeat period, 1000 ms default, 0 = off; own timer in every NMT state", 1000},
+    {0x1018, 0, "identityHighestSub", T::U8, A::Const, 4, 4, 1, "-", 0, OdValidator::None, "highest sub-index of 0x1018"},
     {0x1018, 1, "vendorId", T::U32, A::Const, 0, 0, 1, "-", 0, OdValidator::None, "CiA vendor ID (none assigned: 0)"},
+    {0x1018, 2, "productCode", T::U32, A::Const, 0x10, 0x10, 1, "-", 0, OdValidator::None, "product code: the node ID of this ICD"},
+    {0x1018, 3, "revisionNumber", T::U32, A::Const, 0x0001'000F, 0x0001'000F, 1, "-", 0, OdValidator::None, "major 1 (ICD layout), minor 15 (issue 15: CiA 301 communication objects)"},
+    {0x1018, 4, "serialNumber", T::U32, A::Const, 1, 1, 1, "-", 0, OdValidator::None, "serial number (one emulated board)"},
     {0x2000, 0, "modeRequest", T::U8, A::ReadWrite, 0, 3, 1, "-", 0, OdValidator::None, "requested ADCS mode: 0 stand-by, 1 detumbling, 2 nominal, 3 safe"},
     {0x2001, 0, "currentMode", T::U8, A::ReadOnly, 0, 3, 1, "-", 0, OdValidator::None, "ADCS mode now (same coding as 0x2000)"},
     {0x2010, 0, "attitudeProfileHighestSub", T::U8, A::Const, 6, 6, 1, "-", 0, OdValidator::None, "highest sub-index of 0x2010"},
-    {0x2010, 1, "profileId", T::U8, A::ReadWrite, 0, 2, 1, "-", 0, OdValidator::None, "attitude profile: 0 S-01 stand-by, 1 D-01 detumbling, 2 N-01 nadir (JNANAM 'Attitude profiles')"},
-    {0x2010, 2, "q_RO_w", T::I16, A::ReadWrite, -32767, 32767, 1.0 / 32767.0, "-", 0, OdValidator::None, "desired attitude w.r.t. the orbit frame, scalar (JNANAM x_desired = [1 0 0 0])"},
+    {0x2010, 1, "profileId", T::U8, A::ReadWrite, 0, 2, 1, "-", 0, OdValidator::None, "attitude profile: 0 S-01 stand-by, 1 D-01 detumbling, 2 N-01 nadir (JNANAM 'Attitude profiles')", 2},
+    {0x2010, 2, "q_RO_w", T::I16, A::ReadWrite, -32767, 32767, 1.0 / 32767.0, "-", 0, OdValidator::None, "desired attitude w.r.t. the orbit frame, scalar (JNANAM x_desired = [1 0 0 0])", 32767},
     {0x2010, 3, "q_RO_x", T::I16, A::ReadWrite, -32767, 32767, 1.0 / 32767.0, "-", 0, OdValidator::None, "desired attitude, x"},
     {0x2010, 4, "q_RO_y", T::I16, A::ReadWrite, -32767, 32767, 1.0 / 32767.0, "-", 0, OdValidator::None, "desired attitude, y"},
     {0x2010, 5, "q_RO_z", T::I16, A::ReadWrite, -32767, 32767, 1.0 / 32767.0, "-", 0, OdValidator::None, "desired attitude, z"},
     {0x2010, 6, "profileApply", T::U8, A::WriteOnly, 1, 1, 1, "-", 0, OdValidator::None, "write 1: normalise sub 2..5 and apply the profile atomically"},
     {0x2100, 0, "controllerHighestSub", T::U8, A::Const, 12, 12, 1, "-", 0, OdValidator::None, "highest sub-index of 0x2100"},
-    {0x2100, 1, "kpGain_X", T::U32, A::ReadWrite, 0, kU32Max, 1e-9, "-", 0, OdValidator::None, "PD proportional gain x (JNANAM Kp_gain 17e-5)"},
-    {0x2100, 2, "kpGain_Y", T::U32, A::ReadWrite, 0, kU32Max, 1e-9, "-", 0, OdValidator::None, "PD proportional gain y (JNANAM 161e-5)"},
-    {0x2100, 3, "kpGain_Z", T::U32, A::ReadWrite, 0, kU32Max, 1e-9, "-", 0, OdValidator::None, "PD proportional gain z (JNANAM 139e-5)"},
-    {0x2100, 4, "kdGain_X", T::U32, A::ReadWrite, 0, kU32Max, 1e-9, "-", 0, OdValidator::None, "PD derivative gain x (JNANAM Kd_gain 152e-4)"},
-    {0x2100, 5, "kdGain_Y", T::U32, A::ReadWrite, 0, kU32Max, 1e-9, "-", 0, OdValidator::None, "PD derivative gain y (JNANAM 117e-4)"},
-    {0x2100, 6, "kdGain_Z", T::U32, A::ReadWrite, 0, kU32Max, 1e-9, "-", 0, OdValidator::None, "PD derivative gain z (JNANAM 142e-4)"},
-    {0x2100, 7, "eclipseKpFactor", T::U16, A::ReadWrite, 0, 10000, 1e-3, "-", 0, OdValidator::None, "Kp multiplier in eclipse (JNANAM 1.2)"},
-    {0x2100, 8, "eclipseKdFactor", T::U16, A::ReadWrite, 0, 10000, 1e-3, "-", 0, OdValidator::None, "Kd multiplier in eclipse (JNANAM 2)"},
-    {0x2100, 9, "bdotGain", T::U32, A::ReadWrite, 0, kU32Max, 1e-3, "-", 0, OdValidator::None, "B-dot gain (JNANAM Kp_gain_bdot 1)"},
-    {0x2100, 10, "maxDipole_X", T::U16, A::ReadWrite, 0, 10000, 1e-3, "A m^2", 0, OdValidator::None, "saturation dipole x (JNANAM 0.3)"},
-    {0x2100, 11, "maxDipole_Y", T::U16, A::ReadWrite, 0, 10000, 1e-3, "A m^2", 0, OdValidator::None, "saturation dipole y (JNANAM 0.3)"},
-    {0x2100, 12, "maxDipole_Z", T::U16, A::ReadWrite, 0, 10000, 1e-3, "A m^2", 0, OdValidator::None, "saturation dipole z, air coil (JNANAM 0.33)"},
+    {0x2100, 1, "kpGain_X", T::U32, A::ReadWrite, 0, kU32Max, 1e-9, "-", 0, OdValidator::None, "PD proportional gain x (JNANAM Kp_gain 17e-5)", 5},
+    {0x2100, 2, "kpGain_Y", T::U32, A::ReadWrite, 0, kU32Max, 1e-9, "-", 0, OdValidator::None, "PD proportional gain y (JNANAM 161e-5)", 48},
+    {0x2100, 3, "kpGain_Z", T::U32, A::ReadWrite, 0, kU32Max, 1e-9, "-", 0, OdValidator::None, "PD proportional gain z (JNANAM 139e-5)", 42},
+    {0x2100, 4, "kdGain_X", T::U32, A::ReadWrite, 0, kU32Max, 1e-9, "-", 0, OdValidator::None, "PD derivative gain x (JNANAM Kd_gain 152e-4)", 4560},
+    {0x2100, 5, "kdGain_Y", T::U32, A::ReadWrite, 0, kU32Max, 1e-9, "-", 0, OdValidator::None, "PD derivative gain y (JNANAM 117e-4)", 3510},
+    {0x2100, 6, "kdGain_Z", T::U32, A::ReadWrite, 0, kU32Max, 1e-9, "-", 0, OdValidator::None, "PD derivative gain z (JNANAM 142e-4)", 4260},
+    {0x2100, 7, "eclipseKpFactor", T::U16, A::ReadWrite, 0, 10000, 1e-3, "-", 0, OdValidator::None, "Kp multiplier in eclipse (JNANAM 1.2)", 1200},
+    {0x2100, 8, "eclipseKdFactor", T::U16, A::ReadWrite, 0, 10000, 1e-3, "-", 0, OdValidator::None, "Kd multiplier in eclipse (JNANAM 2)", 2000},
+    {0x2100, 9, "bdotGain", T::U32, A::ReadWrite, 0, kU32Max, 1e-3, "-", 0, OdValidator::None, "B-dot gain (JNANAM Kp_gain_bdot 1)", 0},
+    {0x2100, 10, "maxDipole_X", T::U16, A::ReadWrite, 0, 10000, 1e-3, "A m^2", 0, OdValidator::None, "saturation dipole x (JNANAM 0.3)", 300},
+    {0x2100, 11, "maxDipole_Y", T::U16, A::ReadWrite, 0, 10000, 1e-3, "A m^2", 0, OdValidator::None, "saturation dipole y (JNANAM 0.3)", 300},
+    {0x2100, 12, "maxDipole_Z", T::U16, A::ReadWrite, 0, 10000, 1e-3, "A m^2", 0, OdValidator::None, "saturation dipole z, air coil (JNANAM 0.33)", 330},
     {0x2110, 0, "estimatorHighestSub", T::U8, A::Const, 4, 4, 1, "-", 0, OdValidator::None, "highest sub-index of 0x2110"},
-    {0x2110, 1, "magNoise", T::U32, A::ReadWrite, 0, kU32Max, 1e-9, "-", 0, OdValidator::None, "MEKF magnetometer noise (JNANAM m_noise sqrt(1.83e-6))"},
-    {0x2110, 2, "cssNoise", T::U32, A::ReadWrite, 0, kU32Max, 1e-9, "-", 0, OdValidator::None, "MEKF sun-sensor noise (JNANAM css_noise 0.01)"},
-    {0x2110, 3, "gyroNoise", T::U32, A::ReadWrite, 0, kU32Max, 1e-9, "-", 0, OdValidator::None, "MEKF gyro noise (JNANAM gyro_noise 0.0026)"},
-    {0x2110, 4, "gyroBiasDrift", T::U32, A::ReadWrite, 0, kU32Max, 1e-9, "-", 0, OdValidator::None, "MEKF gyro bias drift (JNANAM gyro_bias 7.757e-4)"},
+    {0x2110, 1, "magSigma", T::U32, A::ReadWrite, 10'000, 1'000'000'000, 1e-9, "rad", 0, OdValidator::None, "MEKF 1-sigma of the measured field direction (flight estimator.magSigma; JNANAM's m_noise sqrt(1.83e-6) is a field noise, docs/flight.md)", 15'000'000},
+    {0x2110, 2, "sunSigma", T::U32, A::ReadWrite, 10'000, 1'000'000'000, 1e-9, "rad", 0, OdValidator::None, "MEKF 1-sigma of the measured sun direction (estimator.sunSigma; JNANAM css_noise 0.01)", 30'000'000},
+    {0x2110, 3, "gyroArw", T::U32, A::ReadWrite, 100, 100'000'000, 1e-9, "rad/s/sqrt(Hz)", 0, OdValidator::None, "MEKF gyro angle random walk density (estimator.gyroArw; JNANAM gyro_noise 0.0026)", 300'000},
+    {0x2110, 4, "gyroRrw", T::U32, A::ReadWrite, 1, 10'000'000, 1e-9, "rad/s^2/sqrt(Hz)", 0, OdValidator::None, "MEKF gyro bias random walk density (estimator.gyroRrw; JNANAM gyro_bias 7.757e-4)", 5'000},
     {0x2120, 0, "thresholdsHighestSub", T::U8, A::Const, 5, 5, 1, "-", 0, OdValidator::None, "highest sub-index of 0x2120"},
-    {0x2120, 1, "detumbleToNominalRate", T::U32, A::ReadWrite, 0, 10'000'000, 1e-6, "rad/s", 0, OdValidator::None, "per-axis rate below which detumbling -> nominal (JNANAM 0.035)"},
-    {0x2120, 2, "nominalToDetumbleRate", T::U32, A::ReadWrite, 0, 10'000'000, 1e-6, "rad/s", 0, OdValidator::None, "per-axis rate above which nominal -> detumbling (JNANAM 0.087)"},
-    {0x2120, 3, "standbyToDetumbleRate", T::U32, A::ReadWrite, 0, 10'000'000, 1e-6, "rad/s", 0, OdValidator::None, "rate magnitude above which stand-by -> detumbling (JNANAM 2.72)"},
-    {0x2120, 4, "safeModeStateOfCharge", T::U16, A::ReadWrite, 0, 1000, 1e-3, "-", 0, OdValidator::None, "battery state of charge below which any mode -> safe (fraction)"},
-    {0x2120, 5, "sensorTimeout", T::U16, A::ReadWrite, 1, 65535, 1e-3, "s", 0, OdValidator::None, "wait for the sensor PDOs of a cycle after SYNC"},
+    {0x2120, 1, "detumbleToNominalRate", T::U32, A::ReadWrite, 0, 10'000'000, 1e-6, "rad/s", 0, OdValidator::None, "per-axis rate below which detumbling -> nominal (JNANAM 0.035)", 35000},
+    {0x2120, 2, "nominalToDetumbleRate", T::U32, A::ReadWrite, 0, 10'000'000, 1e-6, "rad/s", 0, OdValidator::None, "per-axis rate above which nominal -> detumbling (JNANAM 0.087)", 87000},
+    {0x2120, 3, "standbyToDetumbleRate", T::U32, A::ReadWrite, 0, 10'000'000, 1e-6, "rad/s", 0, OdValidator::None, "rate magnitude above which stand-by -> detumbling (JNANAM 2.72)", 2720000},
+    {0x2120, 4, "safeModeStateOfCharge", T::U16, A::ReadWrite, 0, 1000, 1e-3, "-", 0, OdValidator::None, "battery state of charge below which any mode -> safe (fraction)", 150},
+    {0x2120, 5, "sensorTimeout", T::U16, A::ReadWrite, 1, 65535, 1e-3, "s", 0, OdValidator::None, "wait for the sensor PDOs of a cycle after SYNC", 50},
     {0x2130, 0, "timeHighestSub", T::U8, A::Const, 1, 1, 1, "-", 0, OdValidator::None, "highest sub-index of 0x2130"},
     {0x2130, 1, "timeSetUtc", T::I64, A::WriteOnly, 0, kI64Max, 1e-9, "s", 0, OdValidator::None, "set the ADCS clock: UTC ns since 1970-01-01 (POSIX)"},
     {0x2200, 0, "statusHighestSub", T::U8, A::Const, 4, 4, 1, "-", 0, OdValidator::None, "highest sub-index of 0x2200"},
@@ -77,7 +101,39 @@ constexpr OdEntry kAdcsOd[] = {
     {0x3100, 3, "tleEpoch", T::I64, A::ReadOnly, std::numeric_limits<std::int64_t>::min(), kI64Max, 1e-3, "s", 0, OdValidator::None, "epoch of the active TLE, UTC ms since 1970-01-01"},
 };
 
+// The emulated nodes: CiA 301 mandatory objects and the fixed 1000 ms heartbeat (docs/icd.md
+// "Heartbeat timing"). One table per node (the product code is the node ID).
+#define ADCS_EMULATED_NODE_OD(name, id)                                                                          \
+  constexpr OdEntry name[] = {                                                                                     \
+      {0x1000, 0, "deviceType", T::U32, A::Const, 0, 0, 1, "-", 0, OdValidator::None, "CiA 301 device type: no standard profile"}, \
+      {0x1001, 0, "errorRegister", T::U8, A::ReadOnly, 0, 0xBF, 1, "-", 0, OdValidator::None, "CiA 301 error register (bit 6 reserved)"}, \
+      {0x1017, 0, "producerHeartbeatTime", T::U16, A::Const, 1000, 1000, 1e-3, "s", 0, OdValidator::None, "heartbeat period 1000 ms, own timer in every NMT state (fixed: no SDO server)"}, \
+      {0x1018, 0, "identityHighestSub", T::U8, A::Const, 4, 4, 1, "-", 0, OdValidator::None, "highest sub-index of 0x1018"}, \
+      {0x1018, 1, "vendorId", T::U32, A::Const, 0, 0, 1, "-", 0, OdValidator::None, "CiA vendor ID (none assigned: 0)"}, \
+      {0x1018, 2, "productCode", T::U32, A::Const, id, id, 1, "-", 0, OdValidator::None, "product code: the node ID of this ICD"}, \
+      {0x1018, 3, "revisionNumber", T::U32, A::Const, 0x0001'000F, 0x0001'000F, 1, "-", 0, OdValidator::None, "major 1, minor 15"}, \
+      {0x1018, 4, "serialNumber", T::U32, A::Const, 1, 1, 1, "-", 0, OdValidator::None, "serial number (one emulated board)"}, \
+  }
+ADCS_EMULATED_NODE_OD(kObcOd, 0x01);
+ADCS_EMULATED_NODE_OD(kBmx160Od, 0x11);
+ADCS_EMULATED_NODE_OD(kSunEpsOd, 0x12);
+ADCS_EMULATED_NODE_OD(kMtqOd, 0x13);
+ADCS_EMULATED_NODE_OD(kGnssOd, 0x14);
+#undef ADCS_EMULATED_NODE_OD
+
 }  // namespace
+
+std::span<const OdEntry> emulatedNodeObjectDictionary(NodeId node) {
+  switch (node) {
+    case NodeId::Obc: return kObcOd;
+    case NodeId::Bmx160: return kBmx160Od;
+    case NodeId::SunEps: return kSunEpsOd;
+    case NodeId::Mtq: return kMtqOd;
+    case NodeId::Gnss: return kGnssOd;
+    case NodeId::Adcs: break;
+  }
+  return {};
+}
 
 std::size_t odTypeSize(OdType t) {
   switch (t) {

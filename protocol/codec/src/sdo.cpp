@@ -120,6 +120,7 @@ std::string_view describe(SdoAbortCode c) {
     case SdoAbortCode::CannotStore: return "data cannot be transferred or stored to the application";
     case SdoAbortCode::CannotStoreLocalControl: return "data cannot be transferred or stored because of local control";
     case SdoAbortCode::CannotStoreDeviceState: return "data cannot be transferred or stored because of the present device state";
+    case SdoAbortCode::ParameterIncompatibility: return "general parameter incompatibility";
   }
   return "unknown abort code";
 }

@@ -138,7 +138,10 @@ std::optional<CanFrame> SdoServer::onInitiateUpload(const SdoInitiateUpload& r, 
   if (!odReadable(e.access)) return abort(r.address, SdoAbortCode::WriteOnly);
 
   std::size_t n = 0;
-  if (e.access == OdAccess::Const) {
+  if (e.access == OdAccess::Const && e.type == OdType::VisibleString) {
+    n = std::min({e.defaultText.size(), capacityOf(e), buffer_.size()});
+    std::copy_n(e.defaultText.begin(), n, buffer_.begin());
+  } else if (e.access == OdAccess::Const) {
     auto w = odBytesFromRaw(e, e.minRaw, buffer_);
     if (!w) return abort(r.address, w.error());
     n = *w;

@@ -1,13 +1,16 @@
 #pragma once
 // The bus side of the nodes adcs-plantd plays (issue 6): the OBC's time distribution (SYNC every control
 // period, TIME every second, NMT master), the BMX160 node, the sun-sensor/EPS node, the magnetorquer
-// driver and the GNSS receiver, each with its node ID, heartbeat (1 Hz of bus time), NMT state and EMCY.
+// driver and the GNSS receiver, each with its node ID, heartbeat producer (CiA 301: its own 1000 ms timer
+// on bus time, in every NMT state; docs/icd.md "Heartbeat timing"), NMT state and EMCY.
 // This file only turns plant readings into ICD messages and ICD commands into plant commands (no
 // physics): protocol/ does the bytes, plant/ the values.
 //
 // Order of the frames of cycle k (what the flight software sees, docs/running.md):
 //   SYNC k, [TIME, GNSS x/y/z, battery: at whole seconds], magnetometer, gyroscope, temperature,
-//   sun groups 0..2, [heartbeats, MTQ status: at whole seconds], [EMCY when something happened].
+//   sun groups 0..2, [heartbeats of the nodes whose timer is due, MTQ status: at whole seconds], [EMCY
+//   when something happened]. A node's heartbeat timer is checked as its cycles open (bus time advances
+//   in cycle steps), so a heartbeat keeps exactly 0x1017 = 1000 ms from the previous one.
 // The 1 Hz data go before the 10 Hz sensor set so the executive, which steps as soon as the 10 Hz set is
 // complete, always has the fix of the same instant.
 #include <array>
@@ -17,6 +20,7 @@
 
 #include "adcs/plant/plant.hpp"
 #include "adcs/protocol/can_frame.hpp"
+#include "adcs/protocol/heartbeat_producer.hpp"
 #include "adcs/protocol/messages.hpp"
 
 namespace adcs::daemon {
@@ -39,8 +43,13 @@ class EmulatedNodes {
   std::uint8_t openCycle(std::uint64_t k, std::int64_t t_ns, const plant::Plant& plant,
                          std::vector<protocol::CanFrame>& out);
 
-  // The NMT start the OBC sends once the ADCS is on the bus, and the boot-up heartbeats of our nodes.
-  void bootFrames(std::vector<protocol::CanFrame>& out);
+  // What the OBC (NMT master) sends when it starts, before it looks for the ADCS: its own boot-up, then
+  // NMT reset communication to all nodes, which a node already running answers with its boot-up (CiA 301).
+  void masterBootFrames(std::vector<protocol::CanFrame>& out);
+
+  // The NMT start the OBC sends once the ADCS is on the bus, and the boot-up heartbeats of our nodes
+  // (at bus time t_ns; the first heartbeats go with the cycle opened at t_ns).
+  void bootFrames(std::int64_t t_ns, std::vector<protocol::CanFrame>& out);
 
   // A decoded MTQ command from the bus. Returns the plant command if it answers the open cycle.
   std::optional<plant::MtqCommand> onMtqCommand(const protocol::MtqCommand& cmd);
@@ -50,7 +59,9 @@ class EmulatedNodes {
   void onCommandTimeout(std::vector<protocol::CanFrame>& out);
 
   // NMT from the bus addressed to one of our nodes (or all): state changes; PDOs only in Operational.
-  void onNmt(const protocol::NmtCommand& nmt);
+  // Reset node / reset communication: the node's boot-up message at once (CiA 301: on entering
+  // Pre-operational), its heartbeat timer restarted from it.
+  void onNmt(const protocol::NmtCommand& nmt, std::int64_t t_ns, std::vector<protocol::CanFrame>& out);
 
   std::uint8_t currentSync() const { return sync_; }
   const NodeCounters& counters() const { return counters_; }
@@ -81,6 +92,12 @@ class EmulatedNodes {
   bool on(protocol::NodeId node) const { return state_[slot(node)] == protocol::NmtState::Operational; }
   std::array<protocol::NmtState, 4> state_{protocol::NmtState::PreOperational, protocol::NmtState::PreOperational,
                                            protocol::NmtState::PreOperational, protocol::NmtState::PreOperational};
+  // Heartbeat producers: BMX160, sun/EPS, MTQ, GNSS (the slots above), then the OBC. 0x1017 of the
+  // emulated nodes is fixed at 1000 ms (they have no SDO server; their EDS says so).
+  std::array<protocol::HeartbeatProducer, 5> heartbeat_{protocol::HeartbeatProducer(1000), protocol::HeartbeatProducer(1000),
+                                                       protocol::HeartbeatProducer(1000), protocol::HeartbeatProducer(1000),
+                                                       protocol::HeartbeatProducer(1000)};
+  static constexpr std::size_t kObcSlot = 4;
   NodeCounters counters_{};
 };
 

@@ -61,7 +61,8 @@ class PlantSession {
   std::uint64_t totalCycles() const { return totalCycles_; }
   bool finished() const { return k_ >= totalCycles_; }
 
-  void boot(std::vector<protocol::CanFrame>& out) { nodes_.bootFrames(out); }
+  void masterBoot(std::vector<protocol::CanFrame>& out) { nodes_.masterBootFrames(out); }
+  void boot(std::vector<protocol::CanFrame>& out) { nodes_.bootFrames(t_ns(), out); }
   void openCycle(std::vector<protocol::CanFrame>& out);
   // offset_ns: sim time since this cycle's SYNC when the frame was received (ignored in lock-step).
   FrameEvent onFrame(const protocol::CanFrame& frame, std::int64_t offset_ns, std::vector<protocol::CanFrame>& out);

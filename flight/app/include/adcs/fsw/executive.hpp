@@ -4,14 +4,15 @@
 // runs over SocketCAN, UDP or the in-memory bus, in real time or lock-step.
 //
 //  - SYNC k opens cycle k; the cycle's sensor PDOs are collected; step() runs when they are all in or at
-//    the deadline after SYNC (missing data marked stale, never reused); then telemetry, heartbeat (every
-//    second of bus time) and, last, the magnetorquer RPDO echoing k.
+//    the deadline after SYNC (missing data marked stale, never reused); then telemetry and, last, the
+//    magnetorquer RPDO echoing k. The heartbeat has its own timer (0x1017), in every NMT state.
 //  - SDO server for the ADCS object dictionary (mode request, profile, TLE upload, parameters, time).
 //  - NMT: start/stop/pre-operational/reset node/reset communication.
 //  - Watchdogs: SYNC silent for N1 periods -> magnetorquers commanded off (nothing else; the next SYNC
 //    re-arms it); silent for N2 > N1 periods -> EMCY, Stand-by requested (both stages relaxed to one fixed
 //    wall time in lock-step). After a silence the next SYNC is adopted whatever its counter (a restarted
 //    time master counts from 1 again). A sensor node's heartbeat lost -> its sensors invalid. Counted, logged.
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -23,6 +24,7 @@
 #include "adcs/fsw/cycle_collector.hpp"
 #include "adcs/fsw/watchdogs.hpp"
 #include "adcs/protocol/can_frame.hpp"
+#include "adcs/protocol/heartbeat_producer.hpp"
 #include "adcs/protocol/sdo_server.hpp"
 #include "adcs/protocol/sync_tracker.hpp"
 
@@ -40,7 +42,9 @@ struct ExecutiveOptions {
   int syncStandbyPeriods = 10;  // stage 2: EMCY + Stand-by (10 lost SYNCs in a row: p = 1e-10 at 10 % loss)
   double scale = 1.0;                            // scaled:K -> periods are period/K of wall time
   std::int64_t lockstepSyncLoss_ns = 10'000'000'000;
-  std::int64_t heartbeatTimeout_ns = 3'000'000'000;  // bus time
+  // Sensor-node heartbeat consumer time (bus time): 0 = OD 0x1016 (3000 ms per node after boot-up);
+  // > 0 = this for every monitored node, overriding 0x1016 (adcs-fsw --heartbeat-timeout).
+  std::int64_t heartbeatTimeout_ns = 0;
 };
 
 struct ExecutiveCounters {
@@ -62,6 +66,9 @@ struct ExecutiveCounters {
 using ExecutiveLog = std::function<void(int level, const std::string& text)>;
 
 class AdcsOdHandler;
+
+// OD 0x1017 producer heartbeat time after boot-up and NMT reset (docs/icd.md "Nodes": 1000 ms).
+inline constexpr std::uint16_t kDefaultHeartbeat_ms = 1000;
 
 class Executive {
  public:
@@ -93,14 +100,27 @@ class Executive {
   void requestProfile(const flight::ProfileCommand& p) { pendingProfile_ = p; }
   void setTime(std::int64_t utc_ns);
   std::int64_t sensorDeadline_ns() const { return options_.sensorDeadline_ns; }
+  std::int64_t period_ns() const { return options_.period_ns; }
   void setSensorDeadline_ns(std::int64_t d);
-  std::uint16_t heartbeatPeriod_ms() const { return heartbeatPeriod_ms_; }
-  void setHeartbeatPeriod_ms(std::uint16_t ms) { heartbeatPeriod_ms_ = ms; }
+  std::uint16_t heartbeatPeriod_ms() const { return hb_.period_ms(); }
+  void setHeartbeatPeriod_ms(std::uint16_t ms);
   TelemetryCounters telemetryCounters() const;
   std::uint8_t errorRegister() const { return errorRegister_; }
+  // OD 0x1003: the EMCY history, newest first (bits 0..15 error code, 16..23 fault code).
+  std::size_t errorCount() const { return errorCount_; }
+  std::uint32_t errorHistory(std::size_t i) const { return i < errorCount_ ? errorHistory_[i] : 0; }  // 0 = newest
+  void clearErrorHistory() { errorCount_ = 0; }
+  // OD 0x1016 sub 1..5 (CiA 301 consumer heartbeat time): (node << 16) | ms.
+  std::uint32_t consumerHeartbeat(std::size_t entry) const { return entry < consumerHeartbeat_.size() ? consumerHeartbeat_[entry] : 0; }
+  // Abort 0x06040043 (general parameter incompatibility) when two entries would monitor one node.
+  bool setConsumerHeartbeat(std::size_t entry, std::uint32_t value);
   std::int64_t uptime_s(std::int64_t now_ns) const { return (now_ns - boot_ns_) / 1'000'000'000; }
 
  private:
+  void bootUp(std::int64_t now_ns, std::vector<protocol::CanFrame>& out);
+  // The heartbeat producer's time base in real time / scaled time: CLOCK_MONOTONIC x K (bus-time ns).
+  std::int64_t heartbeatClock_ns(std::int64_t wall_ns) const;
+  std::int64_t wallFromHeartbeatClock_ns(std::int64_t t_ns) const;
   void onSync(std::uint8_t counter, std::int64_t now_ns, std::vector<protocol::CanFrame>& out);
   void stepCycle(const ClosedCycle& c, std::vector<protocol::CanFrame>& out);
   void emcy(std::uint16_t code, std::uint8_t reg, std::uint8_t fault, std::vector<protocol::CanFrame>& out);
@@ -125,9 +145,15 @@ class Executive {
   std::uint64_t stepped_ = 0;
   bool anySync_ = false;
   std::int64_t boot_ns_ = 0;
-  std::int64_t lastAnnounce_ns_ = 0;
-  std::uint16_t heartbeatPeriod_ms_ = 1000;
+  std::int64_t lastNow_ns_ = 0;       // wall time of the frame being handled (0x1017 writes)
+  protocol::HeartbeatProducer hb_{kDefaultHeartbeat_ms};
+  bool firstSyncOfTimer_ = false;      // lock-step: start the heartbeat timer at the next SYNC
   std::uint8_t errorRegister_ = 0;
+  std::array<std::uint32_t, 8> errorHistory_{};  // newest first (OD 0x1003 sub 1..8)
+  std::size_t errorCount_ = 0;
+  std::array<std::uint32_t, 5> consumerHeartbeat_{};
+  void applyConsumerHeartbeats();
+  void resetConsumerHeartbeats();
   bool coilsInhibited_ = false;      // after a SYNC loss until the next step
   flight::ModeRequest pendingModeRequest_ = flight::ModeRequest::None;
   std::optional<flight::ProfileCommand> pendingProfile_;

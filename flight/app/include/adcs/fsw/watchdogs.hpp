@@ -83,7 +83,12 @@ class HeartbeatMonitor {
     bool regained = false; // transition lost -> alive
   };
 
-  explicit HeartbeatMonitor(std::int64_t timeout_ns) : timeout_ns_(timeout_ns) {}
+  explicit HeartbeatMonitor(std::int64_t timeout_ns) { timeout_ns_.fill(timeout_ns); }
+  // CiA 301 consumer heartbeat time of one slot (OD 0x1016); 0 = not monitored.
+  void setTimeout(std::size_t slot, std::int64_t timeout_ns) {
+    if (slot < kMaxNodes) timeout_ns_[slot] = timeout_ns;
+  }
+  std::int64_t timeout_ns(std::size_t slot) const { return slot < kMaxNodes ? timeout_ns_[slot] : 0; }
   // Start monitoring slot at time now (a node that never speaks is lost after one timeout).
   void arm(std::size_t slot, std::int64_t now_ns) {
     if (slot >= kMaxNodes) return;
@@ -103,13 +108,14 @@ class HeartbeatMonitor {
     Event e;
     if (slot >= kMaxNodes) return e;
     Node& n = nodes_[slot];
-    if (n.armed && !n.lost && now_ns - n.last_ns > timeout_ns_) {
+    if (n.armed && !n.lost && timeout_ns_[slot] > 0 && now_ns - n.last_ns > timeout_ns_[slot]) {
       n.lost = true;
       ++n.losses;
       e.lost = true;
     }
     return e;
   }
+  // A slot that is not monitored (timeout 0) counts as alive once armed: its data are used.
   bool alive(std::size_t slot) const { return slot < kMaxNodes && nodes_[slot].armed && !nodes_[slot].lost; }
   std::uint64_t losses(std::size_t slot) const { return slot < kMaxNodes ? nodes_[slot].losses : 0; }
 
@@ -120,7 +126,7 @@ class HeartbeatMonitor {
     bool lost = false;
     std::uint64_t losses = 0;
   };
-  std::int64_t timeout_ns_;
+  std::array<std::int64_t, kMaxNodes> timeout_ns_{};
   std::array<Node, kMaxNodes> nodes_{};
 };
 

@@ -14,6 +14,7 @@
 
 #include <tl/expected.hpp>
 
+#include "adcs/protocol/ids.hpp"
 #include "adcs/protocol/sdo.hpp"
 
 namespace adcs::protocol {
@@ -35,6 +36,11 @@ struct OdEntry {
   std::size_t maxSize = 0;       // VisibleString: max bytes; numeric: 0 (size from type)
   OdValidator validator = OdValidator::None;
   std::string_view description;
+  // The value after boot-up / NMT reset (the EDS DefaultValue; const entries: minRaw). Parameters: the
+  // application's default, cross-checked against the running adcs-fsw by test_fsw_od_defaults.
+  std::int64_t defaultRaw = 0;
+  std::string_view defaultText{};  // VisibleString default (const strings are answered from it)
+  bool pdoMappable = false;
 };
 
 std::size_t odTypeSize(OdType t);   // bytes of a numeric type, 0 for VisibleString
@@ -45,6 +51,9 @@ std::string_view toString(OdAccess a);
 
 // The ADCS object dictionary (static table, sorted by index then subindex).
 std::span<const OdEntry> adcsObjectDictionary();
+// The object dictionaries of the nodes adcs-plantd emulates (OBC, BMX160, SUN_EPS, MTQ, GNSS): the CiA 301
+// mandatory objects and the heartbeat producer time; they have no SDO server (their EDS describes them).
+std::span<const OdEntry> emulatedNodeObjectDictionary(NodeId node);
 const OdEntry* findOdEntry(std::span<const OdEntry> od, SdoAddress a);
 bool odIndexExists(std::span<const OdEntry> od, std::uint16_t index);
 
@@ -52,6 +61,13 @@ bool odIndexExists(std::span<const OdEntry> od, std::uint16_t index);
 namespace od {
 inline constexpr SdoAddress kDeviceType{0x1000, 0};
 inline constexpr SdoAddress kErrorRegister{0x1001, 0};
+inline constexpr std::uint16_t kErrorHistory = 0x1003;  // sub 0 number of errors (write 0: clear), 1..8
+inline constexpr std::size_t kErrorHistoryDepth = 8;
+inline constexpr SdoAddress kCobIdSync{0x1005, 0};
+inline constexpr SdoAddress kCommunicationCyclePeriod{0x1006, 0};
+inline constexpr SdoAddress kCobIdEmcy{0x1014, 0};
+inline constexpr std::uint16_t kConsumerHeartbeatTime = 0x1016;  // sub 1..5: (node << 16) | ms
+inline constexpr std::size_t kConsumerHeartbeatEntries = 5;
 inline constexpr SdoAddress kProducerHeartbeatTime{0x1017, 0};
 inline constexpr SdoAddress kVendorId{0x1018, 1};
 inline constexpr SdoAddress kModeRequest{0x2000, 0};

@@ -24,6 +24,7 @@ enum class SdoAbortCode : std::uint32_t {
   WriteOnly = 0x0601'0001,   // attempt to read a write-only object
   ReadOnly = 0x0601'0002,    // attempt to write a read-only object
   ObjectDoesNotExist = 0x0602'0000,
+  ParameterIncompatibility = 0x0604'0043,  // general parameter incompatibility (e.g. 0x1016 naming a node twice)
   LengthMismatch = 0x0607'0010,
   LengthTooHigh = 0x0607'0012,
   LengthTooLow = 0x0607'0013,

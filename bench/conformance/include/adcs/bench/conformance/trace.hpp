@@ -46,6 +46,7 @@ struct SdoProbe {
   std::optional<std::uint32_t> expectAbort;
   std::optional<std::vector<std::uint8_t>> expectData;
   std::optional<std::pair<std::int64_t, std::int64_t>> expectIntRange;  // little-endian signed value in [a, b]
+  std::optional<std::pair<std::size_t, std::size_t>> expectSize;        // upload: bytes in [a, b]
   bool expectNoAnswer = false;
 };
 

@@ -1,0 +1,198 @@
+// The ADCS object dictionary as adcs-fsw serves it (flight/app Executive + protocol SDO server), against
+// the one table (protocol/codec object_dictionary.cpp), and the CiA 301 communication behaviour of the
+// executive (issue 15): heartbeat producer timer in every NMT state (real time and lock-step), 0x1017
+// changes, 0x1003 EMCY history, 0x1016 consumer heartbeat times.
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "adcs/flight/flight_core.hpp"
+#include "adcs/fsw/executive.hpp"
+#include "adcs/protocol/codec.hpp"
+#include "adcs/protocol/object_dictionary.hpp"
+#include "adcs/protocol/sdo_client.hpp"
+
+namespace {
+namespace p = adcs::protocol;
+namespace w = adcs::fsw;
+constexpr std::int64_t kMs = 1'000'000;
+
+struct Node {
+  w::Executive exec;
+  std::vector<p::CanFrame> out;
+  std::int64_t now = 1'000 * kMs;
+  explicit Node(bool lockstep) : exec(*adcs::flight::FlightCore::create({}), options(lockstep), nullptr) { exec.boot(now, out); }
+  static w::ExecutiveOptions options(bool lockstep) {
+    w::ExecutiveOptions o;
+    o.lockstep = lockstep;
+    return o;
+  }
+  void frame(const p::CanFrame& f) { exec.onFrame(f, now, out); }
+  // Moves wall time forward in 10 ms steps; returns the times of the ADCS heartbeats sent (state too).
+  std::vector<std::pair<std::int64_t, std::uint8_t>> run(std::int64_t for_ns) {
+    std::vector<std::pair<std::int64_t, std::uint8_t>> hb;
+    for (const std::int64_t end = now + for_ns; now < end; now += 10 * kMs) {
+      exec.poll(now, out);
+      collect(hb);
+    }
+    return hb;
+  }
+  void collect(std::vector<std::pair<std::int64_t, std::uint8_t>>& hb) {
+    for (const auto& f : out) {
+      if (f.id == p::heartbeatCobId(p::NodeId::Adcs)) hb.emplace_back(now, f.data[0]);
+    }
+    out.clear();
+  }
+  // One SDO transfer through the executive; returns the uploaded bytes or the abort code.
+  struct Result {
+    bool ok = false;
+    std::uint32_t abort = 0;
+    std::vector<std::uint8_t> data;
+  };
+  Result sdo(p::SdoAddress a, std::optional<std::vector<std::uint8_t>> download = std::nullopt) {
+    p::SdoClient c(p::NodeId::Adcs);
+    auto first = download ? c.startDownload(a, *download, now) : c.startUpload(a, now);
+    EXPECT_TRUE(first.has_value());
+    std::optional<p::CanFrame> req = *first;
+    for (int i = 0; i < 100 && req; ++i) {
+      out.clear();
+      frame(*req);
+      req.reset();
+      for (const auto& f : out) {
+        if (f.id != p::cob::kAdcsSdoResponse) continue;
+        const auto step = c.onFrame(f, now);
+        if (step.state == p::SdoTransferState::Completed) return {true, 0, {c.uploadedData().begin(), c.uploadedData().end()}};
+        if (step.state == p::SdoTransferState::Aborted) return {false, step.abortCode.value_or(0), {}};
+        req = step.toSend;
+      }
+    }
+    return {};
+  }
+};
+
+std::int64_t le(const std::vector<std::uint8_t>& b) {
+  std::uint64_t u = 0;
+  for (std::size_t i = 0; i < b.size(); ++i) u |= static_cast<std::uint64_t>(b[i]) << (8 * i);
+  return static_cast<std::int64_t>(u);
+}
+
+std::vector<std::uint8_t> u16(int v) { return {static_cast<std::uint8_t>(v & 0xFF), static_cast<std::uint8_t>(v >> 8)}; }
+std::vector<std::uint8_t> u32(std::uint32_t v) {
+  return {static_cast<std::uint8_t>(v), static_cast<std::uint8_t>(v >> 8), static_cast<std::uint8_t>(v >> 16), static_cast<std::uint8_t>(v >> 24)};
+}
+
+// Every object of the table (= of the EDS) is readable with its declared size, or refused with 0x06010001
+// when write-only; after boot-up each reads the table's default (the EDS DefaultValue).
+TEST(FswObjectDictionary, EveryEntryReadsItsDeclaredSizeAndTableDefault) {
+  Node n(false);
+  int read = 0;
+  for (const auto& e : p::adcsObjectDictionary()) {
+    SCOPED_TRACE(std::string(e.name));
+    const auto r = n.sdo({e.index, e.subindex});
+    if (e.access == p::OdAccess::WriteOnly) {
+      EXPECT_FALSE(r.ok);
+      EXPECT_EQ(r.abort, 0x0601'0001u);
+      continue;
+    }
+    ASSERT_TRUE(r.ok) << std::hex << r.abort;
+    ++read;
+    if (e.type == p::OdType::VisibleString) {
+      EXPECT_LE(r.data.size(), e.maxSize);
+      EXPECT_EQ(std::string(r.data.begin(), r.data.end()), std::string(e.defaultText));
+      continue;
+    }
+    ASSERT_EQ(r.data.size(), p::odTypeSize(e.type));
+    std::int64_t v = le(r.data);
+    if (e.type == p::OdType::I16) v = static_cast<std::int16_t>(v);
+    EXPECT_EQ(v, e.access == p::OdAccess::Const ? e.minRaw : e.defaultRaw);
+  }
+  EXPECT_GT(read, 60);
+}
+
+// Real time: the producer's own timer (0x1017 = 1000 ms) in Pre-operational, Operational and Stopped,
+// with no SYNC at all; a new period at once; 0 = off.
+TEST(FswHeartbeatProducer, RealTimeTimerInEveryStateWithoutSync) {
+  Node n(false);
+  const std::int64_t boot = n.now;
+  auto hb = n.run(2500 * kMs);
+  ASSERT_EQ(hb.size(), 2u);  // not every 100 ms any more
+  EXPECT_EQ(hb[0].first - boot, 1000 * kMs);
+  EXPECT_EQ(hb[1].first - hb[0].first, 1000 * kMs);
+  EXPECT_EQ(hb[0].second, 0x7F);
+  n.frame(p::encode(p::NmtCommand{p::NmtCommandSpecifier::Start, 0x10}));
+  hb = n.run(3000 * kMs);  // Operational, SYNC silent: still every second
+  ASSERT_EQ(hb.size(), 3u);
+  for (const auto& h : hb) EXPECT_EQ(h.second, 0x05);
+  n.frame(p::encode(p::NmtCommand{p::NmtCommandSpecifier::Stop, 0x10}));
+  hb = n.run(2100 * kMs);
+  ASSERT_EQ(hb.size(), 2u);
+  EXPECT_EQ(hb[0].second, 0x04);
+  n.frame(p::encode(p::NmtCommand{p::NmtCommandSpecifier::EnterPreOperational, 0x10}));
+  const std::int64_t write = n.now;
+  ASSERT_TRUE(n.sdo(p::od::kProducerHeartbeatTime, u16(500)).ok);
+  hb = n.run(1600 * kMs);
+  ASSERT_EQ(hb.size(), 3u);
+  EXPECT_EQ(hb[0].first - write, 500 * kMs);
+  ASSERT_TRUE(n.sdo(p::od::kProducerHeartbeatTime, u16(0)).ok);
+  EXPECT_TRUE(n.run(5000 * kMs).empty());
+  // NMT reset communication: boot-up, 0x1017 back to 1000 ms.
+  n.frame(p::encode(p::NmtCommand{p::NmtCommandSpecifier::ResetCommunication, 0}));
+  ASSERT_EQ(n.out.size(), 1u);
+  EXPECT_EQ(n.out[0].data[0], 0x00);
+  n.out.clear();
+  EXPECT_EQ(le(n.sdo(p::od::kProducerHeartbeatTime).data), 1000);
+  EXPECT_EQ(n.run(2050 * kMs).size(), 2u);
+}
+
+// Lock-step: bus time. No SYNC, no heartbeat (bus time stands still); from the first SYNC every 10th
+// cycle (1000 ms of bus time), whatever the NMT state.
+TEST(FswHeartbeatProducer, LockstepRunsOnBusTime) {
+  Node n(true);
+  EXPECT_TRUE(n.run(5000 * kMs).empty());
+  std::vector<std::pair<std::int64_t, std::uint8_t>> hb;
+  std::vector<int> cycles;
+  std::uint8_t k = 0;
+  for (int c = 0; c < 35; ++c) {
+    k = k == 0 ? 1 : p::nextSyncCounter(k);
+    if (c == 12) n.frame(p::encode(p::NmtCommand{p::NmtCommandSpecifier::Stop, 0x10}));
+    n.frame(p::encode(p::Sync{k}));
+    const auto before = hb.size();
+    n.collect(hb);
+    if (hb.size() > before) cycles.push_back(c);
+  }
+  EXPECT_EQ(cycles, (std::vector<int>{0, 10, 20, 30}));
+  EXPECT_EQ(hb[0].second, 0x7F);
+  EXPECT_EQ(hb[2].second, 0x04);
+}
+
+// 0x1003: each EMCY recorded newest first (code | fault << 16); writing 0 clears it, another value is
+// refused. 0x1016: the consumer times; GNSS at 1000 ms is reported lost after 1 s of bus time; two
+// entries for one node are refused (0x06040043).
+TEST(FswObjectDictionary, ErrorHistoryAndConsumerHeartbeat) {
+  Node n(true);
+  ASSERT_TRUE(n.sdo({0x1016, 4}, u32(0x0014'03E8)).ok);  // GNSS: 1000 ms
+  EXPECT_EQ(n.sdo({0x1016, 1}, u32(0x0014'0BB8)).abort, 0x0604'0043u);
+  std::uint8_t k = 0;
+  std::vector<std::uint16_t> emcy;
+  for (int c = 0; c < 15; ++c) {
+    k = k == 0 ? 1 : p::nextSyncCounter(k);
+    n.frame(p::encode(p::Sync{k}));
+    for (p::NodeId node : {p::NodeId::Obc, p::NodeId::Bmx160, p::NodeId::SunEps, p::NodeId::Mtq}) {
+      if (c % 10 == 0) n.frame(p::encode(p::Heartbeat{node, p::NmtState::Operational}));
+    }
+    for (const auto& f : n.out) {
+      if (f.id == p::emcyCobId(p::NodeId::Adcs)) emcy.push_back(static_cast<std::uint16_t>(f.data[0] | (f.data[1] << 8)));
+    }
+    n.out.clear();
+    if (c == 10) EXPECT_TRUE(emcy.empty());  // 1000 ms of bus time not yet exceeded
+  }
+  ASSERT_EQ(emcy, (std::vector<std::uint16_t>{0x8130}));
+  EXPECT_EQ(le(n.sdo({0x1003, 0}).data), 1);
+  EXPECT_EQ(le(n.sdo({0x1003, 1}).data), 0x0002'8130);
+  EXPECT_EQ(le(n.sdo({0x1003, 2}).data), 0);
+  EXPECT_EQ(n.sdo({0x1003, 0}, std::vector<std::uint8_t>{1}).abort, 0x0609'0030u);
+  ASSERT_TRUE(n.sdo({0x1003, 0}, std::vector<std::uint8_t>{0}).ok);
+  EXPECT_EQ(le(n.sdo({0x1003, 0}).data), 0);
+  EXPECT_EQ(le(n.sdo({0x1003, 1}).data), 0);
+}
+}  // namespace

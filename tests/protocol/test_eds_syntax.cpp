@@ -1,0 +1,302 @@
+// The EDS files (protocol/icd/*.eds) against CiA 306's syntax rules, with a parser of our own written
+// from CiA 306 (no CANopen library is packaged for Debian 12; docs/icd.md "EDS files"): sections, keys,
+// mandatory sections and keys, the three object lists and their sections, ObjectType and DataType codes,
+// AccessType, SubNumber against the sub-index sections, limits and defaults. Also: each EDS says what the
+// object-dictionary table says, and the checker rejects files with one defect each.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "adcs/protocol/eds.hpp"
+
+namespace {
+namespace p = adcs::protocol;
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return s;
+}
+std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r");
+  if (b == std::string::npos) return "";
+  return s.substr(b, s.find_last_not_of(" \t\r") - b + 1);
+}
+
+// CiA 306 numbers: decimal, 0x hex, leading-0 octal; an optional "$NODEID+" prefix is not used here.
+std::optional<long long> number(const std::string& v) {
+  if (v.empty()) return std::nullopt;
+  try {
+    std::size_t used = 0;
+    const bool neg = v[0] == '-';
+    const std::string body = neg ? v.substr(1) : v;
+    long long r = 0;
+    if (body.size() > 2 && (body[1] == 'x' || body[1] == 'X') && body[0] == '0') r = static_cast<long long>(std::stoull(body.substr(2), &used, 16)), used += 2;
+    else if (body.size() > 1 && body[0] == '0') r = static_cast<long long>(std::stoull(body, &used, 8));
+    else r = static_cast<long long>(std::stoull(body, &used, 10));
+    if (used != body.size()) return std::nullopt;
+    return neg ? -r : r;
+  } catch (...) {
+    return std::nullopt;
+  }
+}
+
+using Section = std::map<std::string, std::string>;  // lower-case key -> value
+struct Eds {
+  std::map<std::string, Section> sections;  // lower-case name -> keys
+  std::vector<std::string> errors;
+};
+
+Eds parse(const std::string& text) {
+  Eds e;
+  std::istringstream in(text);
+  std::string raw, current;
+  int n = 0;
+  while (std::getline(in, raw)) {
+    ++n;
+    const std::string l = trim(raw);
+    if (l.empty() || l[0] == ';') continue;
+    if (l.front() == '[') {
+      if (l.back() != ']' || l.size() < 3) {
+        e.errors.push_back("line " + std::to_string(n) + ": bad section header");
+        continue;
+      }
+      current = lower(l.substr(1, l.size() - 2));
+      if (e.sections.contains(current)) e.errors.push_back("line " + std::to_string(n) + ": section [" + current + "] twice");
+      e.sections[current];
+      continue;
+    }
+    const auto eq = l.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      e.errors.push_back("line " + std::to_string(n) + ": not key=value");
+      continue;
+    }
+    if (current.empty()) {
+      e.errors.push_back("line " + std::to_string(n) + ": key outside a section");
+      continue;
+    }
+    const std::string key = lower(trim(l.substr(0, eq)));
+    if (e.sections[current].contains(key)) e.errors.push_back("line " + std::to_string(n) + ": key " + key + " twice");
+    e.sections[current][key] = trim(l.substr(eq + 1));
+  }
+  return e;
+}
+
+const std::set<long long> kDataTypes{0x0001, 0x0002, 0x0003, 0x0004, 0x0005, 0x0006, 0x0007, 0x0008, 0x0009, 0x000A,
+                                     0x000B, 0x000C, 0x000D, 0x000F, 0x0010, 0x0011, 0x0012, 0x0013, 0x0014, 0x0015,
+                                     0x0016, 0x0018, 0x0019, 0x001A, 0x001B};
+const std::set<std::string> kAccess{"ro", "wo", "rw", "rwr", "rww", "const"};
+
+// Every rule; returns the violations (empty = the file conforms).
+std::vector<std::string> check(const Eds& e, const std::string& fileName) {
+  std::vector<std::string> v = e.errors;
+  const auto need = [&](const std::string& sec, std::initializer_list<const char*> keys) {
+    const auto it = e.sections.find(sec);
+    if (it == e.sections.end()) return v.push_back("missing section [" + sec + "]");
+    for (const char* k : keys) {
+      if (!it->second.contains(lower(k))) v.push_back("[" + sec + "] misses " + k);
+    }
+  };
+  need("fileinfo", {"FileName", "FileVersion", "FileRevision", "EDSVersion", "Description", "CreationTime", "CreationDate", "CreatedBy",
+                    "ModificationTime", "ModificationDate", "ModifiedBy"});
+  need("deviceinfo", {"VendorName", "VendorNumber", "ProductName", "ProductNumber", "RevisionNumber", "OrderCode", "BaudRate_10",
+                      "BaudRate_20", "BaudRate_50", "BaudRate_125", "BaudRate_250", "BaudRate_500", "BaudRate_800", "BaudRate_1000",
+                      "SimpleBootUpMaster", "SimpleBootUpSlave", "Granularity", "DynamicChannelsSupported", "GroupMessaging",
+                      "NrOfRXPDO", "NrOfTXPDO", "LSS_Supported"});
+  need("mandatoryobjects", {"SupportedObjects"});
+  if (!v.empty()) return v;
+  if (e.sections.at("fileinfo").at("filename") != fileName) v.push_back("FileName is not the file's name");
+  for (const char* k : {"baudrate_10", "baudrate_20", "baudrate_50", "baudrate_125", "baudrate_250", "baudrate_500", "baudrate_800",
+                        "baudrate_1000", "simplebootupmaster", "simplebootupslave", "dynamicchannelssupported", "groupmessaging", "lss_supported"}) {
+    const std::string& b = e.sections.at("deviceinfo").at(k);
+    if (b != "0" && b != "1") v.push_back(std::string("[DeviceInfo] ") + k + " is not 0/1");
+  }
+  // The three object lists: SupportedObjects = N, keys 1..N, each an index with its own section.
+  std::set<long long> listed;
+  for (const char* list : {"mandatoryobjects", "optionalobjects", "manufacturerobjects"}) {
+    const auto it = e.sections.find(list);
+    if (it == e.sections.end()) continue;
+    const auto n = number(it->second.count("supportedobjects") ? it->second.at("supportedobjects") : "");
+    if (!n) {
+      v.push_back(std::string("[") + list + "] SupportedObjects missing or not a number");
+      continue;
+    }
+    if (static_cast<long long>(it->second.size()) != *n + 1) v.push_back(std::string("[") + list + "] has not exactly SupportedObjects entries");
+    for (long long i = 1; i <= *n; ++i) {
+      const auto k = it->second.find(std::to_string(i));
+      const auto idx = k == it->second.end() ? std::nullopt : number(k->second);
+      if (!idx) {
+        v.push_back(std::string("[") + list + "] entry " + std::to_string(i) + " missing or not a number");
+        continue;
+      }
+      if (!listed.insert(*idx).second) v.push_back("object listed twice");
+    }
+  }
+  for (long long m : {0x1000, 0x1001, 0x1018}) {
+    if (!listed.contains(m)) v.push_back("mandatory object missing from the lists");
+  }
+  // Object sections: [XXXX] and [XXXXsubY] (hex); every [XXXX] listed, every listed one present.
+  std::map<long long, std::set<long long>> subs;
+  std::set<long long> objects;
+  for (const auto& [name, keys] : e.sections) {
+    if (name.size() < 4 || !std::isxdigit(static_cast<unsigned char>(name[0]))) continue;
+    const auto idx = number("0x" + name.substr(0, 4));
+    if (!idx) continue;
+    if (name.size() == 4) {
+      objects.insert(*idx);
+    } else if (name.substr(4, 3) == "sub") {
+      const auto s = number("0x" + name.substr(7));
+      if (!s || *s > 254) v.push_back("bad sub-index section [" + name + "]");
+      else subs[*idx].insert(*s);
+    } else {
+      v.push_back("unknown section [" + name + "]");
+    }
+  }
+  if (objects != listed) v.push_back("object sections and object lists differ");
+  const auto checkVar = [&](const std::string& sec, const Section& k) {
+    if (!k.contains("parametername") || k.at("parametername").empty() || k.at("parametername").size() > 241) v.push_back("[" + sec + "] ParameterName");
+    if (k.contains("objecttype") && number(k.at("objecttype")) != 0x7) v.push_back("[" + sec + "] a sub-index or variable must be VAR (0x7)");
+    const auto dt = k.contains("datatype") ? number(k.at("datatype")) : std::nullopt;
+    if (!dt || !kDataTypes.contains(*dt)) v.push_back("[" + sec + "] DataType missing or not a CiA 301 data type");
+    if (!k.contains("accesstype") || !kAccess.contains(lower(k.at("accesstype")))) v.push_back("[" + sec + "] AccessType");
+    if (k.contains("pdomapping") && k.at("pdomapping") != "0" && k.at("pdomapping") != "1") v.push_back("[" + sec + "] PDOMapping not 0/1");
+    if (dt && *dt != 0x0009 && k.contains("defaultvalue")) {
+      const auto d = number(k.at("defaultvalue"));
+      if (!d) v.push_back("[" + sec + "] DefaultValue not a number");
+      const auto lo = k.contains("lowlimit") ? number(k.at("lowlimit")) : std::nullopt;
+      const auto hi = k.contains("highlimit") ? number(k.at("highlimit")) : std::nullopt;
+      if (lo && hi && *lo > *hi) v.push_back("[" + sec + "] LowLimit > HighLimit");
+      if (d && ((lo && *d < *lo) || (hi && *d > *hi))) v.push_back("[" + sec + "] DefaultValue outside the limits");
+    }
+  };
+  for (long long idx : objects) {
+    char buf[8];
+    std::snprintf(buf, sizeof buf, "%04llx", idx);
+    const std::string sec(buf);
+    const Section& k = e.sections.at(sec);
+    const auto ot = k.contains("objecttype") ? number(k.at("objecttype")) : std::optional<long long>(0x7);
+    if (!ot || (*ot != 0x7 && *ot != 0x8 && *ot != 0x9)) {
+      v.push_back("[" + sec + "] ObjectType not VAR/ARRAY/RECORD");
+      continue;
+    }
+    if (*ot == 0x7) {
+      if (subs.contains(idx)) v.push_back("[" + sec + "] a VAR with sub-index sections");
+      checkVar(sec, k);
+      continue;
+    }
+    if (!k.contains("parametername")) v.push_back("[" + sec + "] ParameterName");
+    const auto sn = k.contains("subnumber") ? number(k.at("subnumber")) : std::nullopt;
+    if (!sn || *sn != static_cast<long long>(subs[idx].size())) v.push_back("[" + sec + "] SubNumber is not the number of sub-index sections");
+    if (!subs[idx].contains(0)) {
+      v.push_back("[" + sec + "] no sub 0");
+      continue;
+    }
+    std::optional<long long> type1;
+    for (long long s : subs[idx]) {
+      char sb[16];
+      std::snprintf(sb, sizeof sb, "%ssub%llx", sec.c_str(), s);
+      const Section& ks = e.sections.at(sb);
+      checkVar(sb, ks);
+      if (s == 0) {
+        if (number(ks.count("datatype") ? ks.at("datatype") : "") != 0x0005) v.push_back(std::string("[") + sb + "] sub 0 is not UNSIGNED8");
+        const auto d = number(ks.count("defaultvalue") ? ks.at("defaultvalue") : "");
+        if (!d || *d > *subs[idx].rbegin()) v.push_back(std::string("[") + sb + "] sub 0 beyond the highest sub-index");
+      } else {
+        const auto t = number(ks.count("datatype") ? ks.at("datatype") : "");
+        if (*ot == 0x8 && type1 && t != type1) v.push_back("[" + sec + "] ARRAY whose subs differ in type");
+        type1 = t;
+      }
+    }
+  }
+  // NrOfRXPDO / NrOfTXPDO: the number of RPDO / TPDO communication parameter objects.
+  const auto count = [&](long long a, long long b) {
+    return static_cast<long long>(std::count_if(objects.begin(), objects.end(), [&](long long i) { return i >= a && i < b; }));
+  };
+  if (number(e.sections.at("deviceinfo").at("nrofrxpdo")) != count(0x1400, 0x1600)) v.push_back("NrOfRXPDO");
+  if (number(e.sections.at("deviceinfo").at("nroftxpdo")) != count(0x1800, 0x1A00)) v.push_back("NrOfTXPDO");
+  return v;
+}
+
+std::string readFile(const std::filesystem::path& f) {
+  std::ifstream in(f);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+TEST(EdsSyntax, EveryCommittedEdsFollowsCia306) {
+  int files = 0;
+  for (const auto& d : p::icdEdsDevices()) {
+    const auto path = std::filesystem::path(ADCS_EDS_DIR) / std::string(d.fileName);
+    ASSERT_TRUE(std::filesystem::exists(path)) << path;
+    const auto errors = check(parse(readFile(path)), std::string(d.fileName));
+    EXPECT_TRUE(errors.empty()) << path << ": " << (errors.empty() ? "" : errors.front()) << " (" << errors.size() << " violations)";
+    ++files;
+  }
+  EXPECT_EQ(files, 6);  // the ADCS and the five nodes adcs-plantd emulates
+}
+
+TEST(EdsSyntax, EachEdsSaysWhatTheTableSays) {
+  for (const auto& d : p::icdEdsDevices()) {
+    const Eds e = parse(readFile(std::filesystem::path(ADCS_EDS_DIR) / std::string(d.fileName)));
+    for (const auto& entry : d.od) {
+      char sec[16];
+      const bool var = std::count_if(d.od.begin(), d.od.end(), [&](const p::OdEntry& x) { return x.index == entry.index; }) == 1 && entry.subindex == 0;
+      if (var) std::snprintf(sec, sizeof sec, "%04x", entry.index);
+      else std::snprintf(sec, sizeof sec, "%04xsub%x", entry.index, entry.subindex);
+      SCOPED_TRACE(std::string(d.fileName) + " [" + sec + "]");
+      ASSERT_TRUE(e.sections.contains(sec));
+      const Section& k = e.sections.at(sec);
+      EXPECT_EQ(k.at("parametername"), entry.name);
+      EXPECT_EQ(number(k.at("datatype")), p::edsDataType(entry.type));
+      EXPECT_EQ(k.at("accesstype"), p::toString(entry.access));
+      if (entry.type == p::OdType::VisibleString) {
+        EXPECT_EQ(k.at("defaultvalue"), entry.defaultText);
+      } else {
+        EXPECT_EQ(number(k.at("defaultvalue")), entry.access == p::OdAccess::Const ? entry.minRaw : entry.defaultRaw);
+        if (entry.access != p::OdAccess::Const) {
+          EXPECT_EQ(number(k.at("lowlimit")), entry.minRaw);
+          EXPECT_EQ(number(k.at("highlimit")), entry.maxRaw);
+        }
+      }
+    }
+  }
+}
+
+// The checker is not a rubber stamp: one defect each, each caught.
+TEST(EdsSyntax, CheckerRejectsOneDefectEach) {
+  const std::string good = p::writeEds(*p::findEdsDevice("adcs"));
+  ASSERT_TRUE(check(parse(good), "adcs.eds").empty());
+  const auto replaced = [&](const std::string& from, const std::string& to) {
+    std::string s = good;
+    const auto at = s.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    if (at != std::string::npos) s.replace(at, from.size(), to);
+    return s;
+  };
+  const std::vector<std::pair<std::string, std::string>> defects{
+      {"EDSVersion=4.0\n", ""},                          // mandatory FileInfo key
+      {"[DeviceInfo]", "[Device]"},                      // mandatory section
+      {"SubNumber=9", "SubNumber=8"},                    // 0x1003: 9 sub sections
+      {"DataType=0x0007", "DataType=0x0017"},            // not a data type
+      {"AccessType=rw", "AccessType=readwrite"},          // not an access type
+      {"ObjectType=0x9", "ObjectType=0x4"},              // not VAR/ARRAY/RECORD
+      {"SupportedObjects=3", "SupportedObjects=4"},      // list count
+      {"DefaultValue=1000\nLowLimit=0\nHighLimit=65535", "DefaultValue=70000\nLowLimit=0\nHighLimit=65535"},  // 0x1017 default beyond its limit
+      {"[1017]", "[1017]\n[1017]"},                      // a section twice
+      {"NrOfTXPDO=0", "NrOfTXPDO=2"},                    // no TPDO objects
+  };
+  for (const auto& [from, to] : defects) {
+    EXPECT_FALSE(check(parse(replaced(from, to)), "adcs.eds").empty()) << from << " -> " << to;
+  }
+  EXPECT_FALSE(check(parse(good), "other.eds").empty());  // FileName must name the file
+}
+}  // namespace
