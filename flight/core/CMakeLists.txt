@@ -12,6 +12,7 @@ set(ADCS_FLIGHT_CORE_SOURCES
   src/gyro_thermal.cpp
   src/mekf.cpp
   src/mode_manager.cpp
+  src/obc_commands.cpp
   src/parameter_table.cpp
   src/residual_dipole.cpp
   src/sensor_processing.cpp

@@ -71,8 +71,8 @@ class FakeOd final : public p::OdHandler {
   std::uint8_t lastSync = 0;
   std::uint32_t canErrors = 0;
   int tleReads = 0;
-  std::function<void(std::uint16_t)> onHeartbeatTime;
-  std::vector<std::uint32_t> history;  // 0x1003  // the producer's timer follows 0x1017 writes
+  std::function<void(std::uint16_t)> onHeartbeatTime;  // the producer's timer follows 0x1017 writes
+  std::vector<std::uint32_t> history;                  // 0x1003, oldest first
 
   tl::expected<std::size_t, p::SdoAbortCode> read(const p::OdEntry& e, std::span<std::uint8_t> out) override {
     if (e.index == 0x3100 && e.subindex == 2) {
@@ -82,9 +82,9 @@ class FakeOd final : public p::OdHandler {
       return t.size();
     }
     std::int64_t value = e.defaultRaw;
-    if (e.index == 0x1003) {  // EMCY history, newest first
+    if (e.index == 0x1003) {  // EMCY history: sub 1 the newest (the back of the vector)
       if (e.subindex == 0) value = static_cast<std::int64_t>(history.size());
-      else value = e.subindex <= history.size() ? history[e.subindex - 1u] : 0;
+      else value = e.subindex <= history.size() ? history[history.size() - e.subindex] : 0;
     }
     if (e.index == 0x1014 && v("ICD-054")) return std::size_t{2};  // a UNSIGNED32 answered with 2 bytes
     if (e.index == 0x2200 && e.subindex == 3) value = lastSync;
@@ -198,7 +198,7 @@ class FakeFsw final : public Peer {
         e.manufacturer[0] = 0x01;
         send(p::encode(e));
       }
-      od_.history.insert(od_.history.begin(), 0x0001'8000u);  // also under ICD-014 (only ICD-014 fails then)
+      od_.history.push_back(0x0001'8000u);  // also under ICD-014 (only ICD-014 fails then)
     }
     // Heartbeat consumer of the GNSS node: 3 s without 0x714 after the first SYNC -> EMCY 0x8130 fault 0x02.
     if (firstSync_ns_ != 0 && !gnssLost_ && now - std::max(firstSync_ns_, lastGnssHb_ns_) > 3'000'000'000) {
@@ -210,7 +210,7 @@ class FakeFsw final : public Peer {
         e.manufacturer[0] = 0x02;
         if (v("ICD-036")) e.manufacturer[2] = 0x5A;  // ADCS bytes 4..7 must be 0
         send(p::encode(e));
-        od_.history.insert(od_.history.begin(), 0x0002'8130u);
+        od_.history.push_back(0x0002'8130u);
       }
     }
     std::int64_t next = std::min(nextHb_, now + 20'000'000);

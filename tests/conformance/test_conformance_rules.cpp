@@ -204,7 +204,7 @@ TEST(ConformanceRules, HeartbeatTimerInEveryState) {
                         Case{"ICD-051", "nmt.stop", "nmt.start2", p::NmtState::Stopped},
                         Case{"ICD-052", "sync.pause", "sync.resume", p::NmtState::Operational}}) {
     Builder b(c::Target::Fsw);
-    b.mark(k.from, 0).mark(k.to, 2400);
+    b.mark(k.from, 0).mark(k.to, 3400);
     const auto hb = p::encode(p::Heartbeat{p::NodeId::Adcs, k.state});
     for (double t : {900.0, 1910.0, 2900.0}) b.target(hb, t);
     EXPECT_TRUE(check(b.t, k.rule).passed) << k.rule << ": " << check(b.t, k.rule).detail;

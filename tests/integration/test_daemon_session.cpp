@@ -114,3 +114,35 @@ TEST(DaemonSession, WholeSecondCyclesCarryTimeGnssBatteryAndHeartbeats) {
   for (const auto& fr : out) n10 += fr.id == p::cob::kAdcsSdoRequest ? 0u : 1u;
   EXPECT_EQ(n10, 7u);  // SYNC + magnetometer, gyroscope, temperature, 3 sun groups
 }
+
+// CiA 301 on the emulated nodes (issue 15): the OBC boots and resets communication before it looks for
+// the ADCS; a node reset answers with its boot-up at once, and its heartbeat timer restarts from it
+// (1000 ms of bus time, whatever the other nodes do).
+TEST(DaemonSession, EmulatedNodesAnswerResetWithBootUpAndKeepTheirOwnTimers) {
+  Fixture f = make();
+  d::PlantSession s(std::move(f.plant), f.tables, nullptr, true);
+  std::vector<p::CanFrame> out;
+  s.masterBoot(out);
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_EQ(out[0].id, p::heartbeatCobId(p::NodeId::Obc));
+  EXPECT_EQ(out[0].data[0], 0x00);
+  EXPECT_EQ(out[1].id, p::cob::kNmt);
+  EXPECT_EQ(out[1].data[0], 0x82);  // reset communication
+  EXPECT_EQ(out[1].data[1], 0x00);  // all nodes
+  out.clear();
+  s.boot(out);
+  std::vector<int> bmxHeartbeats, bmxBootUps, sunHeartbeats;
+  for (int k = 0; k < 40; ++k) {
+    out.clear();
+    s.openCycle(out);
+    if (k == 15) s.onFrame(p::encode(p::NmtCommand{p::NmtCommandSpecifier::ResetNode, 0x11}), 0, out);
+    for (const auto& fr : out) {
+      if (fr.id == p::heartbeatCobId(p::NodeId::Bmx160)) (fr.data[0] == 0 ? bmxBootUps : bmxHeartbeats).push_back(k);
+      if (fr.id == p::heartbeatCobId(p::NodeId::SunEps)) sunHeartbeats.push_back(k);
+    }
+    s.closeCycle(out);
+  }
+  EXPECT_EQ(bmxBootUps, (std::vector<int>{15}));
+  EXPECT_EQ(bmxHeartbeats, (std::vector<int>{0, 10, 25, 35}));  // one period after its boot-up
+  EXPECT_EQ(sunHeartbeats, (std::vector<int>{0, 10, 20, 30}));
+}

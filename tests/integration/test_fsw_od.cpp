@@ -21,7 +21,12 @@ struct Node {
   w::Executive exec;
   std::vector<p::CanFrame> out;
   std::int64_t now = 1'000 * kMs;
-  explicit Node(bool lockstep) : exec(*adcs::flight::FlightCore::create({}), options(lockstep), nullptr) { exec.boot(now, out); }
+  explicit Node(bool lockstep) : exec(*adcs::flight::FlightCore::create({}), options(lockstep), nullptr) {
+    exec.boot(now, out);
+    EXPECT_EQ(out.size(), 1u);  // the boot-up, once
+    EXPECT_EQ(out.at(0).data[0], 0x00);
+    out.clear();
+  }
   static w::ExecutiveOptions options(bool lockstep) {
     w::ExecutiveOptions o;
     o.lockstep = lockstep;
@@ -86,12 +91,18 @@ std::vector<std::uint8_t> u32(std::uint32_t v) {
 TEST(FswObjectDictionary, EveryEntryReadsItsDeclaredSizeAndTableDefault) {
   Node n(false);
   int read = 0;
+  std::int64_t aborts = 0;  // the wo reads below are aborted transfers: 0x2210:7 sdoAborts counts them
   for (const auto& e : p::adcsObjectDictionary()) {
     SCOPED_TRACE(std::string(e.name));
     const auto r = n.sdo({e.index, e.subindex});
     if (e.access == p::OdAccess::WriteOnly) {
       EXPECT_FALSE(r.ok);
       EXPECT_EQ(r.abort, 0x0601'0001u);
+      ++aborts;
+      continue;
+    }
+    if (e.name == "sdoAborts") {
+      EXPECT_EQ(le(r.data), aborts);
       continue;
     }
     ASSERT_TRUE(r.ok) << std::hex << r.abort;
@@ -177,8 +188,10 @@ TEST(FswObjectDictionary, ErrorHistoryAndConsumerHeartbeat) {
   for (int c = 0; c < 15; ++c) {
     k = k == 0 ? 1 : p::nextSyncCounter(k);
     n.frame(p::encode(p::Sync{k}));
-    for (p::NodeId node : {p::NodeId::Obc, p::NodeId::Bmx160, p::NodeId::SunEps, p::NodeId::Mtq}) {
-      if (c % 10 == 0) n.frame(p::encode(p::Heartbeat{node, p::NmtState::Operational}));
+    if (c % 10 == 0) {
+      for (p::NodeId node : {p::NodeId::Obc, p::NodeId::Bmx160, p::NodeId::SunEps, p::NodeId::Mtq}) {
+        n.frame(p::encode(p::Heartbeat{node, p::NmtState::Operational}));
+      }
     }
     for (const auto& f : n.out) {
       if (f.id == p::emcyCobId(p::NodeId::Adcs)) emcy.push_back(static_cast<std::uint16_t>(f.data[0] | (f.data[1] << 8)));

@@ -164,17 +164,19 @@ std::vector<std::string> check(const Eds& e, const std::string& fileName) {
   const auto checkVar = [&](const std::string& sec, const Section& k) {
     if (!k.contains("parametername") || k.at("parametername").empty() || k.at("parametername").size() > 241) v.push_back("[" + sec + "] ParameterName");
     if (k.contains("objecttype") && number(k.at("objecttype")) != 0x7) v.push_back("[" + sec + "] a sub-index or variable must be VAR (0x7)");
-    const auto dt = k.contains("datatype") ? number(k.at("datatype")) : std::nullopt;
-    if (!dt || !kDataTypes.contains(*dt)) v.push_back("[" + sec + "] DataType missing or not a CiA 301 data type");
+    // -1: absent or not a number (plain values: GCC 12 misreads optionals here, -Wmaybe-uninitialized).
+    const auto num = [&](const char* key) { return k.contains(key) ? number(k.at(key)).value_or(-1) : -1LL; };
+    const long long dt = num("datatype");
+    if (!kDataTypes.contains(dt)) v.push_back("[" + sec + "] DataType missing or not a CiA 301 data type");
     if (!k.contains("accesstype") || !kAccess.contains(lower(k.at("accesstype")))) v.push_back("[" + sec + "] AccessType");
     if (k.contains("pdomapping") && k.at("pdomapping") != "0" && k.at("pdomapping") != "1") v.push_back("[" + sec + "] PDOMapping not 0/1");
-    if (dt && *dt != 0x0009 && k.contains("defaultvalue")) {
+    if (dt != 0x0009 && k.contains("defaultvalue")) {
       const auto d = number(k.at("defaultvalue"));
       if (!d) v.push_back("[" + sec + "] DefaultValue not a number");
-      const auto lo = k.contains("lowlimit") ? number(k.at("lowlimit")) : std::nullopt;
-      const auto hi = k.contains("highlimit") ? number(k.at("highlimit")) : std::nullopt;
-      if (lo && hi && *lo > *hi) v.push_back("[" + sec + "] LowLimit > HighLimit");
-      if (d && ((lo && *d < *lo) || (hi && *d > *hi))) v.push_back("[" + sec + "] DefaultValue outside the limits");
+      const bool hasLo = k.contains("lowlimit"), hasHi = k.contains("highlimit");
+      const long long lo = hasLo ? number(k.at("lowlimit")).value_or(0) : 0, hi = hasHi ? number(k.at("highlimit")).value_or(0) : 0;
+      if (hasLo && hasHi && lo > hi) v.push_back("[" + sec + "] LowLimit > HighLimit");
+      if (d && ((hasLo && *d < lo) || (hasHi && *d > hi))) v.push_back("[" + sec + "] DefaultValue outside the limits");
     }
   };
   for (long long idx : objects) {
@@ -258,7 +260,9 @@ TEST(EdsSyntax, EachEdsSaysWhatTheTableSays) {
       EXPECT_EQ(k.at("parametername"), entry.name);
       EXPECT_EQ(number(k.at("datatype")), p::edsDataType(entry.type));
       EXPECT_EQ(k.at("accesstype"), p::toString(entry.access));
-      if (entry.type == p::OdType::VisibleString) {
+      if (entry.access == p::OdAccess::WriteOnly) {
+        EXPECT_FALSE(k.contains("defaultvalue"));
+      } else if (entry.type == p::OdType::VisibleString) {
         EXPECT_EQ(k.at("defaultvalue"), entry.defaultText);
       } else {
         EXPECT_EQ(number(k.at("defaultvalue")), entry.access == p::OdAccess::Const ? entry.minRaw : entry.defaultRaw);

@@ -6,7 +6,7 @@
 #include <optional>
 #include <fmt/format.h>
 
-#include "adcs/astro/tle.hpp"
+#include "adcs/flight/obc_commands.hpp"
 #include "adcs/flight/parameter_table.hpp"
 #include "adcs/protocol/codec.hpp"
 #include "adcs/protocol/object_dictionary.hpp"
@@ -96,11 +96,8 @@ class AdcsOdHandler final : public p::OdHandler {
       auto r = exec_.core().uploadTle(l1, l2);
       if (!r) return tl::make_unexpected(p::SdoAbortCode::CannotStore);
       activeTle_ = l1 + "\n" + l2 + "\n";
-      // 0x3100:3 tleEpoch (ICD-034): the accepted TLE's epoch, UTC ms since 1970 (JD 2440587.5).
-      if (auto tle = adcs::astro::parseTle(l1, l2)) {
-        const double days = (tle->epochUtc.day - 2440587.5) + tle->epochUtc.fraction;
-        tleEpoch_ms_ = static_cast<std::int64_t>(std::llround(days * 86'400'000.0));
-      }
+      // 0x3100:3 tleEpoch (ICD-034): the accepted TLE's epoch, UTC ms since 1970.
+      if (auto epoch = f::tleEpochUnix_ms(l1, l2)) tleEpoch_ms_ = *epoch;
       return {};
     }
     auto raw = p::odRawFromBytes(e, value);
@@ -216,26 +213,10 @@ class AdcsOdHandler final : public p::OdHandler {
   }
 
   tl::expected<void, p::SdoAbortCode> applyProfile() {
-    // Profiles of the ICD (0x2010 sub 1): 0 S-01, 1 D-01 carry no pointing; 2 N-01 nadir with the desired
-    // attitude q_RO relative to the orbit frame: identity = Nadir; a rotation about orbit Y/Z only = the
-    // off-nadir profile (ADC-6: roll about Z, pitch about Y); anything else is refused.
-    if (profileId_ != 2) {
-      profileApplied_ = profileId_;
-      return {};
-    }
-    f::Quat q = f::normalized(f::Quat{q_RO_[0], q_RO_[1], q_RO_[2], q_RO_[3]});
-    const f::Vec3 phi = f::toRotationVector(q);
-    f::ProfileCommand cmd;
-    if (phi.norm() < 1e-6) {
-      cmd.profile = f::Profile::Nadir;
-    } else {
-      if (std::abs(phi.x()) > 1e-3) return tl::make_unexpected(p::SdoAbortCode::InvalidValue);
-      cmd.profile = f::Profile::OffNadir;
-      cmd.offNadirRoll_rad = phi.z();
-      cmd.offNadirPitch_rad = phi.y();
-    }
-    exec_.requestProfile(cmd);
-    profileApplied_ = 2;
+    const f::ProfileDecision d = f::profileCommandFromIcd(profileId_, q_RO_);  // flight/core decides
+    if (d.refused) return tl::make_unexpected(p::SdoAbortCode::InvalidValue);
+    if (d.command) exec_.requestProfile(*d.command);
+    profileApplied_ = profileId_;
     return {};
   }
 
@@ -387,6 +368,18 @@ TelemetryCounters Executive::telemetryCounters() const {
   t.canErrors = u32(counters_.decodeErrors);
   t.sdoAborts = sdo_ ? sdo_->counters().abortsSent + sdo_->counters().abortsReceived : 0;
   return t;
+}
+
+std::optional<std::int64_t> Executive::readOd(const p::OdEntry& e, std::int64_t now_ns) const {
+  if (e.type == p::OdType::VisibleString || !p::odReadable(e.access)) return std::nullopt;
+  if (e.access == p::OdAccess::Const) return e.minRaw;
+  std::array<std::uint8_t, 8> buf{};
+  od_->uptime_s_ = uptime_s(now_ns);
+  auto n = od_->read(e, buf);
+  if (!n) return std::nullopt;
+  auto raw = p::odRawFromBytes(e, std::span<const std::uint8_t>(buf.data(), *n));
+  if (!raw) return std::nullopt;
+  return *raw;
 }
 
 void Executive::setTime(std::int64_t utc_ns) {

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <spdlog/spdlog.h>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -43,6 +44,13 @@ void writeStats(const std::string& path, const w::Executive& e, const adcs::prot
   const auto bc = bus.counters();
   const auto& fc = e.core().outputs().faults;
   out << "{\n";
+  // Every readable numeric entry of the ADCS object dictionary, named by the one table (issue 15).
+  out << "  \"od\": {";
+  const char* sep = "";
+  for (const auto& entry : adcs::protocol::adcsObjectDictionary()) {
+    if (auto v = e.readOd(entry, monotonicNow_ns())) out << fmt::format("{}\"{}\": {}", std::exchange(sep, ", "), entry.name, *v);
+  }
+  out << "},\n";
   out << fmt::format("  \"wall_time_s\": {:.3f},\n", wall_s);
   out << fmt::format("  \"cycles_stepped\": {},\n", cc.cycles);
   out << fmt::format("  \"cycles_complete\": {},\n", cc.complete);

@@ -33,7 +33,8 @@ void writeVar(std::string& s, const OdEntry& e) {
   line(s, "ObjectType", "0x7");
   line(s, "DataType", "0x" + hex(edsDataType(e.type), 4));
   line(s, "AccessType", toString(e.access));
-  line(s, "DefaultValue", defaultText(e));
+  // A write-only entry has no value to read back: no DefaultValue (optional in CiA 306).
+  if (e.access != OdAccess::WriteOnly) line(s, "DefaultValue", defaultText(e));
   if (e.type != OdType::VisibleString && e.access != OdAccess::Const) {
     line(s, "LowLimit", numberText(e.minRaw));
     line(s, "HighLimit", numberText(e.maxRaw));

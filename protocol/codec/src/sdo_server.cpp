@@ -154,7 +154,9 @@ std::optional<CanFrame> SdoServer::onInitiateUpload(const SdoInitiateUpload& r, 
     if ((typeSize != 0 && n != typeSize) || n > capacityOf(e)) return abort(r.address, SdoAbortCode::GeneralError);
   }
 
-  if (n <= 4) {
+  // Expedited for 1..4 bytes; an empty value (e.g. no TLE yet) goes segmented with size 0 and one empty
+  // last segment, because an expedited response cannot say 0 bytes (n = 0 means 4 in CiA 301).
+  if (n > 0 && n <= 4) {
     SdoInitiateUploadResponse resp{r.address, true, true, static_cast<std::uint32_t>(n), {}};
     std::copy_n(buffer_.begin(), n, resp.data.begin());
     ++counters_.completedUploads;

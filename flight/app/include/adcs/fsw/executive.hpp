@@ -25,6 +25,7 @@
 #include "adcs/fsw/watchdogs.hpp"
 #include "adcs/protocol/can_frame.hpp"
 #include "adcs/protocol/heartbeat_producer.hpp"
+#include "adcs/protocol/object_dictionary.hpp"
 #include "adcs/protocol/sdo_server.hpp"
 #include "adcs/protocol/sync_tracker.hpp"
 
@@ -105,6 +106,9 @@ class Executive {
   std::uint16_t heartbeatPeriod_ms() const { return hb_.period_ms(); }
   void setHeartbeatPeriod_ms(std::uint16_t ms);
   TelemetryCounters telemetryCounters() const;
+  // The raw value of a numeric OD entry as an SDO upload would read it (const: the table's), for the
+  // stats file (fsw.json "od", generated from the table); nullopt for strings, wo entries, read errors.
+  std::optional<std::int64_t> readOd(const protocol::OdEntry& e, std::int64_t now_ns) const;
   std::uint8_t errorRegister() const { return errorRegister_; }
   // OD 0x1003: the EMCY history, newest first (bits 0..15 error code, 16..23 fault code).
   std::size_t errorCount() const { return errorCount_; }
