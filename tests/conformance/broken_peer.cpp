@@ -156,10 +156,12 @@ class FakeFsw final : public Peer {
           {0x0607'0010, "ICD-024"}, {0x0607'0012, "ICD-025"}, {0x0607'0013, "ICD-026"}, {0x0609'0031, "ICD-027"},
           {0x0609'0032, "ICD-028"}, {0x0504'0001, "ICD-029"}, {0x0503'0000, "ICD-030"}, {0x0504'0000, "ICD-031"},
           {0x0800'0022, "ICD-032"}};
-      if (auto it = kByCode.find(a.code); it != kByCode.end() && v(it->second)) {
+      // ICD-023's probes are 0x2010:6 and 0x3100:1; the other wo entry (0x2130:1) is ICD-054's.
+      const bool icd023Probe = a.address == p::SdoAddress{0x2010, 6} || a.address == p::SdoAddress{0x3100, 1};
+      if (auto it = kByCode.find(a.code); it != kByCode.end() && v(it->second) && (a.code != 0x0601'0001 || icd023Probe)) {
         a.code = 0x0800'0000;  // general error instead of the specific code
         r = p::makeSdoResponseFrame(p::NodeId::Adcs, a);
-      } else if (a.code == 0x0609'0030 && v("ICD-019")) {
+      } else if (a.code == 0x0609'0030 && v("ICD-019") && a.address.index == 0x3100) {
         r = p::makeSdoResponseFrame(p::NodeId::Adcs, p::SdoDownloadSegmentResponse{lastSegToggle_});  // "accepted"
       }
     }

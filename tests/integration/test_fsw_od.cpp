@@ -197,7 +197,9 @@ TEST(FswObjectDictionary, ErrorHistoryAndConsumerHeartbeat) {
       if (f.id == p::emcyCobId(p::NodeId::Adcs)) emcy.push_back(static_cast<std::uint16_t>(f.data[0] | (f.data[1] << 8)));
     }
     n.out.clear();
-    if (c == 10) EXPECT_TRUE(emcy.empty());  // 1000 ms of bus time not yet exceeded
+    if (c == 10) {
+      EXPECT_TRUE(emcy.empty());  // 1000 ms of bus time not yet exceeded
+    }
   }
   ASSERT_EQ(emcy, (std::vector<std::uint16_t>{0x8130}));
   EXPECT_EQ(le(n.sdo({0x1003, 0}).data), 1);

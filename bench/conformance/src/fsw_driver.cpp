@@ -202,6 +202,8 @@ void FswDriver::sdoSuite() {
   // ICD-054: every object of the ADCS EDS (= the object-dictionary table it is generated from, checked
   // equal by test_protocol_eds_current) answers an upload with its declared size; wo ones abort.
   for (const auto& e : p::adcsObjectDictionary()) {
+    // 0x2010:6 and 0x3100:1 (wo) are ICD-023's probes: their abort code is judged there.
+    if (p::SdoAddress{e.index, e.subindex} == p::SdoAddress{0x2010, 6} || p::SdoAddress{e.index, e.subindex} == p::od::kTleUpload) continue;
     const std::string what = fmt::format("upload 0x{:04X}:{} {} ({})", e.index, e.subindex, e.name, p::toString(e.type));
     auto& pr = sdo_.upload("ICD-054", what, SdoAddress{e.index, e.subindex});
     if (e.access == p::OdAccess::WriteOnly) {
