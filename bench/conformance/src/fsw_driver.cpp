@@ -199,26 +199,6 @@ void FswDriver::sdoSuite() {
   }
   sdo_.download("ICD-019", "TLE whose lines name different satellites", p::od::kTleUpload, std::vector<std::uint8_t>(otherSat.begin(), otherSat.end())).expectAbort = kInvalid;
   sdo_.upload("ICD-019", "0x3100:2 still the accepted TLE after the rejected ones", p::od::kTleActive).expectData = goodBytes;
-  // ICD-054: every object of the ADCS EDS (= the object-dictionary table it is generated from, checked
-  // equal by test_protocol_eds_current) answers an upload with its declared size; wo ones abort.
-  for (const auto& e : p::adcsObjectDictionary()) {
-    // 0x2010:6 and 0x3100:1 (wo) are ICD-023's probes: their abort code is judged there.
-    if (p::SdoAddress{e.index, e.subindex} == p::SdoAddress{0x2010, 6} || p::SdoAddress{e.index, e.subindex} == p::od::kTleUpload) continue;
-    const std::string what = fmt::format("upload 0x{:04X}:{} {} ({})", e.index, e.subindex, e.name, p::toString(e.type));
-    auto& pr = sdo_.upload("ICD-054", what, SdoAddress{e.index, e.subindex});
-    if (e.access == p::OdAccess::WriteOnly) {
-      pr.expectAbort = kWo;
-    } else if (e.type == p::OdType::VisibleString) {
-      pr.expectSize = std::pair<std::size_t, std::size_t>{0, e.maxSize};
-    } else {
-      pr.expectSize = std::pair{p::odTypeSize(e.type), p::odTypeSize(e.type)};
-    }
-  }
-  // ICD-056: 0x1016 consumer heartbeat time of the GNSS node = 3000 ms after boot-up (ICD-035 judges the
-  // EMCY it gives); a second entry for the same node is refused.
-  sdo_.upload("ICD-056", "upload 0x1016:4 = node 0x14, 3000 ms", SdoAddress{0x1016, 4}).expectData = bytes({0xB8, 0x0B, 0x14, 0x00});
-  sdo_.download("ICD-056", "download 0x1016:1 = node 0x14, 3000 ms (GNSS already in sub 4)", SdoAddress{0x1016, 1}, bytes({0xB8, 0x0B, 0x14, 0x00})).expectAbort = 0x0604'0043;
-  sdo_.upload("ICD-056", "upload 0x1016:1 still node 0x11, 3000 ms", SdoAddress{0x1016, 1}).expectData = bytes({0xB8, 0x0B, 0x11, 0x00});
   // Abort codes of the object dictionary.
   sdo_.upload("ICD-020", "upload 0x5000:0 (no such object)", SdoAddress{0x5000, 0}).expectAbort = kNoObject;
   sdo_.download("ICD-020", "download 0x5000:0 (no such object)", SdoAddress{0x5000, 0}, bytes({1})).expectAbort = kNoObject;
@@ -283,6 +263,29 @@ void FswDriver::sdoSuite() {
       trace_.probes.push_back(pr);
     }
   }
+  // Last, so that a late answer in a slow guest cannot shift the abort probes above.
+  // ICD-054: every object of the ADCS EDS (= the object-dictionary table it is generated from, checked
+  // equal by test_protocol_eds_current) answers an upload with its declared size; wo ones abort.
+  for (const auto& e : p::adcsObjectDictionary()) {
+    // 0x2010:6 and 0x3100:1 (wo) are ICD-023's probes: their abort code is judged there.
+    if (p::SdoAddress{e.index, e.subindex} == p::SdoAddress{0x2010, 6} || p::SdoAddress{e.index, e.subindex} == p::od::kTleUpload) continue;
+    const std::string what = fmt::format("upload 0x{:04X}:{} {} ({})", e.index, e.subindex, e.name, p::toString(e.type));
+    // Segmented strings get 3 s: 20 round trips are slow in the emulated guest, and a late answer would
+    // be taken for the next probe's.
+    auto& pr = sdo_.upload("ICD-054", what, SdoAddress{e.index, e.subindex}, e.type == p::OdType::VisibleString ? 3'000'000'000 : 1'500'000'000);
+    if (e.access == p::OdAccess::WriteOnly) {
+      pr.expectAbort = kWo;
+    } else if (e.type == p::OdType::VisibleString) {
+      pr.expectSize = std::pair<std::size_t, std::size_t>{0, e.maxSize};
+    } else {
+      pr.expectSize = std::pair{p::odTypeSize(e.type), p::odTypeSize(e.type)};
+    }
+  }
+  // ICD-056: 0x1016 consumer heartbeat time of the GNSS node = 3000 ms after boot-up (ICD-035 judges the
+  // EMCY it gives); a second entry for the same node is refused.
+  sdo_.upload("ICD-056", "upload 0x1016:4 = node 0x14, 3000 ms", SdoAddress{0x1016, 4}).expectData = bytes({0xB8, 0x0B, 0x14, 0x00});
+  sdo_.download("ICD-056", "download 0x1016:1 = node 0x14, 3000 ms (GNSS already in sub 4)", SdoAddress{0x1016, 1}, bytes({0xB8, 0x0B, 0x14, 0x00})).expectAbort = 0x0604'0043;
+  sdo_.upload("ICD-056", "upload 0x1016:1 still node 0x11, 3000 ms", SdoAddress{0x1016, 1}).expectData = bytes({0xB8, 0x0B, 0x11, 0x00});
 }
 
 void FswDriver::badFrames() {
