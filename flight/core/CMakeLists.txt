@@ -19,6 +19,7 @@ set(ADCS_FLIGHT_CORE_SOURCES
   src/mekf.cpp
   src/mode_manager.cpp
   src/mode_stage.cpp
+  src/obc_commands.cpp
   src/parameter_table.cpp
   src/residual_dipole.cpp
   src/sensor_processing.cpp

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <spdlog/spdlog.h>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -56,6 +57,12 @@ void writeStats(const std::string& path, const w::Executive& e, const adcs::prot
   const auto& fc = e.core().outputs().faults;
   // nlohmann-json as in the bench (adcs/bench/json_writer.hpp): members in this order.
   nlohmann::ordered_json j;
+  // Every readable numeric entry of the ADCS object dictionary, named by the one table (issue 15).
+  nlohmann::ordered_json od = nlohmann::ordered_json::object();
+  for (const auto& entry : adcs::protocol::adcsObjectDictionary()) {
+    if (auto v = e.readOd(entry, d::monotonicNow_ns())) od[std::string(entry.name)] = *v;
+  }
+  j["od"] = std::move(od);
   j["wall_time_s"] = std::round(wall_s * 1e3) / 1e3;  // ms, as printed before
   j["cycles_stepped"] = cc.cycles;
   j["cycles_complete"] = cc.complete;
@@ -157,7 +164,7 @@ int main(int argc, char** argv) {
   CLI::Option* oLsLoss = app.add_option("--lockstep-sync-loss", flags.lockstepSyncLoss_s,
                                         "lock-step: relaxed SYNC watchdog [s wall]")->capture_default_str();
   CLI::Option* oHeartbeat = app.add_option("--heartbeat-timeout", flags.heartbeatTimeout_s,
-                                           "sensor-node heartbeat consumer time [s bus]")->capture_default_str();
+                                           "override of every OD 0x1016 consumer heartbeat time [s bus] (bus.heartbeat_timeout_s)")->capture_default_str();
   app.add_option("--spin-us", spin_us, "lock-step: poll this long without sleeping before blocking [us]")
       ->capture_default_str();
   app.add_option("--log-level", logLevel, "trace, debug, info, warn, error")->capture_default_str();
