@@ -57,6 +57,7 @@ struct Accumulator {
   std::size_t n = 0;
   Vec3 sumAbs{};
   double sumAngle = 0.0;
+  double maxAngle = 0.0;
   std::vector<double> pooled;
   void add(const Vec3& e_rad) {
     ++n;
@@ -65,8 +66,11 @@ struct Accumulator {
       sumAbs[i] += a;
       pooled.push_back(a);
     }
-    sumAngle += norm(e_rad) * kRadToDeg;
+    const double angle = norm(e_rad) * kRadToDeg;
+    sumAngle += angle;
+    maxAngle = std::max(maxAngle, angle);
   }
+  double maxAxis() const { return pooled.empty() ? 0.0 : *std::max_element(pooled.begin(), pooled.end()); }
   Vec3 axisMean() const {
     if (n == 0) return {0, 0, 0};
     const double d = static_cast<double>(n);
@@ -92,10 +96,47 @@ struct SideAccumulators {
     s.akeMean_deg = ake.mean();
     s.akeP95_deg = percentile(ake.pooled, 0.95);
     s.akeAxisMean_deg = ake.axisMean();
+    s.apeMax_deg = ape.maxAxis();
+    s.akeMax_deg = ake.maxAxis();
+    s.akeAngleMax_deg = ake.maxAngle;
     return s;
   }
 };
+
+// Performance error of a truth sample against the profile.
+Vec3 performanceError(const MetricsInput& in, const TruthSample& s) {
+  const Quat qRef = referenceAttitude(in.frame, s.r_I_km, s.v_I_km_s);
+  return rotationVector(quatMultiply(s.q_BI, quatConjugate(qRef)));
+}
+
+// APE and AKE of the truth samples in [start, end], split sunlit / eclipse.
+void accumulateWindow(const MetricsInput& in, double start_s, double end_s, SideAccumulators& sun, SideAccumulators& ecl) {
+  std::size_t estIdx = 0;
+  for (const auto& s : in.truth) {
+    if (s.t_s < start_s || s.t_s > end_s) continue;
+    SideAccumulators& side = s.sunFraction >= 0.5 ? sun : ecl;
+    side.ape.add(performanceError(in, s));
+    // Latest estimate at or before this truth time (the estimate of the cycle that sampled it).
+    while (estIdx + 1 < in.estimates.size() && in.estimates[estIdx + 1].t_s <= s.t_s + 1e-9) ++estIdx;
+    if (!in.estimates.empty()) {
+      const auto& e = in.estimates[estIdx];
+      if (e.t_s <= s.t_s + 1e-9 && s.t_s - e.t_s <= in.estimateMaxAge_s) {
+        side.ake.add(rotationVector(quatMultiply(s.q_BI, quatConjugate(e.q_BI_est))));
+      }
+    }
+  }
+}
 }  // namespace
+
+double orbitPeriod_s(const Vec3& r_I_km, const Vec3& v_I_kmps) {
+  constexpr double kMuEarth_km3ps2 = 398600.4418;  // WGS-84 / EGM-96 GM
+  const double r = norm(r_I_km);
+  if (!(r > 0.0)) return 0.0;
+  const double inverseA = 2.0 / r - (v_I_kmps[0] * v_I_kmps[0] + v_I_kmps[1] * v_I_kmps[1] + v_I_kmps[2] * v_I_kmps[2]) / kMuEarth_km3ps2;
+  if (!(inverseA > 0.0)) return 0.0;
+  const double a = 1.0 / inverseA;
+  return 2.0 * std::numbers::pi * std::sqrt(a * a * a / kMuEarth_km3ps2);
+}
 
 Quat quatMultiply(const Quat& a, const Quat& b) {
   return {a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3],
@@ -161,29 +202,15 @@ Metrics computeMetrics(const MetricsInput& in) {
     }
   }
 
+  std::optional<double> lastOutside;
+  const double bound = in.settleBound_deg / kRadToDeg;
+  for (const auto& s : in.truth) {
+    const Vec3 ep = performanceError(in, s);
+    if (std::abs(ep[0]) > bound || std::abs(ep[1]) > bound || std::abs(ep[2]) > bound) lastOutside = s.t_s;
+  }
   SideAccumulators sun;
   SideAccumulators ecl;
-  std::size_t estIdx = 0;
-  std::optional<double> lastOutside;
-  bool anyInWindow = false;
-  for (const auto& s : in.truth) {
-    const Quat qRef = referenceAttitude(in.frame, s.r_I_km, s.v_I_km_s);
-    const Vec3 ep = rotationVector(quatMultiply(s.q_BI, quatConjugate(qRef)));
-    const double bound = in.settleBound_deg / kRadToDeg;
-    if (std::abs(ep[0]) > bound || std::abs(ep[1]) > bound || std::abs(ep[2]) > bound) lastOutside = s.t_s;
-    if (s.t_s < in.windowStart_s || s.t_s > in.windowEnd_s) continue;
-    anyInWindow = true;
-    SideAccumulators& side = s.sunFraction >= 0.5 ? sun : ecl;
-    side.ape.add(ep);
-    // Latest estimate at or before this truth time (the estimate of the cycle that sampled it).
-    while (estIdx + 1 < in.estimates.size() && in.estimates[estIdx + 1].t_s <= s.t_s + 1e-9) ++estIdx;
-    if (!in.estimates.empty()) {
-      const auto& e = in.estimates[estIdx];
-      if (e.t_s <= s.t_s + 1e-9 && s.t_s - e.t_s <= in.estimateMaxAge_s) {
-        side.ake.add(rotationVector(quatMultiply(s.q_BI, quatConjugate(e.q_BI_est))));
-      }
-    }
-  }
+  accumulateWindow(in, in.windowStart_s, in.windowEnd_s, sun, ecl);
   if (!in.truth.empty()) {
     if (!lastOutside) {
       m.settle_s = in.truth.front().t_s;
@@ -197,9 +224,24 @@ Metrics computeMetrics(const MetricsInput& in) {
       }
     }
   }
-  (void)anyInWindow;
   m.sunlit = sun.finish();
   m.eclipse = ecl.finish();
+
+  // Whole-run window (issue 14 item 5): the first Nominal entry + one orbit to the last truth sample.
+  m.orbitPeriod_s = in.orbitPeriod_s > 0.0 ? in.orbitPeriod_s
+                    : in.truth.empty()     ? 0.0
+                                           : orbitPeriod_s(in.truth.front().r_I_km, in.truth.front().v_I_km_s);
+  if (m.nominalEntry_s && m.orbitPeriod_s > 0.0 && !in.truth.empty() && *m.nominalEntry_s + m.orbitPeriod_s < in.truth.back().t_s) {
+    PointingWindow& w = m.afterNominalOrbit;
+    w.defined = true;
+    w.start_s = *m.nominalEntry_s + m.orbitPeriod_s;
+    w.end_s = in.truth.back().t_s;
+    SideAccumulators wSun;
+    SideAccumulators wEcl;
+    accumulateWindow(in, w.start_s, w.end_s, wSun, wEcl);
+    w.sunlit = wSun.finish();
+    w.eclipse = wEcl.finish();
+  }
   return m;
 }
 

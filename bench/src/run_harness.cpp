@@ -453,6 +453,17 @@ int runScenario(const RunOptions& o) {
                  opt(m.detumbleEnd_s).c_str(), opt(m.nominalEntry_s).c_str(), deg(m.sunlit.samples, m.sunlit.apeMean_deg).c_str(),
                  deg(m.eclipse.samples, m.eclipse.apeMean_deg).c_str(), deg(m.sunlit.akeSamples, m.sunlit.akeMean_deg).c_str(),
                  deg(m.eclipse.akeSamples, m.eclipse.akeMean_deg).c_str());
+    const PointingWindow& w = m.afterNominalOrbit;
+    if (w.defined) {
+      const auto stat = [&deg](const PointingStats& s) {
+        return fmt::format("mean {} p95 {} max {}", deg(s.samples, s.apeMean_deg), deg(s.samples, s.apeP95_deg), deg(s.samples, s.apeMax_deg));
+      };
+      std::fprintf(stderr, "adcs-bench: from Nominal + 1 orbit (%.1f s) to the end: APE sunlit %s; eclipse %s; AKE angle max %s\n",
+                   w.start_s, stat(w.sunlit).c_str(), stat(w.eclipse).c_str(),
+                   deg(w.sunlit.akeSamples + w.eclipse.akeSamples, std::max(w.sunlit.akeAngleMax_deg, w.eclipse.akeAngleMax_deg)).c_str());
+    } else {
+      std::fprintf(stderr, "adcs-bench: from Nominal + 1 orbit to the end: n/a (Nominal not entered an orbit before the end)\n");
+    }
     std::fprintf(stderr, "adcs-bench: run directory %s, metrics %s\n", dir.c_str(), (dir / "metrics.json").c_str());
   }
   if (interrupted) return 130;

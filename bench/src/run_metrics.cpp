@@ -29,12 +29,15 @@ void writePointing(JsonWriter& j, std::string_view key, const PointingStats& s, 
   j.value("ape_mean_deg", s.samples ? std::optional<double>(s.apeMean_deg) : std::nullopt);
   j.value("ape_p95_deg", s.samples ? std::optional<double>(s.apeP95_deg) : std::nullopt);
   j.value("ape_angle_mean_deg", s.samples ? std::optional<double>(s.apeAngleMean_deg) : std::nullopt);
+  j.value("ape_max_deg", s.samples ? std::optional<double>(s.apeMax_deg) : std::nullopt);
   j.beginObject("ape_axis_mean_deg");
   j.value("x", s.apeAxisMean_deg[0]).value("y", s.apeAxisMean_deg[1]).value("z", s.apeAxisMean_deg[2]);
   j.endObject();
   j.value("ake_samples", static_cast<std::uint64_t>(s.akeSamples));
   j.value("ake_mean_deg", s.akeSamples ? std::optional<double>(s.akeMean_deg) : std::nullopt);
   j.value("ake_p95_deg", s.akeSamples ? std::optional<double>(s.akeP95_deg) : std::nullopt);
+  j.value("ake_max_deg", s.akeSamples ? std::optional<double>(s.akeMax_deg) : std::nullopt);
+  j.value("ake_angle_max_deg", s.akeSamples ? std::optional<double>(s.akeAngleMax_deg) : std::nullopt);
   j.beginObject("ake_axis_mean_deg");
   j.value("x", s.akeAxisMean_deg[0]).value("y", s.akeAxisMean_deg[1]).value("z", s.akeAxisMean_deg[2]);
   j.endObject();
@@ -99,6 +102,17 @@ tl::expected<RunMetricsResult, std::string> computeRunMetrics(const std::string&
   writePointing(j, "eclipse", r.metrics.eclipse, w0, r.metrics.windowEnd_s);
   j.value("orbit_frame", daemon::toString(tables.flight.orbitFrame));
   j.value("definition", "per-axis |rotation-vector| of q_true*conj(q_ref); ape_mean = mean of axis means (JNANAM table (e))");
+  j.endObject();
+  // Issue 14 item 5: the whole run after the capture, judged like the scenario's own window.
+  const PointingWindow& whole = r.metrics.afterNominalOrbit;
+  j.beginObject("pointing_after_nominal_orbit");
+  j.value("definition", "from the first Nominal entry + one orbit period to the end of the run; same statistics as pointing");
+  j.value("orbit_period_s", r.metrics.orbitPeriod_s);
+  j.value("defined", whole.defined);
+  if (whole.defined) {
+    writePointing(j, "sunlit", whole.sunlit, whole.start_s, whole.end_s);
+    writePointing(j, "eclipse", whole.eclipse, whole.start_s, whole.end_s);
+  }
   j.endObject();
   j.beginObject("bus");
   j.value("frames", bus->frames);

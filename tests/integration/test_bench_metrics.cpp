@@ -113,3 +113,57 @@ TEST(BenchMetrics, NoDetumbleEndWhenTheLastSampleIsStillFast) {
   in.truth.push_back(s);
   EXPECT_FALSE(computeMetrics(in).detumbleEnd_s.has_value());
 }
+
+TEST(BenchMetrics, OrbitPeriodFromVisViva) {
+  // Circular orbit of radius 7000 km: v = sqrt(mu / r), T = 2 pi sqrt(r^3 / mu) = 5828.5 s.
+  const double mu = 398600.4418;
+  const double r = 7000.0;
+  EXPECT_NEAR(orbitPeriod_s({r, 0, 0}, {0, std::sqrt(mu / r), 0}), 2 * std::numbers::pi * std::sqrt(r * r * r / mu), 1e-6);
+  EXPECT_EQ(orbitPeriod_s({r, 0, 0}, {0, 20.0, 0}), 0.0);  // hyperbolic: no period
+  EXPECT_EQ(orbitPeriod_s({0, 0, 0}, {0, 7.5, 0}), 0.0);
+}
+
+TEST(BenchMetrics, WholeRunWindowStartsOneOrbitAfterNominalEntry) {
+  // 100 s "orbit": Nominal at 30 s, so the window is [130, 299]. Before 130 s the error is 20 deg about
+  // X, after it 2 deg about Y (sunlit) / 4 deg about Z (eclipse, t >= 250); the estimate is 1 deg off
+  // about X until 200 s and 6 deg off about X after.
+  MetricsInput in;
+  in.orbitPeriod_s = 100.0;
+  const Vec3 r{7000, 0, 0};
+  const Vec3 v{0, 7.5, 0};
+  const Quat q_OI = referenceAttitude(OrbitFrame::Jnanam, r, v);
+  for (int i = 0; i < 300; ++i) {
+    TruthSample s;
+    s.t_s = i;
+    s.r_I_km = r;
+    s.v_I_km_s = v;
+    s.sunFraction = i < 250 ? 1.0 : 0.0;
+    const Quat err = i < 130 ? axisAngle({1, 0, 0}, 20 * kDeg) : (i < 250 ? axisAngle({0, 1, 0}, 2 * kDeg) : axisAngle({0, 0, 1}, 4 * kDeg));
+    s.q_BI = quatMultiply(err, q_OI);
+    in.truth.push_back(s);
+    const double ake = i < 200 ? 1.0 : 6.0;
+    in.estimates.push_back({s.t_s, quatMultiply(quatConjugate(axisAngle({1, 0, 0}, ake * kDeg)), s.q_BI)});
+  }
+  in.modes = {{30.0, 2}};
+  in.nominalModeCode = 2;
+  const Metrics m = computeMetrics(in);
+  ASSERT_TRUE(m.afterNominalOrbit.defined);
+  EXPECT_DOUBLE_EQ(m.afterNominalOrbit.start_s, 130.0);
+  EXPECT_DOUBLE_EQ(m.afterNominalOrbit.end_s, 299.0);
+  EXPECT_EQ(m.afterNominalOrbit.sunlit.samples, 120u);  // 130..249
+  EXPECT_EQ(m.afterNominalOrbit.eclipse.samples, 50u);  // 250..299
+  EXPECT_NEAR(m.afterNominalOrbit.sunlit.apeMean_deg, 2.0 / 3.0, 1e-9);
+  EXPECT_NEAR(m.afterNominalOrbit.sunlit.apeMax_deg, 2.0, 1e-9);
+  EXPECT_NEAR(m.afterNominalOrbit.eclipse.apeMax_deg, 4.0, 1e-9);
+  EXPECT_NEAR(m.afterNominalOrbit.sunlit.akeAngleMax_deg, 6.0, 1e-9);
+  EXPECT_NEAR(m.afterNominalOrbit.sunlit.akeMax_deg, 6.0, 1e-9);
+  // The scenario window (the whole run here) still sees the 20 deg capture.
+  EXPECT_NEAR(m.sunlit.apeMax_deg, 20.0, 1e-9);
+  EXPECT_NEAR(m.orbitPeriod_s, 100.0, 0.0);
+
+  // Nominal less than an orbit before the end: no window.
+  in.modes = {{250.0, 2}};
+  EXPECT_FALSE(computeMetrics(in).afterNominalOrbit.defined);
+  in.modes.clear();
+  EXPECT_FALSE(computeMetrics(in).afterNominalOrbit.defined);
+}

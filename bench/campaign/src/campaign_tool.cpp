@@ -34,12 +34,14 @@ std::function<int()> addCampaignCommand(CLI::App& app, CLI::App*& sub) {
   sub->add_option("--duration", *duration, "shorten every run to this sim time [s] (written into the per-run scenarios)");
   sub->add_option("--require", *require,
                   "comma-separated metrics a passing run must have (detumble_end_s, nominal_entry_s, ape_sunlit_deg, "
-                  "ape_eclipse_deg, ake_sunlit_deg, ake_eclipse_deg); default none");
+                  "ape_eclipse_deg, ake_sunlit_deg, ake_eclipse_deg, the *_run_* ones of campaign.json); default none");
   sub->add_option("--keep", *keep, "keep truth.csv and bus.log of: all, failed (default) or none of the runs")->capture_default_str();
   sub->add_option("--clock", o->pool.clock, "pacing of the runs: lockstep (reproducible), scaled:K or realtime")->capture_default_str();
   sub->add_option("--plantd", o->pool.plantdPath, "adcs-plantd executable (default: next to adcs-bench)");
   sub->add_option("--fsw", o->pool.fswPath, "adcs-fsw executable (default: next to adcs-bench)");
   sub->add_option("--bench", o->pool.benchExe, "adcs-bench executable for the runs (default: this one)");
+  sub->add_option("--port-base", o->pool.firstPort, "first UDP port of the runs' blocks (each run takes 16 ports)")->capture_default_str();
+  sub->add_option("--port-blocks", o->pool.blocks, "number of 16-port blocks from --port-base the runs may use")->capture_default_str();
   sub->add_flag("--quiet", o->quiet, "no progress bar and no summary (campaign.json is still written)");
   return [o, keep, require, duration]() {
     if (*duration != 0.0) o->duration_s = *duration;
@@ -62,6 +64,10 @@ std::function<int()> addCampaignCommand(CLI::App& app, CLI::App*& sub) {
       } else if (c != ' ') {
         cur += c;
       }
+    }
+    if (o->pool.blocks < 1 || o->pool.firstPort + 16 * o->pool.blocks > 65536) {
+      std::fprintf(stderr, "adcs-bench campaign: --port-base + 16 x --port-blocks must stay within 65535\n");
+      return 2;
     }
     if (o->pool.jobs < 1) {
       std::fprintf(stderr, "adcs-bench campaign: --jobs must be >= 1\n");

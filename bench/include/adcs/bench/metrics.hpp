@@ -63,6 +63,18 @@ struct PointingStats {
   double akeP95_deg = 0.0;
   Vec3 akeAxisMean_deg{};
   std::size_t akeSamples = 0;
+  double apeMax_deg = 0.0;       // largest per-axis |e_p,i| of the window
+  double akeMax_deg = 0.0;       // largest per-axis |e_k,i|
+  double akeAngleMax_deg = 0.0;  // largest total knowledge-error angle (issue 14's "never above 5 deg")
+};
+
+// The issue-14 whole-run window: from the first Nominal entry + one orbit to the end of the run.
+struct PointingWindow {
+  bool defined = false;  // false when Nominal was never entered, or entered less than an orbit before the end
+  double start_s = 0.0;
+  double end_s = 0.0;
+  PointingStats sunlit;
+  PointingStats eclipse;
 };
 
 struct MetricsInput {
@@ -76,6 +88,8 @@ struct MetricsInput {
   double windowStart_s = 0.0;
   double windowEnd_s = 1e300;
   double settleBound_deg = 10.0;           // Pegasus: within +-10 deg (thesis)
+  // Orbit period for the whole-run window; 0: from the first truth sample (vis-viva, Earth's mu).
+  double orbitPeriod_s = 0.0;
 };
 
 struct Metrics {
@@ -86,7 +100,13 @@ struct Metrics {
   double windowEnd_s = 0.0;
   PointingStats sunlit;
   PointingStats eclipse;
+  double orbitPeriod_s = 0.0;      // the one the whole-run window used
+  PointingWindow afterNominalOrbit;  // Nominal entry + 1 orbit .. end (issue 14 item 5)
 };
+
+// Keplerian period [s] of the osculating orbit at r [km], v [km/s] (vis-viva with Earth's mu); 0 for a
+// non-elliptic state.
+double orbitPeriod_s(const Vec3& r_I_km, const Vec3& v_I_kmps);
 
 Metrics computeMetrics(const MetricsInput& in);
 

@@ -16,13 +16,22 @@ struct MetricName {
   const char* name;
   const char* path;
 };
-inline constexpr std::array<MetricName, 6> kCampaignMetrics{{
+// The *_run_* ones are metrics.json's "pointing_after_nominal_orbit" window (Nominal entry + 1 orbit to the
+// end; issue 14 item 5); ake_*_run_max_deg is the largest total knowledge-error angle there.
+inline constexpr std::array<MetricName, 13> kCampaignMetrics{{
     {"detumble_end_s", "detumble_end_s"},
     {"nominal_entry_s", "nominal_entry_s"},
     {"ape_sunlit_deg", "pointing.sunlit.ape_mean_deg"},
     {"ape_eclipse_deg", "pointing.eclipse.ape_mean_deg"},
     {"ake_sunlit_deg", "pointing.sunlit.ake_mean_deg"},
     {"ake_eclipse_deg", "pointing.eclipse.ake_mean_deg"},
+    {"ape_sunlit_run_deg", "pointing_after_nominal_orbit.sunlit.ape_mean_deg"},
+    {"ape_eclipse_run_deg", "pointing_after_nominal_orbit.eclipse.ape_mean_deg"},
+    {"ape_sunlit_run_p95_deg", "pointing_after_nominal_orbit.sunlit.ape_p95_deg"},
+    {"ape_eclipse_run_p95_deg", "pointing_after_nominal_orbit.eclipse.ape_p95_deg"},
+    {"ake_sunlit_run_max_deg", "pointing_after_nominal_orbit.sunlit.ake_angle_max_deg"},
+    {"ake_eclipse_run_max_deg", "pointing_after_nominal_orbit.eclipse.ake_angle_max_deg"},
+    {"within_10deg_s", "pointing_within_10deg_s"},
 }};
 
 struct RunMetricValues {
