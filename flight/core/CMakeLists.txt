@@ -15,6 +15,7 @@ set(ADCS_FLIGHT_CORE_SOURCES
   src/parameter_table.cpp
   src/residual_dipole.cpp
   src/sensor_processing.cpp
+  src/sun_gate.cpp
   src/wahba.cpp
 )
 add_library(adcs_flight_core STATIC ${ADCS_FLIGHT_CORE_SOURCES})

@@ -1,7 +1,7 @@
 # tests/flight: GoogleTest suites of flight/core (test_flight_*) and its benchmark (bench_flight).
 # Each suite is listed explicitly; the guard keeps configure working while files land.
 set(ADCS_FLIGHT_TESTS attitude parameters modes sensors detumbling allocation control wahba mekf guidance core
-    closed_loop no_alloc residual_dipole gyro_thermal magnetic_lqr)
+    closed_loop no_alloc residual_dipole gyro_thermal magnetic_lqr sun_gate)
 foreach(name IN LISTS ADCS_FLIGHT_TESTS)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_flight_${name}.cpp)
     add_executable(test_flight_${name} test_flight_${name}.cpp)

@@ -63,6 +63,8 @@ void writeStats(const std::string& path, const w::Executive& e, const adcs::prot
   out << fmt::format("  \"estimator_resets\": {},\n", fc.estimatorResets);
   out << fmt::format("  \"mag_gated\": {},\n", fc.magGated);
   out << fmt::format("  \"sun_gated\": {},\n", fc.sunGated);
+  out << fmt::format("  \"sun_fov_edge_skips\": {},\n", fc.sunFovEdgeSkips);
+  out << fmt::format("  \"sun_wahba_skips\": {},\n", fc.sunWahbaSkips);
   out << fmt::format("  \"dipole_saturated_cycles\": {},\n", fc.dipoleSaturatedCycles);
   // The magnetic LQR (docs/flight.md "Magnetic LQR"): Nominal cycles without a gain table or above its
   // rate limit (both on rate damping), tables computed, sweeps abandoned for want of a prediction.

@@ -15,6 +15,7 @@
 #include "adcs/flight/mekf.hpp"
 #include "adcs/flight/mode_manager.hpp"
 #include "adcs/flight/residual_dipole.hpp"
+#include "adcs/flight/sun_gate.hpp"
 #include "adcs/flight/sensor_processing.hpp"
 #include "adcs/flight/wahba.hpp"
 
@@ -113,7 +114,10 @@ void FlightCoreImpl::runEstimator(const ProcessedSensors& s, const EphemerisStat
     haveLastGyro_ = true;
     bias_.addGyro(s.omega_B_radps, dt);
     const double spacing = 2.0;  // s between solutions: Wahba noise / spacing sets the bias error
-    if (refsOk && sunForEstimator && eph.sunValid && bias_.wantsSolution(spacing)) {
+    // No Wahba sample from a sun vector with a lit face missing (sun_gate.hpp: the FOV cut biases it).
+    const bool sunFit = sunFitForWahba(s.sun.intensity, e.wahbaSunMinIntensity);
+    if (!sunFit && sunForEstimator) ++out_.faults.sunWahbaSkips;
+    if (refsOk && sunForEstimator && eph.sunValid && sunFit && bias_.wantsSolution(spacing)) {
       const WahbaResult w = solveWahba(s.magField_B_T, eph.magField_I_T, 1.0, s.sun.sun_B, eph.sun_I, 1.0);
       if (w.ok) bias_.addSolution(w.q_BI);
     }
@@ -170,7 +174,13 @@ void FlightCoreImpl::runEstimator(const ProcessedSensors& s, const EphemerisStat
       magRejected = true;
     }
   }
-  if (sunForEstimator && eph.sunValid) {
+  // No model-based sun update while a face is near its FOV edge (sun_gate.hpp): not a rejection.
+  const bool sunAtEdge = sunForEstimator && eph.sunValid && e.albedoEnabled && eph.orbitValid &&
+                         sunNearFovEdge(rotate(mekf_.attitude(), eph.sun_I), e.cssFovHalfAngle_rad,
+                                        fovEdgeMargin_rad(e.sunFovEdgeMargin_rad,
+                                                          std::sqrt(std::max(0.0, mekf_.covariance().diagonal().head<3>().maxCoeff()))));
+  if (sunAtEdge) ++out_.faults.sunFovEdgeSkips;
+  if (sunForEstimator && eph.sunValid && !sunAtEdge) {
     double sigma = pegasus ? std::sqrt(e.pegasusKSigma) * e.pegasusSigmaS : e.sunSigma_rad;
     if (!pegasus && eph.shadow == astro::ShadowState::Penumbra) sigma *= std::sqrt(e.penumbraSunRScale);
     UpdateResult r;

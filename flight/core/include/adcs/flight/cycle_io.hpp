@@ -144,6 +144,8 @@ struct FaultCounters {
   std::uint32_t nanDetected{0};     // NaN/inf caught in inputs or outputs
   std::uint32_t magGated{0};        // MEKF innovation-gate rejections
   std::uint32_t sunGated{0};
+  std::uint32_t sunFovEdgeSkips{0};  // sun updates skipped: a face near its FOV edge (sun_gate.hpp)
+  std::uint32_t sunWahbaSkips{0};    // sun samples not given to Wahba: a lit face missing (sun_gate.hpp)
   std::uint32_t estimatorResets{0};  // resets to Wahba on divergence
   std::uint32_t estimatorInflations{0};  // attitude covariance inflated after repeated gating
   std::uint32_t ephemerisErrors{0};

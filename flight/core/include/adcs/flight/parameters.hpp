@@ -128,6 +128,11 @@ struct EstimatorParameters {
   // The model-based sun update (albedoEnabled) applies the same cut, so a dark face carries no
   // false cosine into the predicted sun vector (docs/flight.md "Sun measurement model").
   double cssFovHalfAngle_rad{60.0 * 3.14159265358979323846 / 180.0};
+  // Sun gates at the field-of-view edge (sun_gate.hpp, issue 14 item 4). No model-based sun update while
+  // a face is within this margin (+ 3 sigma of the attitude) of its edge; 0 disables.
+  double sunFovEdgeMargin_rad{0.1};
+  // Wahba takes a sun sample only at |u| / I_s >= this (a lit face missing lowers it); 0 disables.
+  double wahbaSunMinIntensity{0.97};
   GyroThermalParameters thermal{};  // learned zero-rate-offset temperature coefficient (gyro_thermal.hpp)
   int wahbaSamples{5};                   // n of eq. 20-23
   double pegasusKSigma{5.0e3};           // table 4.7
