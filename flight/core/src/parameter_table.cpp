@@ -115,8 +115,8 @@ const std::array kTable = {
     ADCS_REAL(0x051B, "estimator.thermalMinSpan", "K", 0.1, 100.0, estimator.thermal.minSpan_K),
     ADCS_REAL(0x051C, "estimator.rejectInflateSigma", "rad", 0.0, 3.2, estimator.rejectInflateSigma_rad),
     ADCS_INT(0x051D, "estimator.sunRejectResetCount", 1.0, 100000.0, estimator.sunRejectResetCount),
-    ADCS_REAL(0x051E, "estimator.sunFovEdgeMargin", "rad", 0.0, 0.5, estimator.sunFovEdgeMargin_rad),
-    ADCS_REAL(0x051F, "estimator.wahbaSunMinIntensity", "-", 0.0, 1.0, estimator.wahbaSunMinIntensity),
+    ADCS_REAL(0x0530, "estimator.sunFovEdgeMargin", "rad", 0.0, 0.5, estimator.sunFovEdgeMargin_rad),
+    ADCS_REAL(0x0531, "estimator.wahbaSunMinIntensity", "-", 0.0, 1.0, estimator.wahbaSunMinIntensity),
     // 0x06 control
     ADCS_ENUM(0x0601, "control.law", 0.0, 2.0, control.law, AttitudeLaw),
     ADCS_VEC(0x0602, "control.kp", "N m", 0.0, 1.0, control.kp),
