@@ -24,6 +24,7 @@ set(ADCS_FLIGHT_CORE_SOURCES
   src/residual_dipole.cpp
   src/sensor_processing.cpp
   src/sensor_stage.cpp
+  src/sun_gate.cpp
   src/sun_model.cpp
   src/telemetry.cpp
   src/wahba.cpp

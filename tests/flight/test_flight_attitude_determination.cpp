@@ -27,6 +27,7 @@ struct Scene {
     s.sensors.sunUsable = true;
     s.sensors.sun.lit = true;
     s.sensors.sun.sun_B = rotate(q_BI, sun_I);
+    s.sensors.sun.intensity = 1.0;  // full sun, every lit face inside its cut (sun_gate.hpp Wahba gate)
     return s;
   }
   Environment env() const {

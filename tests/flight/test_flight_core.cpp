@@ -122,7 +122,9 @@ TEST(FlightCore, EstimatorConvergesInStandbyAndResetWorks) {
   o.q0_BI = fromRotationVector(Vec3(1.0, -0.5, 2.0));
   TruthSim sim(o);
   ASSERT_TRUE(core->uploadTle(sim.line1, sim.line2).has_value());
-  for (int k = 0; k < 1200; ++k) {
+  // 150 s: the FOV-edge sun gates (sun_gate.hpp) hold back Wahba samples and sun updates near a face's
+  // edge, so sigma reaches 0.01 rad later than the 120 s this test gave before them (0.0102 at 120 s).
+  for (int k = 0; k < 1500; ++k) {
     core->step(sim.sense(k * 0.1, k * 100'000'000LL));
     sim.advance(k * 0.1, 0.1, Vec3::Zero());
   }

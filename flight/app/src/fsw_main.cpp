@@ -83,6 +83,8 @@ void writeStats(const std::string& path, const w::Executive& e, const adcs::prot
   j["estimator_resets"] = fc.estimatorResets;
   j["mag_gated"] = fc.magGated;
   j["sun_gated"] = fc.sunGated;
+  j["sun_fov_edge_skips"] = fc.sunFovEdgeSkips;
+  j["sun_wahba_skips"] = fc.sunWahbaSkips;
   j["dipole_saturated_cycles"] = fc.dipoleSaturatedCycles;
   // The magnetic LQR (docs/flight.md "Magnetic LQR"): Nominal cycles without a gain table or above its
   // rate limit (both on rate damping), tables computed, sweeps abandoned for want of a prediction.

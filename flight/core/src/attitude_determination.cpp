@@ -1,5 +1,7 @@
 #include "adcs/flight/attitude_determination.hpp"
 
+#include "adcs/flight/sun_gate.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -77,7 +79,10 @@ void AttitudeDetermination::collect(const ProcessedSensors& s, const Environment
   bias_.addGyro(s.omega_B_radps, dt_s);
   const EphemerisState& eph = env.eph;
   const bool refsOk = eph.fieldValid && s.magUsable;
-  if (refsOk && env.sunForEstimator && eph.sunValid && bias_.wantsSolution(e.wahbaSpacing_s)) {
+  // No Wahba sample from a sun vector with a lit face missing (sun_gate.hpp: the FOV cut biases it).
+  const bool sunFit = sunFitForWahba(s.sun.intensity, e.wahbaSunMinIntensity);
+  out.sunWahbaSkip = !sunFit && env.sunForEstimator;
+  if (refsOk && env.sunForEstimator && eph.sunValid && sunFit && bias_.wantsSolution(e.wahbaSpacing_s)) {
     const WahbaResult w =
         solveWahba(s.magField_B_T, eph.magField_I_T, e.wahbaMagWeight, s.sun.sun_B, eph.sun_I, e.wahbaSunWeight);
     if (w.ok) bias_.addSolution(w.q_BI);
@@ -150,6 +155,13 @@ void AttitudeDetermination::fuseSun(const ProcessedSensors& s, const Environment
   const double sigma = policy.sunSigma_rad(c, e);
   UpdateResult r;
   if (e.albedoEnabled && eph.orbitValid) {
+    // No model-based sun update while a face is near its FOV edge (sun_gate.hpp): not a rejection.
+    const double sigmaMax_rad = std::sqrt(std::max(0.0, mekf_.covariance().diagonal().head<3>().maxCoeff()));
+    if (sunNearFovEdge(rotate(mekf_.attitude(), eph.sun_I), e.cssFovHalfAngle_rad,
+                       fovEdgeMargin_rad(e.sunFovEdgeMargin_rad, sigmaMax_rad))) {
+      out.sunFovEdgeSkip = true;
+      return;
+    }
     // Sun model with Earth albedo from nadir and the field-of-view cut (sun_model.hpp).
     const SunModelPrediction m = predictSunMeasurement(mekf_.attitude(), eph.sun_I, eph.r_I_m, e.albedoFactor,
                                                        e.cssFovHalfAngle_rad, p.sensor.sunVectorMethod);

@@ -127,6 +127,8 @@ const std::array kTable = {
     ADCS_REAL(0x0522, "estimator.convergedSigma", "rad", 1e-6, 4.0, estimator.convergedSigma_rad),
     ADCS_INT(0x0523, "estimator.thermalMinSamples", 1.0, 10000.0, estimator.thermal.minSamples),
     ADCS_REAL(0x0524, "estimator.thermalMaxCoeff", "rad/s/K", 0.0, 0.01, estimator.thermal.maxCoeff_radpsPerK),
+    ADCS_REAL(0x0530, "estimator.sunFovEdgeMargin", "rad", 0.0, 0.5, estimator.sunFovEdgeMargin_rad),
+    ADCS_REAL(0x0531, "estimator.wahbaSunMinIntensity", "-", 0.0, 1.0, estimator.wahbaSunMinIntensity),
     // 0x06 control
     ADCS_ENUM(0x0601, "control.law", 0.0, 2.0, control.law, AttitudeLaw),
     ADCS_VEC(0x0602, "control.kp", "N m", 0.0, 1.0, control.kp_Nm),

@@ -47,6 +47,8 @@ void Telemetry::count(const CycleResults& r) noexcept {
   if (r.mode.changed) ++f.modeTransitions;
   if (r.estimate.magnetometer.rejected) ++f.magGated;
   if (r.estimate.sun.rejected) ++f.sunGated;
+  if (r.estimate.sunFovEdgeSkip) ++f.sunFovEdgeSkips;
+  if (r.estimate.sunWahbaSkip) ++f.sunWahbaSkips;
   if (r.estimate.inflated) ++f.estimatorInflations;
   if (r.estimate.reset) ++f.estimatorResets;
   if (r.command.lqrRateLimited) ++f.lqrRateLimitCycles;

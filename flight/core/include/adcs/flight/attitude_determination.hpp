@@ -35,6 +35,8 @@ struct AttitudeEstimate {
   AidSourceStatus magnetometer{};
   AidSourceStatus sun{};
   bool inflated{false};                 // the attitude covariance was inflated this cycle
+  bool sunFovEdgeSkip{false};           // sun update skipped: a face near its FOV edge (sun_gate.hpp)
+  bool sunWahbaSkip{false};             // sun sample kept from Wahba: a lit face missing (sun_gate.hpp)
   bool reset{false};                    // the filter diverged and went back to Wahba this cycle
 };
 
