@@ -26,9 +26,16 @@ if(TARGET adcs_protocol_transport)
 endif()
 
 if(TARGET adcs_protocol_transport)
+  # The OBC's SDO/NMT client: adcs-obc and `adcs-bench watch --allow-commands` (bench/watch).
+  add_library(adcs_bench_obc STATIC src/obc_client.cpp)
+  target_include_directories(adcs_bench_obc PUBLIC include)
+  target_link_libraries(adcs_bench_obc PUBLIC adcs_protocol_codec adcs_protocol_transport tl::expected PRIVATE spdlog::spdlog)
+  adcs_set_warnings(adcs_bench_obc)
+
   add_executable(adcs-obc app/obc_main.cpp)
-  target_link_libraries(adcs-obc PRIVATE adcs_protocol_codec adcs_protocol_transport CLI11::CLI11 spdlog::spdlog)
+  target_link_libraries(adcs-obc PRIVATE adcs_bench_obc adcs_protocol_codec adcs_protocol_transport CLI11::CLI11 spdlog::spdlog)
   adcs_set_warnings(adcs-obc)
 endif()
 add_subdirectory(campaign)   # adcs-bench campaign / tune (issue 7); links itself into adcs-bench
 add_subdirectory(conformance)  # adcs-bench conformance (issue 7); links itself into adcs-bench
+add_subdirectory(watch)  # adcs-bench watch (issue 17); links itself into adcs-bench

@@ -5,6 +5,7 @@
 //   report DIR       figures + index.html (bench/tools, issue 7)
 //   busload, replay, timing                                  (bench/tools, issue 7; see docs/bench.md)
 //   campaign SCENARIO, tune SCENARIO   Monte Carlo campaign, PD gain tuning (bench/campaign, issue 7)
+//   watch --bus URI | --replay bus.log   live page of the bus in the browser (bench/watch, issue 17)
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -18,6 +19,7 @@
 #include "adcs/bench/tools/subcommands.hpp"
 #include "adcs/bench/conformance/conformance_tool.hpp"
 #include "adcs/bench/campaign/subcommands.hpp"
+#include "adcs/bench/watch/watch_tool.hpp"
 
 int main(int argc, char** argv) {
   namespace b = adcs::bench;
@@ -42,6 +44,10 @@ int main(int argc, char** argv) {
   run->add_option("--plant-run", ro.plantRunDir, "attach: the plant's output directory (truth.csv, plantd.json, fsw.json)");
   run->add_option("--truth", ro.truthPath, "attach: the plant's truth.csv (default PLANT_RUN/truth.csv)");
   run->add_option("--idle-timeout", ro.idleTimeout_s, "attach: end after this much bus silence [s]")->capture_default_str();
+  run->add_option("--watch", ro.watchHttp, "serve the live page of the run (adcs-bench watch) on ADDR "
+                                          "(default 127.0.0.1:8080)")
+      ->expected(0, 1)
+      ->default_str("127.0.0.1:8080");
   run->add_option("--wait", ro.attachWait_s, "attach: fail without a SYNC within this long [s]")->capture_default_str();
 
   // metrics, report, busload, replay, timing: one source file per tool in bench/tools.
@@ -50,6 +56,8 @@ int main(int argc, char** argv) {
   const auto conformance = adcs::bench::conformance::addConformanceCommand(app);
   // campaign, tune: bench/campaign (docs/bench.md "campaign", "tune").
   adcs::bench::campaign::registerCampaignSubcommands(app);
+  // watch: bench/watch (docs/bench.md "watch").
+  const auto watch = adcs::bench::watch::addWatchCommand(app);
 
   try {
     app.parse(argc, argv);
@@ -92,6 +100,7 @@ int main(int argc, char** argv) {
     }
   }
   if (conformance.sub->parsed()) return conformance.run();
+  if (watch.sub->parsed()) return watch.run();
   if (auto rc = adcs::bench::tools::runToolSubcommands(app)) return *rc;
   if (auto rc = adcs::bench::campaign::runCampaignSubcommands(app)) return *rc;
   std::fprintf(stderr, "adcs-bench: no subcommand chosen (see --help)\n");

@@ -20,6 +20,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "adcs/bench/obc_client.hpp"
 #include "adcs/protocol/codec.hpp"
 #include "adcs/protocol/object_dictionary.hpp"
 #include "adcs/protocol/sdo_client.hpp"
@@ -29,74 +30,9 @@ namespace {
 namespace p = adcs::protocol;
 namespace t = adcs::protocol::transport;
 
-std::int64_t nowNs() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-
-struct Failure {
-  int code;
-  std::string text;
-};
-
-class Obc {
- public:
-  Obc(std::unique_ptr<t::Bus> bus, double timeout_s)
-      : bus_(std::move(bus)), timeout_ns_(static_cast<std::int64_t>(timeout_s * 1e9)),
-        client_(p::NodeId::Adcs, timeout_ns_) {}
-
-  // One SDO transfer; returns the uploaded bytes for an upload.
-  tl::expected<std::vector<std::uint8_t>, Failure> transfer(p::SdoAddress a, const std::vector<std::uint8_t>* download) {
-    const std::int64_t t0 = nowNs();
-    auto first = download ? client_.startDownload(a, *download, t0) : client_.startUpload(a, t0);
-    if (!first) return tl::make_unexpected(Failure{2, "the SDO client refused the request (empty or too large)"});
-    if (auto r = bus_->send(*first); !r) return tl::make_unexpected(Failure{3, r.error().message});
-    while (true) {
-      auto rx = bus_->receive(std::chrono::milliseconds(20));
-      if (!rx) return tl::make_unexpected(Failure{3, rx.error().message});
-      const std::int64_t now = nowNs();
-      p::SdoClientStep step = *rx ? client_.onFrame((*rx)->frame, now) : client_.poll(now);
-      if (step.toSend) (void)bus_->send(*step.toSend);
-      if (step.state == p::SdoTransferState::Completed) {
-        const auto d = client_.uploadedData();
-        return std::vector<std::uint8_t>(d.begin(), d.end());
-      }
-      if (step.state == p::SdoTransferState::Aborted) {
-        const std::uint32_t code = step.abortCode.value_or(0);
-        if (!step.abortedByServer && code == p::toRaw(p::SdoAbortCode::Timeout)) {
-          return tl::make_unexpected(Failure{1, fmt::format("no answer from the ADCS (node 0x10) within {:.1f} s on {} "
-                                                            "(is adcs-fsw running on this bus?)",
-                                                            static_cast<double>(timeout_ns_) * 1e-9, bus_->uri())});
-        }
-        return tl::make_unexpected(Failure{1, fmt::format("SDO abort 0x{:08X} from the {}: {}", code,
-                                                          step.abortedByServer ? "ADCS" : "client",
-                                                          p::describe(static_cast<p::SdoAbortCode>(code)))});
-      }
-    }
-  }
-
-  tl::expected<void, Failure> sendFrame(const p::CanFrame& f) {
-    if (auto r = bus_->send(f); !r) return tl::make_unexpected(Failure{3, r.error().message});
-    return {};
-  }
-
-  // Listen for up to `wait_s` and return the latest ADCS heartbeat and rate/mode frames.
-  void listen(double wait_s, std::optional<p::Heartbeat>& hb, std::optional<p::AdcsRateEstimate>& rate) {
-    const std::int64_t end = nowNs() + static_cast<std::int64_t>(wait_s * 1e9);
-    while (nowNs() < end) {
-      auto rx = bus_->receive(std::chrono::nanoseconds(end - nowNs()));
-      if (!rx || !*rx) continue;
-      auto m = p::decode((*rx)->frame);
-      if (!m) continue;
-      if (auto* h = std::get_if<p::Heartbeat>(&*m); h && h->node == p::NodeId::Adcs) hb = *h;
-      if (auto* r = std::get_if<p::AdcsRateEstimate>(&*m)) rate = *r;
-    }
-  }
-
- private:
-  std::unique_ptr<t::Bus> bus_;
-  std::int64_t timeout_ns_;
-  p::SdoClient client_;
-};
+using Failure = adcs::bench::ObcFailure;
+using Obc = adcs::bench::ObcClient;
+using adcs::bench::numericBytes;
 
 const p::OdEntry* findEntry(const std::string& key) {
   const auto od = p::adcsObjectDictionary();
@@ -132,13 +68,6 @@ int fail(const Failure& f) {
   return f.code;
 }
 
-tl::expected<std::vector<std::uint8_t>, Failure> numericBytes(const p::OdEntry& e, double value) {
-  auto raw = p::odRawFromPhysical(e, value);
-  if (!raw) return tl::make_unexpected(Failure{2, fmt::format("{} = {}: {}", e.name, value, p::describe(raw.error()))});
-  std::vector<std::uint8_t> b(p::odTypeSize(e.type));
-  if (auto n = p::odBytesFromRaw(e, *raw, b); !n) return tl::make_unexpected(Failure{2, std::string(p::describe(n.error()))});
-  return b;
-}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -195,11 +124,7 @@ int main(int argc, char** argv) {
     return 0;
   };
   if (mode->parsed()) {
-    const p::OdEntry* e = p::findOdEntry(p::adcsObjectDictionary(), p::od::kModeRequest);
-    const int code = arg1 == "standby" ? 0 : arg1 == "detumbling" ? 1 : arg1 == "nominal" ? 2 : 3;
-    auto b = numericBytes(*e, code);
-    if (!b) return fail(b.error());
-    if (int rc = doSet(*e, *b); rc != 0) return rc;
+    if (auto r = obc.requestMode(arg1); !r) return fail(r.error());
     std::printf("mode request %s accepted\n", arg1.c_str());
     return 0;
   }
@@ -257,12 +182,7 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (nmt->parsed()) {
-    const p::NmtCommandSpecifier cs = arg1 == "start"   ? p::NmtCommandSpecifier::Start
-                                      : arg1 == "stop"  ? p::NmtCommandSpecifier::Stop
-                                      : arg1 == "preop" ? p::NmtCommandSpecifier::EnterPreOperational
-                                      : arg1 == "reset" ? p::NmtCommandSpecifier::ResetNode
-                                                        : p::NmtCommandSpecifier::ResetCommunication;
-    if (auto r = obc.sendFrame(p::encode(p::NmtCommand{cs, p::toRaw(p::NodeId::Adcs)})); !r) return fail(r.error());
+    if (auto r = obc.nmt(arg1); !r) return fail(r.error());
     std::printf("NMT %s sent to node 0x10\n", arg1.c_str());
     return 0;
   }

@@ -21,6 +21,7 @@
 #include "adcs/bench/child_process.hpp"
 #include "adcs/bench/run_attach.hpp"
 #include "adcs/bench/run_metrics.hpp"
+#include "adcs/bench/watch/watch_beside.hpp"
 #include "adcs/daemon/run_config.hpp"
 #include <toml++/toml.h>
 #include "adcs/protocol/transport/open_bus.hpp"
@@ -354,6 +355,18 @@ int runScenario(const RunOptions& o) {
   sigaction(SIGTERM, &sa, nullptr);
   gSignal.store(0);
 
+  // --watch: the live page, listening before the plant's first SYNC (bench/watch/watch_beside.hpp).
+  std::optional<ChildProcess> watcher;
+  if (!o.watchHttp.empty()) {
+    std::string url;
+    auto w = watch::startWatchBeside({self.string(), bus, o.watchHttp, dir, daemon::toString(tables->flight.orbitFrame)}, url);
+    if (!w) {
+      std::fprintf(stderr, "adcs-bench: %s\n", w.error().c_str());
+      return 1;
+    }
+    watcher = std::move(*w);
+    std::fprintf(stderr, "adcs-bench: watch the run live at %s (log %s)\n", url.c_str(), (dir / "watch.log").c_str());
+  }
   const double t0 = monotonic_s();
   // The plant first (it waits for the ADCS heartbeat), then the flight software.
   auto plant = ChildProcess::spawn("adcs-plantd", plantdArgs, (dir / "plantd.log").string());
@@ -406,6 +419,7 @@ int runScenario(const RunOptions& o) {
   // Stop order: the plant first (it flushes truth.csv and bus.log on SIGTERM), then the flight software.
   const ExitStatus plantStatus = plant->stop(grace);
   const ExitStatus flightStatus = flight->stop(grace);
+  if (watcher) watcher->stop(grace);  // last: it shows the run to its end
   const double wall = monotonic_s() - t0;
   if (!failure.empty() && !interrupted) {
     std::fprintf(stderr, "adcs-bench: %s\n", failure.c_str());

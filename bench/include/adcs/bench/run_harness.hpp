@@ -36,6 +36,7 @@ struct RunOptions {
   std::string plantRunDir;    // where the plant writes truth.csv / plantd.json (and fsw.json, if there)
   double idleTimeout_s = 5.0; // attach: the run ended when the bus is silent this long after a SYNC
   double attachWait_s = 60.0; // attach: fail when no SYNC appears within this long
+  std::string watchHttp;      // --watch [ADDR]: serve the live page (bench/watch) on ADDR; empty: off
 };
 
 // Returns the process exit code: 0 the run completed, 1 the run failed (a child died, a lock-step
