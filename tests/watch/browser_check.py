@@ -159,15 +159,61 @@ def expected_from_log(frames, ids):
             exp["sync"] = data[0]
         elif ident == 0x290 and len(data) == 8:
             exp["mode"] = data[6] & 0x07          # AdcsRateEstimate byte 6 bits 0..2
+        elif ident == 0x191 and len(data) == 8:
+            exp["mag_x_T"] = struct.unpack_from("<h", data, 0)[0] * 0.3e-6  # int16, 0.3 uT/LSB
         elif ident == 0x490 and len(data) == 8:
             exp["att_err_x_rad"] = struct.unpack_from("<h", data, 0)[0] * 1e-4  # int16, 1e-4 rad/LSB
+            exp.setdefault("att_err_by_counter", {})[data[7]] = exp["att_err_x_rad"]  # byte 7: SYNC counter
     return exp
+
+
+def page_value(cdp, key, default):
+    v = page_values(cdp)
+    return default if v is None else v[key]
+
+
+def check_against_cycle(page, frames):
+    """The values the page showed at one instant against bus.log's frames of the same cycle: the page's bus
+    time is k SYNC periods since the first SYNC, so it shows SYNC k (counter) and the ADCS telemetry it
+    had received by then; bus.log (written by the plant) has the same frames of cycle k and before."""
+    syncs, cycle = [], -1
+    by_cycle = []  # per SYNC: the frames logged after it, before the next
+    for fr in frames:
+        if fr is None:
+            continue
+        ident, data, _ = fr
+        if ident == 0x080 and len(data) == 1:
+            syncs.append(data[0])
+            by_cycle.append([])
+        elif by_cycle:
+            by_cycle[-1].append((ident, data))
+    k = round(float(page["bus_time"]) / 0.1)
+    good = check(k < len(syncs) and str(syncs[k]) == page["sync"],
+                 f"mid-run: SYNC counter on the page {page['sync']} at bus time {page['bus_time']} s == SYNC #{k} "
+                 f"in bus.log {syncs[k] if k < len(syncs) else None}")
+    counter = int(page["att_err_counter"])
+    att, mode = None, None
+    for j in range(k, max(-1, k - 240), -1):  # the latest 0x490 / 0x290 of that SYNC counter, back from cycle k
+        for ident, data in reversed(by_cycle[j] if j < len(by_cycle) else []):
+            if len(data) == 8 and data[7] == counter:
+                if ident == 0x490 and att is None:
+                    att = struct.unpack_from("<h", data, 0)[0] * 1e-4  # int16, 1e-4 rad/LSB
+                if ident == 0x290 and mode is None:
+                    mode = data[6] & 0x07  # AdcsRateEstimate byte 6 bits 0..2
+        if att is not None and mode is not None:
+            break
+    good &= check(att is not None and abs(float(page["att_err_x"]) - att) < 1e-9,
+                  f"mid-run: attitude error x on the page {page['att_err_x']} rad == 0x490 of SYNC {counter} in bus.log {att}")
+    good &= check(mode is not None and page["mode"] == str(mode),
+                  f"mid-run: ADCS mode on the page {page['mode']} == 0x290 of SYNC {counter} in bus.log {mode}")
+    return good
 
 
 def page_values(cdp):
     return cdp.evaluate("""(() => {
+      if (!window.watch || !document.getElementById('adcs-mode')) return null;  // still loading
       const v = (id) => document.getElementById(id).dataset.value;
-      return {mode: v('adcs-mode'), sync: v('sync-counter'), att_err_x: v('att-err-x'), frames: v('frames'),
+      return {bus_time: v('bus-time'), att_err_counter: document.getElementById('att-err-x').dataset.counter, mag_x: v('mag-x'), mode: v('adcs-mode'), sync: v('sync-counter'), att_err_x: v('att-err-x'), frames: v('frames'),
               decode_errors: v('decode-errors'), conn: document.getElementById('conn').textContent,
               points: document.getElementById('chart-atterr').dataset.points || '0',
               charts: Object.keys(window.watch.charts).length, updates: window.watch.updates};
@@ -191,8 +237,14 @@ def compare(page, exp, exact_counts):
     good = True
     good &= check(page["mode"] == str(exp["mode"]), f"ADCS mode on the page {page['mode']} == last 0x290 in bus.log {exp['mode']}")
     good &= check(page["sync"] == str(exp["sync"]), f"SYNC counter on the page {page['sync']} == last 0x080 in bus.log {exp['sync']}")
-    good &= check(abs(float(page["att_err_x"]) - exp["att_err_x_rad"]) < 1e-9,
-                  f"attitude error x on the page {page['att_err_x']} rad == last 0x490 in bus.log {exp['att_err_x_rad']:.4f} rad")
+    # The 0x490 of the same cycle (its SYNC counter): the flight software may still be sending its last
+    # cycle's telemetry when the plant, which writes bus.log, has already stopped.
+    counter = int(page["att_err_counter"])
+    logged = exp.get("att_err_by_counter", {}).get(counter)
+    good &= check(logged is not None and abs(float(page["att_err_x"]) - logged) < 1e-9,
+                  f"attitude error x on the page {page['att_err_x']} rad == the 0x490 of SYNC {counter} in bus.log {logged} rad")
+    good &= check(abs(float(page["mag_x"]) - exp["mag_x_T"]) < 1e-12,
+                  f"magnetometer x on the page {page['mag_x']} T == last 0x191 in bus.log {exp['mag_x_T']:.4g} T")
     if exact_counts:
         good &= check(int(page["frames"]) == exp["frames"], f"frames on the page {page['frames']} == frames in the log {exp['frames']}")
         good &= check(int(page["decode_errors"]) == exp["decode_errors_max"],
@@ -206,7 +258,7 @@ def run_live(a, cdp, out):
     shutil.rmtree(run_dir, ignore_errors=True)
     log = open(os.path.join(out, "bench.log"), "w")
     bench = subprocess.Popen([a.bench, "run", os.path.join(a.source, "config/scenarios/jnanam-commissioning.toml"),
-                              "--bus", "udp", "--clock", "scaled:10", "--duration", "150", "--out", run_dir,
+                              "--bus", "udp", "--clock", "scaled:4", "--duration", "80", "--out", run_dir,
                               "--watch", f"127.0.0.1:{http_port}"], stdout=log, stderr=subprocess.STDOUT)
     url = f"http://127.0.0.1:{http_port}/"
     wait_for("the watch page", lambda: http_json(url + "api/state") is not None or bench.poll() is not None, 60)
@@ -214,19 +266,26 @@ def run_live(a, cdp, out):
         raise SystemExit(f"FAIL: adcs-bench run ended early ({bench.returncode}); see {out}/bench.log")
     cdp.call("Page.navigate", url=url)
     # Charts with data while the run goes on (the detumble command comes at 60 s of bus time).
-    wait_for("charts with data", lambda: int(page_values(cdp)["points"]) > 20, 60, 0.25)
+    wait_for("charts with data", lambda: int(page_value(cdp, "points", "0")) > 20, 60, 0.25)
     st = http_json(url + "api/state")
     mid = page_values(cdp)
     print(f"mid-run: bus time {st['bus_time_s']:.1f} s, mode {st['adcs'].get('mode_name')}, {mid['charts']} charts, "
           f"{mid['points']} points, {mid['updates']} updates")
-    wait_for("bus time past the detumble command", lambda: (http_json(url + "api/state") or {}).get("bus_time_s", 1e9) > 75, 60, 0.25)
+    wait_for("bus time past the detumble command", lambda: float(page_value(cdp, "bus_time", "0") or 0) > 65, 60, 0.2)
+    snap = page_values(cdp)  # one instant of the page, checked against bus.log after the run
     screenshot(cdp, os.path.join(out, "watch-live.png"))
     rc = bench.wait(timeout=120)
-    wait_for("the page to show the end of the run", lambda: page_values(cdp)["conn"] == "watch stopped", 20, 0.2)
+    wait_for("the page to show the end of the run", lambda: page_value(cdp, "conn", "") == "watch stopped", 20, 0.2)
     page = page_values(cdp)
-    exp = expected_from_log(read_bus_log(os.path.join(run_dir, "bus.log")), dbc_ids(a.source))
+    frames = read_bus_log(os.path.join(run_dir, "bus.log"))
+    exp = expected_from_log(frames, dbc_ids(a.source))
     good = check(rc == 0, f"adcs-bench run exit status {rc}")
-    good &= compare(page, exp, exact_counts=False)
+    good &= check_against_cycle(snap, frames)
+    # At the end: what only the plant sends (SYNC, magnetometer) equals the end of its bus.log. (The
+    # ADCS's last frames may miss from bus.log: the plant stops logging before the flight software stops.)
+    good &= check(page["sync"] == str(exp["sync"]), f"end: SYNC counter on the page {page['sync']} == last 0x080 in bus.log {exp['sync']}")
+    good &= check(abs(float(page["mag_x"]) - exp["mag_x_T"]) < 1e-12,
+                  f"end: magnetometer x on the page {page['mag_x']} T == last 0x191 in bus.log {exp['mag_x_T']:.4g} T")
     good &= check(int(page["decode_errors"]) == 0, "no decode errors on a healthy run")
     return good
 
@@ -261,8 +320,8 @@ def run_replay(a, cdp, out):
     try:
         wait_for("the watch page", lambda: http_json(url + "api/state") is not None, 30)
         cdp.call("Page.navigate", url=url)
-        wait_for("the end of the replay on the page", lambda: page_values(cdp)["conn"] == "replay ended", 60, 0.2)
-        wait_for("charts with data", lambda: int(page_values(cdp)["points"]) > 20, 10, 0.2)
+        wait_for("the end of the replay on the page", lambda: page_value(cdp, "conn", "") == "replay ended", 60, 0.2)
+        wait_for("charts with data", lambda: int(page_value(cdp, "points", "0")) > 20, 10, 0.2)
         time.sleep(0.5)  # one more draw of the charts for the screenshot
         screenshot(cdp, os.path.join(out, "watch-replay.png"))
         page = page_values(cdp)

@@ -145,12 +145,13 @@ class ReplaySource final : public FrameSource {
 };
 }  // namespace
 
-tl::expected<std::unique_ptr<FrameSource>, std::string> openLiveSource(const std::string& uri) {
+tl::expected<std::unique_ptr<FrameSource>, std::string> openLiveSource(const std::string& uri, int receiveBuffer_B) {
   if (uri.rfind("mem", 0) == 0) return tl::make_unexpected(fmt::format("bus '{}': an in-memory bus lives inside one process", uri));
   t::BusOptions bo;
   bo.log = [](t::LogLevel level, std::string_view line) {
     if (level != t::LogLevel::Info) std::fprintf(stderr, "adcs-bench watch: %.*s\n", static_cast<int>(line.size()), line.data());
   };
+  bo.receiveBufferBytes = receiveBuffer_B;
   auto bus = t::openBus(uri, bo);
   if (!bus) return tl::make_unexpected(bus.error().message);
   return std::unique_ptr<FrameSource>(std::make_unique<LiveSource>(std::move(*bus)));

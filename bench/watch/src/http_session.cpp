@@ -83,6 +83,7 @@ void HttpSession::handle() {
   const std::string path = pathOf(target);
   if (beast::websocket::is_upgrade(req_)) {
     if (path != "/ws") return send(reply(http::status::not_found, "text/plain", "no WebSocket here: use /ws\n"));
+    if (server_.closing()) return send(reply(http::status::service_unavailable, "text/plain", "watch is stopping\n"));
     stream_.expires_never();
     std::make_shared<WsSession>(stream_.release_socket(), server_)->run(std::move(req_));
     return;

@@ -36,6 +36,7 @@ json adcsJson(const Latest& l) {
   if (l.bias) j["gyro_bias_B_radps"] = arr(l.bias->gyroBias_B);
   if (l.attitudeError) {
     j["attitude_error_B_rad"] = arr(l.attitudeError->attitudeError_B);
+    j["attitude_error_sync_counter"] = l.attitudeError->syncCounter;
     j["reference_valid"] = l.attitudeError->referenceValid;
     j["torque_saturated"] = l.attitudeError->torqueSaturated;
   }

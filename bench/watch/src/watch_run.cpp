@@ -73,7 +73,7 @@ int runWatch(const WatchOptions& o) {
                  host.c_str(), o.allowCommands ? " AND CAN SEND OBC COMMANDS (--allow-commands)" : "");
   }
 
-  auto source = o.replay.empty() ? openLiveSource(o.bus) : openReplaySource(o.replay, o.speed);
+  auto source = o.replay.empty() ? openLiveSource(o.bus, o.receiveBuffer_B) : openReplaySource(o.replay, o.speed);
   if (!source) return fail(source.error(), o.replay.empty() ? 1 : 2);
 
   std::unique_ptr<CommandSender> commands;
@@ -189,7 +189,9 @@ int runWatch(const WatchOptions& o) {
   auto [last, st] = buildUpdate(true);
   server.publish(last, st);
   server.close(last);
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  // Linger: the WebSockets close after their last write, and a page that fetches the history right
+  // now (it had missed an update) still gets it.
+  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
   work.reset();
   io.stop();
   serverThread.join();

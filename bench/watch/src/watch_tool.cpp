@@ -31,6 +31,8 @@ WatchCommand addWatchCommand(CLI::App& app) {
   sub->add_option("--web-dir", o->webDir, "the page's files")->capture_default_str();
   sub->add_option("--lib-dir", o->libDir, "dygraphs (Debian libjs-dygraphs)")->capture_default_str();
   sub->add_option("--ready-file", o->readyFile, "write the page's URL to this file once listening (scripts, run --watch)");
+  sub->add_option("--rcvbuf", o->receiveBuffer_B, "socket receive buffer to ask for [bytes] (capped by net.core.rmem_max)")
+      ->capture_default_str();
   sub->add_flag("--quiet", o->quiet, "no status lines");
   return WatchCommand{sub, [o] { return runWatch(*o); }};
 }

@@ -65,7 +65,6 @@ tl::expected<void, std::string> WebServer::start() {
 
 void WebServer::accept() {
   acceptor_.async_accept(io_, [this](boost::system::error_code ec, tcp::socket socket) {
-    if (closing_) return;
     if (!ec) std::make_shared<HttpSession>(std::move(socket), *this)->run();
     accept();
   });
@@ -105,9 +104,7 @@ void WebServer::publish(std::shared_ptr<const std::string> update, std::shared_p
 
 void WebServer::close(std::shared_ptr<const std::string> last) {
   asio::post(io_, [this, last = std::move(last)]() {
-    closing_ = true;
-    boost::system::error_code ec;
-    acceptor_.close(ec);
+    closing_ = true;  // the acceptor stays open: HTTP requests of the last second are still served
     for (auto& [ptr, weak] : sessions_) {
       if (auto s = weak.lock()) s->finish(last);
     }

@@ -18,7 +18,11 @@ void WsSession::run(beast::http::request<beast::http::string_body> req) {
     self->open_ = true;
     self->server_.attach(self);
     self->read();
-    if (auto s = self->server_.state()) self->offer(s);  // something to show before the next update
+    // Something to show before the next update: the latest state, without rows (the page has just
+    // fetched the history).
+    if (auto s = self->server_.state()) {
+      self->offer(std::make_shared<const std::string>("{\"type\":\"update\",\"state\":" + *s + "}"));
+    }
   });
 }
 
@@ -66,6 +70,7 @@ void WsSession::write(std::shared_ptr<const std::string> msg) {
 
 void WsSession::finish(std::shared_ptr<const std::string> last) {
   if (!open_ || closed_) return;
+  if (last && (last == writing_ || last == pending_)) last.reset();  // already on its way (the last publish)
   if (last) {
     if (writing_) {
       pending_ = std::move(last);

@@ -77,10 +77,11 @@ async function loadHistory(name) {
   }
 }
 
-function applyRows(name, delta) {
+function applyRows(name, delta, final) {
   const s = W.series[name];
   if (!s.columns || s.loading) return;
-  if (delta.after > s.lastSeq) { loadHistory(name); return; }  // missed an update: fetch everything
+  // Missed an update (dropped for a slow client): fetch everything, unless the server is going away.
+  if (delta.after > s.lastSeq && !final) { loadHistory(name); return; }
   for (const r of delta.data) {
     if (r[0] > s.lastSeq) { s.rows.push(r); s.lastSeq = r[0]; }
   }
@@ -109,7 +110,7 @@ function drawCharts() {
     const c = W.charts[def.id];
     if (!c) {
       W.charts[def.id] = new Dygraph($(def.id), d.data, {
-        labels: d.labels, stepPlot: !!def.step, connectSeparatedPoints: false, legend: 'always',
+        labels: d.labels, stepPlot: !!def.step, connectSeparatedPoints: true, legend: 'always',
         labelsSeparateLines: false, xlabel: 'bus time [s]', animatedZooms: false, drawPoints: false,
         strokeWidth: 1.2, axisLabelFontSize: 11, labelsKMB: true,
       });
@@ -125,7 +126,7 @@ function render(st) {
   W.state = st;
   const a = st.adcs || {};
   text('source', `${st.source.uri} (${st.source.kind})`);
-  text('bus-time', fmt(st.bus_time_s, 1));
+  text('bus-time', fmt(st.bus_time_s, 1), st.bus_time_s);
   text('replay', st.source.kind === 'replay' ? `replay x${st.source.speed}: ${fmt(100 * st.source.replay_progress, 0)} %` : '');
   text('adcs-mode', a.mode_name ?? '-', a.mode ?? null);
   const sync = st.bus.sync;
@@ -136,6 +137,13 @@ function render(st) {
   if (e) {
     text('att-err-angle', fmt(Math.hypot(e[0], e[1], e[2]) * DEG, 3));
     ['x', 'y', 'z'].forEach((k, i) => text(`att-err-${k}`, fmt(e[i] * DEG, 3), e[i]));
+    $('att-err-x').dataset.counter = String(a.attitude_error_sync_counter);
+  }
+  const mag = st.sensors.magnetometer;
+  if (mag) {
+    const b = mag.magField_S_T;
+    text('mag', fmt(1e6 * Math.hypot(b[0], b[1], b[2]), 1));
+    ['x', 'y', 'z'].forEach((k, i) => text(`mag-${k}`, fmt(1e6 * b[i], 1), b[i]));
   }
   const t = st.truth;
   text('truth-errors', t && t.ape_angle_deg !== undefined ? `${fmt(t.ape_angle_deg, 2)} / ${fmt(t.ake_angle_deg, 2)}` : (t ? t.status : 'no --truth'));
@@ -185,9 +193,10 @@ function connect() {
   ws.onmessage = (ev) => {
     const msg = JSON.parse(ev.data);
     W.updates++;
-    if (msg.rows) { applyRows('telemetry', msg.rows.telemetry); applyRows('truth', msg.rows.truth); }
+    const final = msg.type === 'final';
+    if (msg.rows) { applyRows('telemetry', msg.rows.telemetry, final); applyRows('truth', msg.rows.truth, final); }
     render(msg.state);
-    if (msg.type === 'final' || msg.state.source.ended) {
+    if (final || msg.state.source.ended) {
       W.ended = true;
       setConn('ended', msg.state.source.kind === 'replay' ? 'replay ended' : 'watch stopped');
     }

@@ -34,7 +34,9 @@ class FrameSource {
   virtual std::vector<std::string> takeUnreadable() { return {}; }
 };
 
-tl::expected<std::unique_ptr<FrameSource>, std::string> openLiveSource(const std::string& uri);
+// receiveBuffer_B: SO_RCVBUF request (the kernel caps it at net.core.rmem_max): a listener descheduled for a
+// moment on a loaded host must not lose frames (lock-step runs carry ~10^5 frames/s).
+tl::expected<std::unique_ptr<FrameSource>, std::string> openLiveSource(const std::string& uri, int receiveBuffer_B);
 tl::expected<std::unique_ptr<FrameSource>, std::string> openReplaySource(const std::string& path, double speed);
 
 }  // namespace adcs::bench::watch

@@ -24,6 +24,7 @@ struct WatchOptions {
   std::string webDir;       // default: the source tree's bench/watch/web
   std::string libDir = "/usr/share/javascript/dygraphs";
   std::string readyFile;    // written (URL) once the bus is open and the server listens
+  int receiveBuffer_B = 4 << 20;  // frame_source.hpp
   bool quiet = false;
 };
 

@@ -48,7 +48,8 @@ class WebServer {
 
   // Thread-safe. `update` is the WebSocket message, `state` the /api/state body.
   void publish(std::shared_ptr<const std::string> update, std::shared_ptr<const std::string> state);
-  // Thread-safe: sends `last` to every client, closes them and stops accepting.
+  // Thread-safe: sends `last` to every client and closes them; no new WebSocket after this (plain HTTP
+  // is still served until the io_context stops).
   void close(std::shared_ptr<const std::string> last);
 
   std::uint64_t clients() const { return clients_.load(); }
@@ -65,6 +66,7 @@ class WebServer {
   void attach(const std::shared_ptr<WsSession>& s);
   void detach(WsSession* s);
   void countServed() { ++served_; }
+  bool closing() const { return closing_; }
   void countDropped() { ++dropped_; }
 
  private:
