@@ -10,6 +10,8 @@ packages=(
   # libraries (ARCHITECTURE.md "Build")
   libeigen3-dev libboost-dev libspdlog-dev libgtest-dev libgmock-dev libbenchmark-dev
   libsocketcan-dev libtomlplusplus-dev libcli11-dev libexpected-dev
+  # adcs-bench watch (bench/watch): JSON, the page's charts, the browser tests (headless Chromium over CDP)
+  nlohmann-json3-dev libjs-dygraphs chromium python3-websocket
   # the fuzzer runtime (libFuzzer ships with clang 14)
   libclang-rt-14-dev
   # independent CAN peers for the vcan suite and the DBC check

@@ -3,3 +3,14 @@ add_executable(test_watch_state test_watch_state.cpp)
 target_link_libraries(test_watch_state PRIVATE adcs_bench_watch_state GTest::gtest_main)
 adcs_set_warnings(test_watch_state)
 gtest_discover_tests(test_watch_state PROPERTIES LABELS unit)
+
+# The page in headless Chromium (browser_check.py; exit 77 = skipped when chromium/python3-websocket are
+# missing): a scaled-time run with --watch (~25 s), and a replay of a lock-step run's bus.log (~15 s).
+if(TARGET adcs-bench AND TARGET adcs-plantd AND TARGET adcs-fsw)
+  foreach(mode live replay)
+    add_test(NAME watch_browser_${mode}
+      COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/browser_check.py ${mode} --bench $<TARGET_FILE:adcs-bench>
+              --source ${PROJECT_SOURCE_DIR} --out ${CMAKE_CURRENT_BINARY_DIR}/watch_browser_${mode})
+    set_tests_properties(watch_browser_${mode} PROPERTIES LABELS "integration;browser" TIMEOUT 240 SKIP_RETURN_CODE 77)
+  endforeach()
+endif()

@@ -126,6 +126,8 @@ def dbc_ids(source):
             if line.startswith("BO_ "):
                 parts = line.split()
                 ids[int(parts[1])] = int(parts[3])  # id -> DLC
+    # The ADCS SDO pair carries no signals, so the DBC leaves it out (docs/icd.md "COB-ID map": 0x610/0x590, DLC 8).
+    ids.update({0x610: 8, 0x590: 8})
     return ids
 
 
