@@ -261,7 +261,7 @@ TEST(WatchState, ObservedModeRequestAndProfileCommands) {
   EXPECT_EQ(s.sdo().history()[0].entry, "modeRequest");
   EXPECT_EQ(s.sdo().history()[1].result.rfind("aborted 0x08000022", 0), 0u);
   ASSERT_EQ(s.sdo().commandTimeline().size(), 2u);
-  EXPECT_EQ(s.sdo().commandTimeline()[0].what, "mode request: nominal");
+  EXPECT_EQ(s.sdo().commandTimeline()[0].what, "mode request: Nominal");
   EXPECT_EQ(s.sdo().commandTimeline()[1].what, "profile 2 (N-01 nadir)");
 }
 
@@ -302,7 +302,7 @@ TEST(WatchState, StateJsonCarriesWhatThePageShows) {
   w::BusState s;
   for (int k = 0; k < 20; ++k) sendCycle(s, k, kT0 + k * 100 * kMs);
   const auto j = w::stateJson(s, nullptr, w::SourceInfo{"udp:48400", "live"}, w::ClientInfo{}, kT0 + 2000 * kMs);
-  EXPECT_EQ(j["adcs"]["mode_name"], "nominal");
+  EXPECT_EQ(j["adcs"]["mode_name"], "Nominal");
   EXPECT_EQ(j["bus"]["sync"]["last_counter"], 20);
   EXPECT_NEAR(j["adcs"]["attitude_error_B_rad"][0].get<double>(), 0.01, 1e-12);
   EXPECT_EQ(j["nodes"][1]["nmt_state"], "operational");

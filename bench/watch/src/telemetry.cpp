@@ -3,6 +3,8 @@
 #include <cmath>
 #include <limits>
 
+#include "adcs/bench/host.hpp"
+
 namespace adcs::bench::watch {
 namespace p = adcs::protocol;
 
@@ -29,15 +31,7 @@ enum Col : std::size_t {
 };
 }  // namespace
 
-std::string_view adcsModeName(p::AdcsMode m) {
-  switch (m) {
-    case p::AdcsMode::Standby: return "stand-by";
-    case p::AdcsMode::Detumbling: return "detumbling";
-    case p::AdcsMode::Nominal: return "nominal";
-    case p::AdcsMode::Safe: return "safe";
-  }
-  return "?";
-}
+std::string_view adcsModeName(p::AdcsMode m) { return adcs::bench::adcsModeName(static_cast<int>(m)); }  // host.hpp
 
 const std::vector<std::string>& Telemetry::rowColumns() {
   static const std::vector<std::string> kCols = [] {
