@@ -14,3 +14,11 @@ if(TARGET adcs-bench AND TARGET adcs-plantd AND TARGET adcs-fsw)
     set_tests_properties(watch_browser_${mode} PROPERTIES LABELS "integration;browser" TIMEOUT 240 SKIP_RETURN_CODE 77)
   endforeach()
 endif()
+
+# watch on a live vcan0 beside a scaled run (a QEMU guest when the host has no vcan0).
+if(TARGET adcs-bench AND TARGET adcs-plantd AND TARGET adcs-fsw)
+  add_test(NAME vcan_watch_live
+    COMMAND ${PROJECT_SOURCE_DIR}/scripts/vcan-run.sh --timeout 600 --
+            ${CMAKE_CURRENT_SOURCE_DIR}/vcan_watch_live.sh $<TARGET_FILE:adcs-bench> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(vcan_watch_live PROPERTIES LABELS vcan TIMEOUT 900 RUN_SERIAL TRUE)
+endif()
