@@ -9,7 +9,9 @@ packages=(
   g++ clang cmake ninja-build pkg-config
   # libraries (ARCHITECTURE.md "Build")
   libeigen3-dev libboost-dev libspdlog-dev libgtest-dev libgmock-dev libbenchmark-dev
-  libsocketcan-dev libtomlplusplus-dev libcli11-dev libexpected-dev nlohmann-json3-dev
+  libsocketcan-dev libtomlplusplus-dev libcli11-dev libexpected-dev
+  # adcs-bench watch (bench/watch): JSON, the page's charts, the browser tests (headless Chromium over CDP)
+  nlohmann-json3-dev libjs-dygraphs chromium python3-websocket
   # the fuzzer runtime (libFuzzer ships with clang 14)
   libclang-rt-14-dev
   # independent CAN peers for the vcan suite and the DBC check
@@ -20,7 +22,7 @@ packages=(
   rt-tests
   # issue 16: JSON (campaign-options.json), tune's optimisers, the single-node Slurm cluster of the
   # campaign_slurm_single_node test and the .deb's dependency list (dpkg-shlibdeps)
-  nlohmann-json3-dev libnlopt-cxx-dev slurmctld slurmd slurm-client munge dpkg-dev
+  libnlopt-cxx-dev slurmctld slurmd slurm-client munge dpkg-dev
 )
 
 missing=()

@@ -15,6 +15,7 @@
 #include <netinet/in.h>
 #include <sstream>
 #include <sys/socket.h>
+#include <optional>
 #include <thread>
 #include <unistd.h>
 
@@ -23,6 +24,7 @@
 #include "adcs/bench/run_attach.hpp"
 #include "adcs/bench/run_metrics.hpp"
 #include "adcs/daemon/clock_spec.hpp"
+#include "adcs/bench/watch/watch_beside.hpp"
 #include "adcs/daemon/run_config.hpp"
 #include <toml++/toml.h>
 #include "adcs/protocol/transport/open_bus.hpp"
@@ -281,6 +283,7 @@ struct PreparedRun {
 };
 
 struct RunChildren {
+  std::optional<ChildProcess> watcher;  // --watch (started first, stopped last)
   ChildProcess plant;
   ChildProcess flight;
   double t0 = 0.0;  // monotonic_s() before the plant was started
@@ -357,6 +360,18 @@ tl::expected<PreparedRun, int> prepareRun(const RunOptions& o) {
 // The plant first (it waits for the ADCS heartbeat), then the flight software. Error: the exit code.
 tl::expected<RunChildren, int> spawnRun(const RunOptions& o, const PreparedRun& r) {
   RunChildren c;
+  // --watch: the live page, listening before the plant's first SYNC (bench/watch/watch_beside.hpp).
+  if (!o.watchHttp.empty()) {
+    std::string url;
+    const fs::path self = selfExecutable("");
+    auto w = watch::startWatchBeside({self.string(), r.bus, o.watchHttp, r.dir, daemon::toString(r.tables.flight.orbitFrame)}, url);
+    if (!w) {
+      std::fprintf(stderr, "adcs-bench: %s\n", w.error().c_str());
+      return tl::make_unexpected(1);
+    }
+    c.watcher = std::move(*w);
+    std::fprintf(stderr, "adcs-bench: watch the run live at %s (log %s)\n", url.c_str(), (r.dir / "watch.log").c_str());
+  }
   c.t0 = monotonic_s();
   auto plant = ChildProcess::spawn("adcs-plantd", r.plantdArgs, (r.dir / "plantd.log").string());
   if (!plant) {
@@ -414,6 +429,7 @@ RunOutcome superviseRun(const RunOptions& o, const PreparedRun& r, RunChildren& 
   if (tty) std::fprintf(stderr, "\n");
   (void)c.plant.stop(grace);
   (void)c.flight.stop(grace);
+  if (c.watcher) (void)c.watcher->stop(grace);  // last: it shows the run to its end
   out.wall_s = monotonic_s() - c.t0;
   if (!out.failure.empty() && !out.interrupted) {
     std::fprintf(stderr, "adcs-bench: %s\n", out.failure.c_str());
