@@ -33,7 +33,8 @@ add_library(adcs_bench_watch STATIC
 target_include_directories(adcs_bench_watch PUBLIC include)
 target_link_libraries(adcs_bench_watch PUBLIC adcs_bench_watch_state adcs_bench_obc adcs_protocol_transport
                                               Boost::boost Threads::Threads CLI11::CLI11 tl::expected)
-target_compile_definitions(adcs_bench_watch PRIVATE ADCS_WATCH_WEB_DIR="${CMAKE_CURRENT_SOURCE_DIR}/web")
+# The page is found in the data tree (paths/data_dir.hpp: bench/watch/web), never by a compiled-in path.
+target_link_libraries(adcs_bench_watch PRIVATE adcs_data_paths)
 adcs_set_warnings(adcs_bench_watch)
 
 # `run --watch`: the harness's hook (starts the watch as a child process; nothing else of the watch).

@@ -162,7 +162,8 @@ TEST_F(RecordedRun, ReplayToAFreshRealFlightSoftwareMatchesTheRecording) {
       ++i;
     }
   }
-  EXPECT_NE(slurp(dir / "fsw-args").find(run.string() + "/flight-parameters.toml"), std::string::npos) << slurp(dir / "fsw-args");
+  // The harness hands adcs-fsw the run directory's scenario copy ([bus], [flight] with its parameter file).
+  EXPECT_NE(slurp(dir / "fsw-args").find(run.string() + "/scenario.toml"), std::string::npos) << slurp(dir / "fsw-args");
   EXPECT_NE(slurp(dir / "fsw-args").find("lockstep"), std::string::npos);
   auto fsw = b::ChildProcess::spawn("adcs-fsw", argv, (dir / "replay-fsw.log").string());
   ASSERT_TRUE(fsw.has_value()) << fsw.error();

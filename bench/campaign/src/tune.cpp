@@ -292,16 +292,17 @@ int runTune(const TuneOptions& o) {
   }
 
   {
+    // Shortest round-trip values, as tune.json (nlohmann-json) prints them: the two files agree to the bit.
     std::ofstream csv(dir / "tune.csv");
     csv << "eval,kp_x_mult,kp_y_mult,kp_z_mult,kd_x_mult,kd_y_mult,kd_z_mult,kp_x,kp_y,kp_z,kd_x,kd_y,kd_z,ok,ape_sunlit_deg,"
            "ape_x_deg,ape_y_deg,ape_z_deg,objective,reason\n";
     for (const auto& e : evals) {
       csv << e.index;
-      for (const double v : e.m) csv << fmt::format(",{:.10g}", v);
-      for (const double v : e.gains) csv << fmt::format(",{:.10g}", v);
-      csv << "," << (e.ok ? 1 : 0) << "," << (e.ape ? fmt::format("{:.10g}", *e.ape) : std::string());
-      for (const double v : e.axis) csv << "," << (e.ok ? fmt::format("{:.10g}", v) : std::string());
-      csv << fmt::format(",{:.10g},", e.f) << '"' << e.reason << "\"\n";
+      for (const double v : e.m) csv << fmt::format(",{}", v);
+      for (const double v : e.gains) csv << fmt::format(",{}", v);
+      csv << "," << (e.ok ? 1 : 0) << "," << (e.ape ? fmt::format("{}", *e.ape) : std::string());
+      for (const double v : e.axis) csv << "," << (e.ok ? fmt::format("{}", v) : std::string());
+      csv << fmt::format(",{},", e.f) << '"' << e.reason << "\"\n";
     }
   }
   {

@@ -3,12 +3,13 @@
 #include <memory>
 
 #include "adcs/bench/watch/watch_run.hpp"
+#include "adcs/paths/data_dir.hpp"
 
 namespace adcs::bench::watch {
 
 WatchCommand addWatchCommand(CLI::App& app) {
   auto o = std::make_shared<WatchOptions>();
-  o->webDir = ADCS_WATCH_WEB_DIR;
+  o->webDir = paths::dataFile("bench/watch/web").string();  // the data tree (installed or the build's links)
   auto* sub = app.add_subcommand("watch", "live view of the bus and the spacecraft in the browser: a passive listener "
                                           "(never sends on the bus) serving a page, a JSON endpoint and a WebSocket");
   sub->add_option("--bus", o->bus, "live bus: socketcan:IFACE (vcan0, can0, ...) or udp:PORT");

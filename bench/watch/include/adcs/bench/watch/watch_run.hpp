@@ -21,7 +21,7 @@ struct WatchOptions {
   double publish_Hz = 10.0;
   bool allowCommands = false;
   double commandTimeout_s = 1.0;
-  std::string webDir;       // default: the source tree's bench/watch/web
+  std::string webDir;       // default: DATA/bench/watch/web (paths/data_dir.hpp)
   std::string libDir = "/usr/share/javascript/dygraphs";
   std::string readyFile;    // written (URL) once the bus is open and the server listens
   int receiveBuffer_B = 4 << 20;  // frame_source.hpp
