@@ -4,6 +4,7 @@ add_library(adcs_protocol_codec STATIC
   src/eds.cpp
   src/frame_text.cpp
   src/object_dictionary.cpp
+  src/pdo_map.cpp
   src/schedule.cpp
   src/sdo.cpp
   src/sdo_client.cpp

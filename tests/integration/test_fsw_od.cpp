@@ -211,3 +211,42 @@ TEST(FswObjectDictionary, ErrorHistoryAndConsumerHeartbeat) {
   EXPECT_EQ(le(n.sdo({0x1003, 1}).data), 0);
 }
 }  // namespace
+
+namespace {
+// docs/icd.md "PDO communication and mapping": the PDO parameters are const (static mapping), and the
+// mapped objects read the fields of the last PDO received (RPDO) or sent (TPDO).
+TEST(FswObjectDictionary, PdoParametersAreStaticAndMappedObjectsReadTheLastPdo) {
+  Node n(true);
+  EXPECT_EQ(n.sdo({0x1A00, 1}, u32(0x2480'0110)).abort, 0x0601'0002u);  // mapping entries are read-only
+  EXPECT_EQ(n.sdo({0x1800, 1}, u32(0x0000'0190)).abort, 0x0601'0002u);
+  EXPECT_EQ(le(n.sdo({0x1805, 1}).data), 0x4000'0213);                  // TPDO6: MtqCommand, no RTR
+  EXPECT_EQ(le(n.sdo({0x1A04, 0}).data), 8);                            // 0x1D0: eight UNSIGNED8 fields
+  n.frame(p::encode(p::NmtCommand{p::NmtCommandSpecifier::Start, 0}));
+  n.frame(p::encode(p::Sync{1}));
+  p::MagnetometerSample m;
+  m.magField_S_T = {30e-6, -15e-6, 3e-7};  // DBC scale 3e-7 T: raw 100, -50, 1
+  m.status.valid = true;
+  m.status.stale = true;
+  m.syncCounter = 1;
+  n.frame(p::encode(m));
+  EXPECT_EQ(static_cast<std::int16_t>(le(n.sdo({0x2400, 1}).data)), 100);
+  EXPECT_EQ(static_cast<std::int16_t>(le(n.sdo({0x2400, 2}).data)), -50);
+  EXPECT_EQ(static_cast<std::int16_t>(le(n.sdo({0x2400, 3}).data)), 1);
+  EXPECT_EQ(le(n.sdo({0x2400, 4}).data), 0b101);  // Valid, Stale
+  EXPECT_EQ(le(n.sdo({0x2400, 5}).data), 1);      // SYNC counter
+  // The cycle closes at its deadline; the coil command it sends is what TPDO6's objects then read.
+  std::optional<p::CanFrame> cmd;
+  for (int i = 0; i < 50 && !cmd; ++i) {
+    n.now += 10 * kMs;
+    n.exec.poll(n.now, n.out);
+    for (const auto& f : n.out) {
+      if (f.id == 0x213) cmd = f;
+    }
+    n.out.clear();
+  }
+  ASSERT_TRUE(cmd.has_value());
+  EXPECT_EQ(le(n.sdo({0x2485, 5}).data), cmd->data[7]);  // SYNC counter of the command sent
+  EXPECT_EQ(le(n.sdo({0x2485, 4}).data), cmd->data[6]);  // enable bits
+  EXPECT_EQ(static_cast<std::int16_t>(le(n.sdo({0x2485, 1}).data)), static_cast<std::int16_t>(cmd->data[0] | (cmd->data[1] << 8)));
+}
+}  // namespace

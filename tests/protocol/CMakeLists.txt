@@ -43,3 +43,10 @@ if(ADCS_BUILD_BENCHMARKS)
   adcs_executable(bench_protocol bench_protocol.cpp)
   target_link_libraries(bench_protocol PRIVATE adcs_protocol_codec benchmark::benchmark)
 endif()
+
+# The PDO communication and mapping parameters agree with the DBC and the codec (test_pdo_map.cpp).
+add_executable(test_protocol_pdo_map test_pdo_map.cpp)
+target_link_libraries(test_protocol_pdo_map PRIVATE adcs_protocol_codec GTest::gtest_main)
+target_compile_definitions(test_protocol_pdo_map PRIVATE ADCS_DBC_PATH="${PROJECT_SOURCE_DIR}/protocol/icd/adcs.dbc")
+adcs_set_warnings(test_protocol_pdo_map)
+gtest_discover_tests(test_protocol_pdo_map PROPERTIES LABELS unit)

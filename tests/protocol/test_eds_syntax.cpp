@@ -95,6 +95,86 @@ const std::set<long long> kDataTypes{0x0001, 0x0002, 0x0003, 0x0004, 0x0005, 0x0
                                      0x0016, 0x0018, 0x0019, 0x001A, 0x001B};
 const std::set<std::string> kAccess{"ro", "wo", "rw", "rwr", "rww", "const"};
 
+// CiA 301 7.5.2.35..38 / CiA 306 4.6: the PDO communication (0x1400+n, 0x1800+n) and mapping (0x1600+n,
+// 0x1A00+n) parameters come in pairs of RECORDs; communication sub 1 COB-ID UNSIGNED32, sub 2 transmission
+// type UNSIGNED8; mapping sub 0 UNSIGNED8 = number of entries (<= 64), subs 1..n UNSIGNED32 entries
+// (index << 16 | sub << 8 | bits) that name an object with PDOMapping=1 (or a dummy 0x0001..0x0007 that
+// [DummyUsage] enables), no wider than the object's type, 64 bits at most in all.
+long long dataTypeBits(long long dt) {
+  switch (dt) {
+    case 0x0001: case 0x0002: case 0x0005: return 8;  // BOOLEAN is mapped as 1..8 bits
+    case 0x0003: case 0x0006: return 16;
+    case 0x0010: case 0x0016: return 24;
+    case 0x0004: case 0x0007: case 0x0008: return 32;
+    case 0x0015: case 0x001B: case 0x0011: return 64;
+    default: return 0;
+  }
+}
+void checkPdoObjects(const Eds& e, const std::set<long long>& objects, std::map<long long, std::set<long long>>& subs,
+                     std::vector<std::string>& v) {
+  const auto key = [&](const std::string& sec, const char* k) -> std::optional<long long> {
+    const auto it = e.sections.find(sec);
+    if (it == e.sections.end() || !it->second.contains(k)) return std::nullopt;
+    return number(it->second.at(k));
+  };
+  const auto secName = [](long long idx, std::optional<long long> sub) {
+    char b[20];
+    if (sub) std::snprintf(b, sizeof b, "%04llxsub%llx", idx, *sub);
+    else std::snprintf(b, sizeof b, "%04llx", idx);
+    return std::string(b);
+  };
+  for (long long comm : objects) {
+    const bool rx = comm >= 0x1400 && comm < 0x1600, tx = comm >= 0x1800 && comm < 0x1A00;
+    if (!rx && !tx) continue;
+    const long long map = comm + 0x200;
+    const std::string c = secName(comm, std::nullopt), m = secName(map, std::nullopt);
+    if (key(c, "objecttype") != 0x9) v.push_back("[" + c + "] PDO communication parameter is not a RECORD");
+    if (key(secName(comm, 1), "datatype") != 0x0007) v.push_back("[" + c + "] sub 1 COB-ID is not UNSIGNED32");
+    if (key(secName(comm, 2), "datatype") != 0x0005) v.push_back("[" + c + "] sub 2 transmission type is not UNSIGNED8");
+    if (!objects.contains(map)) {
+      v.push_back("[" + c + "] without its mapping parameter");
+      continue;
+    }
+    if (key(m, "objecttype") != 0x9) v.push_back("[" + m + "] PDO mapping parameter is not a RECORD");
+    const long long n = key(secName(map, 0), "defaultvalue").value_or(-1);
+    if (n < 0 || n > 64) {
+      v.push_back("[" + m + "] sub 0 is not a number of entries 0..64");
+      continue;
+    }
+    long long bits = 0;
+    for (long long k = 1; k <= n; ++k) {
+      const std::string ks = secName(map, k);
+      if (!subs[map].contains(k) || key(ks, "datatype") != 0x0007) {
+        v.push_back("[" + ks + "] mapping entry missing or not UNSIGNED32");
+        continue;
+      }
+      const long long entry = key(ks, "defaultvalue").value_or(0);
+      const long long idx = (entry >> 16) & 0xFFFF, sub = (entry >> 8) & 0xFF, len = entry & 0xFF;
+      bits += len;
+      if (idx >= 0x0001 && idx <= 0x0007) {
+        if (key("dummyusage", ("dummy000" + std::to_string(idx)).c_str()) != 1) v.push_back("[" + ks + "] maps a dummy [DummyUsage] does not enable");
+        continue;
+      }
+      const bool var = objects.contains(idx) && !subs.contains(idx);
+      const std::string target = var && sub == 0 ? secName(idx, std::nullopt) : secName(idx, sub);
+      const auto it = e.sections.find(target);
+      if (it == e.sections.end() || (var && sub != 0)) {
+        v.push_back("[" + ks + "] maps an object that is not in the EDS");
+        continue;
+      }
+      if (!it->second.contains("pdomapping") || it->second.at("pdomapping") != "1") v.push_back("[" + ks + "] maps an object without PDOMapping=1");
+      const long long width = dataTypeBits(key(target, "datatype").value_or(0));
+      if (len == 0 || width == 0 || len > width) v.push_back("[" + ks + "] length 0, or wider than the mapped object's type");
+    }
+    if (bits > 64) v.push_back("[" + m + "] maps more than 64 bits");
+  }
+  for (long long map : objects) {
+    if (((map >= 0x1600 && map < 0x1800) || (map >= 0x1A00 && map < 0x1C00)) && !objects.contains(map - 0x200)) {
+      v.push_back("[" + secName(map, std::nullopt) + "] mapping parameter without its communication parameter");
+    }
+  }
+}
+
 // Every rule; returns the violations (empty = the file conforms).
 std::vector<std::string> check(const Eds& e, const std::string& fileName) {
   std::vector<std::string> v = e.errors;
@@ -224,6 +304,7 @@ std::vector<std::string> check(const Eds& e, const std::string& fileName) {
   };
   if (number(e.sections.at("deviceinfo").at("nrofrxpdo")) != count(0x1400, 0x1600)) v.push_back("NrOfRXPDO");
   if (number(e.sections.at("deviceinfo").at("nroftxpdo")) != count(0x1800, 0x1A00)) v.push_back("NrOfTXPDO");
+  checkPdoObjects(e, objects, subs, v);
   return v;
 }
 
@@ -296,7 +377,21 @@ TEST(EdsSyntax, CheckerRejectsOneDefectEach) {
       {"SupportedObjects=3", "SupportedObjects=4"},      // list count
       {"DefaultValue=1000\nLowLimit=0\nHighLimit=65535", "DefaultValue=70000\nLowLimit=0\nHighLimit=65535"},  // 0x1017 default beyond its limit
       {"[1017]", "[1017]\n[1017]"},                      // a section twice
-      {"NrOfTXPDO=0", "NrOfTXPDO=2"},                    // no TPDO objects
+      {"NrOfTXPDO=6", "NrOfTXPDO=5"},                    // six TPDO communication objects
+      {"NrOfRXPDO=11", "NrOfRXPDO=0"},                   // eleven RPDO communication objects
+      // PDO objects (CiA 301 7.5.2.35..38): TPDO1 maps QW (0x2480:1, INTEGER16, 16 bits) first.
+      {"ParameterName=tpdo1Map1\nObjectType=0x7\nDataType=0x0007\nAccessType=const\nDefaultValue=612368656",
+       "ParameterName=tpdo1Map1\nObjectType=0x7\nDataType=0x0007\nAccessType=const\nDefaultValue=268501000"},  // maps 0x1001 (PDOMapping=0)
+      {"ParameterName=tpdo1Map1\nObjectType=0x7\nDataType=0x0007\nAccessType=const\nDefaultValue=612368656",
+       "ParameterName=tpdo1Map1\nObjectType=0x7\nDataType=0x0007\nAccessType=const\nDefaultValue=612368657"},  // 17 bits of an INTEGER16
+      {"ParameterName=tpdo1Map1\nObjectType=0x7\nDataType=0x0007\nAccessType=const\nDefaultValue=612368656",
+       "ParameterName=tpdo1Map1\nObjectType=0x7\nDataType=0x0007\nAccessType=const\nDefaultValue=327688"},     // dummy 0x0005, not enabled
+      {"ParameterName=tpdo1Map1\nObjectType=0x7\nDataType=0x0007", "ParameterName=tpdo1Map1\nObjectType=0x7\nDataType=0x0006"},  // entry not UNSIGNED32
+      {"ParameterName=tpdo1QW\nObjectType=0x7\nDataType=0x0003\nAccessType=ro\nDefaultValue=0\nLowLimit=-32768\nHighLimit=32767\nPDOMapping=1",
+       "ParameterName=tpdo1QW\nObjectType=0x7\nDataType=0x0003\nAccessType=ro\nDefaultValue=0\nLowLimit=-32768\nHighLimit=32767\nPDOMapping=0"},  // mapped, not mappable
+      {"ParameterName=rpdo1CobId\nObjectType=0x7\nDataType=0x0007", "ParameterName=rpdo1CobId\nObjectType=0x7\nDataType=0x0006"},  // COB-ID not UNSIGNED32
+      {"ParameterName=tpdo6MappedObjects\nObjectType=0x7\nDataType=0x0005\nAccessType=const\nDefaultValue=5",
+       "ParameterName=tpdo6MappedObjects\nObjectType=0x7\nDataType=0x0005\nAccessType=const\nDefaultValue=65"},  // more than 64 entries
   };
   for (const auto& [from, to] : defects) {
     EXPECT_FALSE(check(parse(replaced(from, to)), "adcs.eds").empty()) << from << " -> " << to;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <map>
 #include <optional>
 #include <fmt/format.h>
 
@@ -10,6 +11,7 @@
 #include "adcs/flight/parameter_table.hpp"
 #include "adcs/protocol/codec.hpp"
 #include "adcs/protocol/object_dictionary.hpp"
+#include "adcs/protocol/pdo_map.hpp"
 
 namespace adcs::fsw {
 namespace p = adcs::protocol;
@@ -66,7 +68,21 @@ std::string modeName(f::Mode m) {
 // ------------------------------------------------------------------------------------------ OD handler
 class AdcsOdHandler final : public p::OdHandler {
  public:
-  explicit AdcsOdHandler(Executive& exec) : exec_(exec) {}
+  explicit AdcsOdHandler(Executive& exec) : exec_(exec) {
+    // The PDO-mapped objects (0x2400..0x24FF) are served from the last payload of their PDO: the
+    // mapping parameters of the OD table say where each one sits (docs/icd.md "PDO communication and mapping").
+    for (const auto& l : p::pdoLayouts(p::adcsObjectDictionary())) {
+      lastPdo_.emplace(l.cobId, LastPdo{l.transmit, {}});
+      for (const auto& m : l.entries) mapped_.emplace(key(m.object), p::PdoFieldLocation{l.cobId, m});
+    }
+  }
+
+  // Keep the payload of one of the ADCS's PDOs: an RPDO received (decoded), a TPDO sent.
+  void rememberPdo(const p::CanFrame& f, bool sent) {
+    if (f.extended || f.rtr || f.error) return;
+    auto it = lastPdo_.find(static_cast<std::uint16_t>(f.id));
+    if (it != lastPdo_.end() && it->second.transmit == sent) it->second.frame = f;
+  }
 
   tl::expected<std::size_t, p::SdoAbortCode> read(const p::OdEntry& e, std::span<std::uint8_t> out) override {
     const p::SdoAddress a{e.index, e.subindex};
@@ -164,8 +180,17 @@ class AdcsOdHandler final : public p::OdHandler {
   int activeProfileCode() const { return profileApplied_; }
 
  private:
+  static std::uint32_t key(p::SdoAddress a) { return (std::uint32_t{a.index} << 8) | a.subindex; }
+
   tl::expected<std::int64_t, p::SdoAbortCode> rawValue(const p::OdEntry& e) {
     const p::SdoAddress a{e.index, e.subindex};
+    if (auto m = mapped_.find(key(a)); m != mapped_.end()) {
+      const p::CanFrame& f = lastPdo_.at(m->second.cobId).frame;  // dlc 0 before the first: the field reads 0
+      const bool isSigned = e.type == p::OdType::I8 || e.type == p::OdType::I16 || e.type == p::OdType::I32 ||
+                            e.type == p::OdType::I64;
+      return p::pdoFieldRaw(m->second.entry, isSigned, std::span(f.data.data(), std::min<std::size_t>(f.dlc, 8)))
+          .value_or(0);
+    }
     const auto fromPhys = [&](double v) { return p::odRawFromPhysical(e, v); };
     const f::CycleOutputs& out = exec_.core().outputs();
     if (a == p::od::kErrorRegister) return exec_.errorRegister();
@@ -221,6 +246,12 @@ class AdcsOdHandler final : public p::OdHandler {
   }
 
   Executive& exec_;
+  std::map<std::uint32_t, p::PdoFieldLocation> mapped_;  // key(object) -> where it sits
+  struct LastPdo {
+    bool transmit = false;
+    p::CanFrame frame;
+  };
+  std::map<std::uint16_t, LastPdo> lastPdo_;  // COB-ID -> last payload
   std::string activeTle_;
   std::optional<std::int64_t> tleEpoch_ms_;
   int profileId_ = 2;
@@ -522,7 +553,9 @@ void Executive::stepCycle(const ClosedCycle& c, std::vector<p::CanFrame>& out) {
   const bool slow = perSecond > 0 && static_cast<std::int64_t>(cycleIndex_) % perSecond == 0;
   const bool coilsAllowed = !coilsInhibited_;
   coilsInhibited_ = false;
+  const std::size_t first = out.size();
   encodeCycleOutputs(o, c.syncCounter, coilsAllowed, slow, telemetryCounters(), out);
+  for (std::size_t i = first; i < out.size(); ++i) od_->rememberPdo(out[i], true);
 }
 
 void Executive::onFrame(const p::CanFrame& frame, std::int64_t now_ns, std::vector<p::CanFrame>& out) {
@@ -533,6 +566,7 @@ void Executive::onFrame(const p::CanFrame& frame, std::int64_t now_ns, std::vect
     ++counters_.decodeErrors;
     return;
   }
+  od_->rememberPdo(frame, false);  // a decodable PDO of the ADCS's RPDO set (0x2400.. mapped objects)
   if (const auto* s = std::get_if<p::Sync>(&*msg)) {
     onSync(s->counter, now_ns, out);
     return;
@@ -628,6 +662,7 @@ void Executive::poll(std::int64_t now_ns, std::vector<p::CanFrame>& out) {
     p::MtqCommand off;
     off.syncCounter = lastSync_ == 0 ? std::uint8_t{1} : lastSync_;
     out.push_back(p::encode(off));
+    od_->rememberPdo(out.back(), true);
     log(1, fmt::format("no SYNC for {:.2f} s of wall time: magnetorquers commanded off",
                        static_cast<double>(syncWatchdog_.coilsOffTimeout_ns()) * 1e-9));
   }

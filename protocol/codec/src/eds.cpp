@@ -1,5 +1,5 @@
 // CiA 306 EDS writer (eds.hpp). Object types: VAR (0x7) for an index with sub 0 only, ARRAY (0x8) when
-// subs 1..n share one data type, RECORD (0x9) otherwise; sub 0 of an ARRAY/RECORD is its highest
+// subs 1..n share one data type (not the PDO parameters), RECORD (0x9) otherwise; sub 0 of an ARRAY/RECORD is its highest
 // sub-index. Limits are the table's raw ranges, defaults its default (const entries: their value).
 #include "adcs/protocol/eds.hpp"
 
@@ -176,7 +176,10 @@ std::string writeEds(const EdsDevice& d) {
       s += "\n";
       continue;
     }
-    bool sameType = o.subs.size() > 1;
+    // CiA 301 7.5.2.35..38: PDO communication and mapping parameters are RECORDs (PDO_COMMPAR 0x0020,
+    // PDO_MAPPING 0x0021) even when their subs share a type.
+    const bool pdoParameter = o.index >= 0x1400 && o.index < 0x1C00;
+    bool sameType = o.subs.size() > 1 && !pdoParameter;
     for (const auto* e : o.subs) {
       if (e->subindex != 0 && e->type != o.subs.back()->type) sameType = false;
     }

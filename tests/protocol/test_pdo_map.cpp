@@ -1,0 +1,208 @@
+// The ADCS's CiA 301 PDO parameters (OD 0x1400/0x1600, 0x1800/0x1A00; docs/icd.md "PDO communication and
+// mapping") against the wire: the DBC (protocol/icd/adcs.dbc, itself cross-checked with the C++ codec by
+// test_protocol_dbc_canmatrix) and the codec's encoder. A mapping that disagrees with the wire fails here.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "adcs/protocol/codec.hpp"
+#include "adcs/protocol/pdo_map.hpp"
+
+namespace {
+namespace p = adcs::protocol;
+
+struct DbcSignal {
+  std::string name;
+  std::size_t start = 0, length = 0;
+  bool isSigned = false;
+};
+struct DbcMessage {
+  std::string name;
+  std::size_t dlc = 0;
+  std::vector<DbcSignal> signals;  // multiplexed signals: the m0 set and the selector (all share the layout)
+};
+
+std::map<std::uint32_t, DbcMessage> readDbc() {
+  std::ifstream in(ADCS_DBC_PATH);
+  std::map<std::uint32_t, DbcMessage> out;
+  const std::regex bo(R"(^BO_ (\d+) (\w+): (\d+) )");
+  const std::regex sg(R"(^\s*SG_ (\w+)( m\d+| M)? : (\d+)\|(\d+)@1([+-]) )");
+  std::string line;
+  DbcMessage* cur = nullptr;
+  std::smatch m;
+  while (std::getline(in, line)) {
+    if (std::regex_search(line, m, bo)) {
+      cur = &out[static_cast<std::uint32_t>(std::stoul(m[1]))];
+      cur->name = m[2];
+      cur->dlc = std::stoul(m[3]);
+    } else if (cur != nullptr && std::regex_search(line, m, sg)) {
+      const std::string mux = m[2].matched ? std::string(m[2]).substr(1) : "";
+      if (!mux.empty() && mux != "m0" && mux != "M") continue;
+      cur->signals.push_back({m[1], std::stoul(m[3]), std::stoul(m[4]), m[5] == "-"});
+    }
+  }
+  return out;
+}
+
+bool signedType(p::OdType t) {
+  return t == p::OdType::I8 || t == p::OdType::I16 || t == p::OdType::I32 || t == p::OdType::I64;
+}
+
+// Every disagreement between the OD's PDO parameters and the DBC (empty = they agree).
+std::vector<std::string> mismatches(std::span<const p::OdEntry> od, const std::map<std::uint32_t, DbcMessage>& dbc) {
+  std::vector<std::string> v;
+  const auto layouts = p::pdoLayouts(od);
+  std::size_t comm = 0;
+  for (const auto& e : od) comm += (e.subindex == 0 && ((e.index >= 0x1400 && e.index < 0x1600) || (e.index >= 0x1800 && e.index < 0x1A00))) ? 1 : 0;
+  if (layouts.size() != comm) v.push_back("a communication parameter without a usable mapping");
+  std::set<std::uint16_t> cobIds;
+  std::set<std::pair<std::uint16_t, std::uint8_t>> objects;
+  for (const auto& l : layouts) {
+    const std::string pdo = (l.transmit ? "TPDO" : "RPDO") + std::to_string(l.number);
+    const auto it = dbc.find(l.cobId);
+    if (it == dbc.end()) {
+      v.push_back(pdo + ": COB-ID not in the DBC");
+      continue;
+    }
+    const DbcMessage& msg = it->second;
+    if (!cobIds.insert(l.cobId).second) v.push_back(pdo + ": a second PDO on the same COB-ID");
+    if (l.totalBits() != msg.dlc * 8) v.push_back(pdo + ": mapped bits != DLC * 8 of " + msg.name);
+    std::set<std::string> covered;
+    for (const auto& m : l.entries) {
+      const p::OdEntry* e = p::findOdEntry(od, m.object);
+      if (e == nullptr || !e->pdoMappable || e->index < 0x2000 || e->index > 0x5FFF || !p::odReadable(e->access)) {
+        v.push_back(pdo + ": maps an object that is not a readable, mappable application object");
+        continue;
+      }
+      if (!objects.insert({m.object.index, m.object.subindex}).second) v.push_back(pdo + ": an object mapped twice");
+      if (m.bitLength > 8 * p::odTypeSize(e->type)) v.push_back(pdo + ": entry wider than its object " + std::string(e->name));
+      // Either exactly one DBC signal (same bits, same signedness), or a byte of bit fields holding only
+      // signals narrower than a byte (docs/icd.md: such a byte is one UNSIGNED8 object).
+      std::vector<const DbcSignal*> inside;
+      for (const auto& s : msg.signals) {
+        if (s.start >= m.bitOffset && s.start + s.length <= m.bitOffset + m.bitLength) inside.push_back(&s);
+        else if (s.start < m.bitOffset + m.bitLength && s.start + s.length > m.bitOffset) v.push_back(pdo + ": " + s.name + " straddles a mapping entry");
+      }
+      // The object is named after its signal (rpdo2GyroX for GyroX_Rng0, tpdo1QW for QW).
+      const auto named = [&](const DbcSignal& s) {
+        const std::string sig = s.name.substr(0, s.name.find("_Rng"));
+        const std::string n(e->name);
+        return n.size() > sig.size() && n.compare(n.size() - sig.size(), sig.size(), sig) == 0;
+      };
+      const bool exact = inside.size() == 1 && inside[0]->start == m.bitOffset && inside[0]->length == m.bitLength &&
+                         inside[0]->isSigned == signedType(e->type) && named(*inside[0]);
+      const bool flagByte = m.bitLength == 8 && m.bitOffset % 8 == 0 && e->type == p::OdType::U8 && !inside.empty() &&
+                            std::all_of(inside.begin(), inside.end(), [](const DbcSignal* s) { return s->length < 8; });
+      if (!exact && !flagByte) v.push_back(pdo + ": " + std::string(e->name) + " is not one DBC signal of " + msg.name + " nor a byte of bit fields");
+      for (const auto* s : inside) covered.insert(s->name);
+    }
+    for (const auto& s : msg.signals) {
+      if (!covered.contains(s.name)) v.push_back(pdo + ": DBC signal " + s.name + " not mapped");
+    }
+  }
+  return v;
+}
+
+TEST(PdoMap, EveryAdcsPdoOfTheIcdHasItsParameters) {
+  // docs/icd.md COB-ID map: what the ADCS consumes and produces.
+  const std::set<std::uint16_t> rx{0x191, 0x291, 0x391, 0x192, 0x292, 0x392, 0x492, 0x193, 0x194, 0x294, 0x394};
+  const std::set<std::uint16_t> tx{0x190, 0x290, 0x390, 0x490, 0x1D0, 0x213};
+  std::set<std::uint16_t> gotRx, gotTx;
+  for (const auto& l : p::pdoLayouts(p::adcsObjectDictionary())) {
+    (l.transmit ? gotTx : gotRx).insert(l.cobId);
+    // Transmission types (CiA 301 table 71/72): 10 Hz telemetry every SYNC (1), 0x1D0 every 10th (10),
+    // the RPDOs event-driven (254: used on reception; the cycle closes when the SYNC's set is in).
+    const int expected = !l.transmit ? 254 : (l.cobId == 0x1D0 ? 10 : 1);
+    EXPECT_EQ(l.transmissionType, expected) << l.cobId;
+  }
+  EXPECT_EQ(gotRx, rx);
+  EXPECT_EQ(gotTx, tx);
+}
+
+TEST(PdoMap, EveryMappingAgreesWithTheDbc) {
+  const auto dbc = readDbc();
+  ASSERT_GT(dbc.size(), 20u);
+  const auto v = mismatches(p::adcsObjectDictionary(), dbc);
+  EXPECT_TRUE(v.empty()) << v.size() << " mismatches, first: " << (v.empty() ? "" : v.front());
+}
+
+TEST(PdoMap, EveryMappingAgreesWithTheCodecsDlc) {
+  // The codec's encoder writes each message with its ICD DLC: the mapping must fill exactly that.
+  const std::map<std::uint16_t, std::uint8_t> dlc{
+      {0x191, p::encode(p::MagnetometerSample{}).dlc}, {0x391, p::encode(p::ImuTemperature{}).dlc},
+      {0x213, p::encode(p::MtqCommand{}).dlc},   {0x1D0, p::encode(p::AdcsFaultCounters{}).dlc}};
+  for (const auto& l : p::pdoLayouts(p::adcsObjectDictionary())) {
+    if (auto it = dlc.find(l.cobId); it != dlc.end()) {
+      EXPECT_EQ(l.totalBits(), 8u * it->second) << l.cobId;
+    }
+  }
+}
+
+TEST(PdoMap, MappedFieldsReadTheEncodedValues) {
+  // Frames from the codec's encoder, read back through the mapping entries, field by field.
+  const auto od = p::adcsObjectDictionary();
+  const auto readAll = [&](const p::CanFrame& f) {
+    std::vector<std::int64_t> v;
+    for (const auto& l : p::pdoLayouts(od)) {
+      if (l.cobId != f.id) continue;
+      for (const auto& m : l.entries) {
+        const p::OdEntry* e = p::findOdEntry(od, m.object);
+        v.push_back(p::pdoFieldRaw(m, e != nullptr && signedType(e->type), std::span(f.data.data(), f.dlc)).value_or(-999999));
+      }
+    }
+    return v;
+  };
+  p::MtqCommand c;
+  c.duty = {0.5, -0.25, 0.1};  // DBC scale 1e-4
+  c.enabled = {true, false, true};
+  c.syncCounter = 7;
+  EXPECT_EQ(readAll(p::encode(c)), (std::vector<std::int64_t>{5000, -2500, 1000, 0b101, 7}));
+  p::AdcsFaultCounters k;
+  k.missedDeadlines = 1;
+  k.staleSensorFrames = 2;
+  k.syncErrors = 3;
+  k.invalidMeasurements = 4;
+  k.estimatorResets = 5;
+  k.canErrors = 6;
+  k.sdoAborts = 250;
+  k.syncCounter = 9;
+  EXPECT_EQ(readAll(p::encode(k)), (std::vector<std::int64_t>{1, 2, 3, 4, 5, 6, 250, 9}));
+}
+
+TEST(PdoMap, FieldExtractionSignExtendsNarrowFields) {
+  const std::uint8_t payload[8] = {0xFF, 0x0F, 0x80, 0x00, 0x00, 0x80, 0xAB, 0xCD};
+  EXPECT_EQ(p::pdoFieldRaw({{0, 0}, 0, 12}, false, payload), 0xFFF);
+  EXPECT_EQ(p::pdoFieldRaw({{0, 0}, 0, 12}, true, payload), -1);
+  EXPECT_EQ(p::pdoFieldRaw({{0, 0}, 12, 12}, false, payload), 0x800);
+  EXPECT_EQ(p::pdoFieldRaw({{0, 0}, 12, 12}, true, payload), -0x800);
+  EXPECT_EQ(p::pdoFieldRaw({{0, 0}, 16, 24}, true, payload), 0x80);
+  EXPECT_EQ(p::pdoFieldRaw({{0, 0}, 24, 24}, true, payload), -0x800000);
+  EXPECT_EQ(p::pdoFieldRaw({{0, 0}, 56, 8}, false, payload), 0xCD);
+  EXPECT_FALSE(p::pdoFieldRaw({{0, 0}, 60, 8}, false, payload).has_value());  // beyond the payload
+  EXPECT_FALSE(p::pdoFieldRaw({{0, 0}, 0, 0}, false, payload).has_value());
+}
+
+TEST(PdoMap, CheckerRejectsOneDefectEach) {
+  const auto dbc = readDbc();
+  const auto base = p::adcsObjectDictionary();
+  const auto mutated = [&](std::uint16_t index, std::uint8_t sub, std::int64_t raw) {
+    std::vector<p::OdEntry> od(base.begin(), base.end());
+    for (auto& e : od) {
+      if (e.index == index && e.subindex == sub) e.minRaw = e.maxRaw = raw;
+    }
+    return mismatches(od, dbc);
+  };
+  EXPECT_FALSE(mutated(0x1600, 1, 0x2400'0108).empty());   // MagX mapped as 8 bits: DLC sum and signal break
+  EXPECT_FALSE(mutated(0x1600, 0, 4).empty());             // one entry fewer: 56 of 64 bits
+  EXPECT_FALSE(mutated(0x1400, 1, 0x291).empty());         // RPDO1 on the gyroscope's COB-ID: layouts differ
+  EXPECT_FALSE(mutated(0x1A00, 2, 0x2480'0110).empty());   // QX slot maps QW again: QX unmapped
+  EXPECT_FALSE(mutated(0x1A04, 1, 0x1001'0008).empty());   // maps a communication object
+}
+}  // namespace
