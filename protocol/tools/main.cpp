@@ -11,6 +11,7 @@
 #include "adcs/protocol/eds.hpp"
 #include "adcs/protocol/frame_text.hpp"
 #include "adcs/protocol/object_dictionary.hpp"
+#include "adcs/protocol/pdo_map.hpp"
 #include "adcs/protocol/schedule.hpp"
 #include "examples.hpp"
 #include "signals_json.hpp"
@@ -49,9 +50,32 @@ int runBusload(bool perFrame, bool check, double limit) {
   return 0;
 }
 
+// Where an entry's value lives (docs/icd.md OD table): the table, a flight/core parameter, a PDO field
+// (the last such PDO received or sent) or the flight app's own state.
+std::string valueLocation(const OdEntry& e) {
+  if (e.access == OdAccess::Const) return "table";
+  if (!e.flightParameter.empty()) {
+    std::string s = "flight/core `" + std::string(e.flightParameter) + "`";
+    if (e.flightFactor != 1.0) {
+      char f[32];
+      std::snprintf(f, sizeof f, " × %g", e.flightFactor);
+      s += f;
+    }
+    return s;
+  }
+  if (e.pdoMappable) {
+    if (auto loc = locatePdoField(adcsObjectDictionary(), {e.index, e.subindex})) {
+      char c[32];
+      std::snprintf(c, sizeof c, "last PDO 0x%03X", static_cast<unsigned>(loc->cobId));
+      return c;
+    }
+  }
+  return "adcs-fsw";
+}
+
 int runOd() {
-  std::printf("| index | sub | name | type | access | raw range | default | scale | unit | description |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("| index | sub | name | type | access | raw range | default | scale | unit | lives in | description |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const auto& e : adcsObjectDictionary()) {
     std::string range;
     if (e.type == OdType::VisibleString) {
@@ -63,10 +87,10 @@ int runOd() {
     }
     const std::string def = e.type == OdType::VisibleString ? (e.defaultText.empty() ? "-" : "\"" + std::string(e.defaultText) + "\"")
                                                             : std::to_string(e.access == OdAccess::Const ? e.minRaw : e.defaultRaw);
-    std::printf("| 0x%04X | %u | %s | %s | %s | %s | %s | %g | %s | %s |\n", e.index, e.subindex,
+    std::printf("| 0x%04X | %u | %s | %s | %s | %s | %s | %g | %s | %s | %s |\n", e.index, e.subindex,
                 std::string(e.name).c_str(), std::string(toString(e.type)).c_str(),
                 std::string(toString(e.access)).c_str(), range.c_str(), def.c_str(), e.scale, std::string(e.unit).c_str(),
-                std::string(e.description).c_str());
+                valueLocation(e).c_str(), std::string(e.description).c_str());
   }
   return 0;
 }

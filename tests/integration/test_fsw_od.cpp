@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "adcs/flight/flight_core.hpp"
+#include "adcs/flight/parameter_table.hpp"
 #include "adcs/fsw/executive.hpp"
 #include "adcs/protocol/codec.hpp"
 #include "adcs/protocol/object_dictionary.hpp"
@@ -248,5 +249,26 @@ TEST(FswObjectDictionary, PdoParametersAreStaticAndMappedObjectsReadTheLastPdo) 
   EXPECT_EQ(le(n.sdo({0x2485, 5}).data), cmd->data[7]);  // SYNC counter of the command sent
   EXPECT_EQ(le(n.sdo({0x2485, 4}).data), cmd->data[6]);  // enable bits
   EXPECT_EQ(static_cast<std::int16_t>(le(n.sdo({0x2485, 1}).data)), static_cast<std::int16_t>(cmd->data[0] | (cmd->data[1] << 8)));
+}
+}  // namespace
+
+namespace {
+// docs/icd.md OD table "lives in": every flight binding of the table names a flight/core parameter, and a
+// write through the SDO server lands in that parameter (physical * flightFactor).
+TEST(FswObjectDictionary, FlightBindingsOfTheTableNameFlightParameters) {
+  Node n(true);
+  int bound = 0;
+  for (const auto& e : p::adcsObjectDictionary()) {
+    if (e.flightParameter.empty()) continue;
+    SCOPED_TRACE(std::string(e.name));
+    ++bound;
+    EXPECT_EQ(e.access, p::OdAccess::ReadWrite);
+    EXPECT_NE(adcs::flight::findParameter(e.flightParameter), nullptr);
+  }
+  EXPECT_EQ(bound, 20);  // 0x2100:1..12, 0x2110:1..4, 0x2120:1..4
+  ASSERT_TRUE(n.sdo({0x2100, 10}, u16(250)).ok);  // maxDipole_X 0.25 A m^2
+  const auto* info = adcs::flight::findParameter("actuator.maxDipole.x");
+  ASSERT_NE(info, nullptr);
+  EXPECT_NEAR(*n.exec.core().getParameter(info->id), 0.25, 1e-12);
 }
 }  // namespace

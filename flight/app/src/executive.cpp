@@ -22,36 +22,6 @@ constexpr std::int64_t kNsPerS = 1'000'000'000;
 // A TIME frame up to this many periods ahead, outside an open cycle, is one whose SYNC was lost.
 constexpr std::int64_t kMaxLostSyncsForTime = 10;
 
-// OD parameter entries bound to flight parameters: physical OD value * factor = flight value
-// (docs/running.md "Object dictionary binding"). bdotGain: the ICD carries the seed's gain (field in nT),
-// flight/core works in tesla, hence 1e9 (JNANAM "B-dot gain 1" = 1e9 A m^2 s/T).
-struct OdBinding {
-  std::string_view odName;
-  std::string_view flightName;
-  double factor;
-};
-constexpr OdBinding kBindings[] = {
-    {"kpGain_X", "control.kp.x", 1.0},          {"kpGain_Y", "control.kp.y", 1.0},
-    {"kpGain_Z", "control.kp.z", 1.0},          {"kdGain_X", "control.kd.x", 1.0},
-    {"kdGain_Y", "control.kd.y", 1.0},          {"kdGain_Z", "control.kd.z", 1.0},
-    {"eclipseKpFactor", "control.eclipseKpScale", 1.0}, {"eclipseKdFactor", "control.eclipseKdScale", 1.0},
-    {"bdotGain", "detumble.bdotGain", 1e9},     {"maxDipole_X", "actuator.maxDipole.x", 1.0},
-    {"maxDipole_Y", "actuator.maxDipole.y", 1.0}, {"maxDipole_Z", "actuator.maxDipole.z", 1.0},
-    {"detumbleToNominalRate", "mode.detumbleToNominalRate", 1.0},
-    {"nominalToDetumbleRate", "mode.nominalToDetumbleRate", 1.0},
-    {"standbyToDetumbleRate", "mode.standbyToDetumbleRate", 1.0},
-    {"safeModeStateOfCharge", "mode.safeBatteryEnter", 1.0},
-    {"magSigma", "estimator.magSigma", 1.0},    {"sunSigma", "estimator.sunSigma", 1.0},
-    {"gyroArw", "estimator.gyroArw", 1.0},      {"gyroRrw", "estimator.gyroRrw", 1.0},
-};
-
-const OdBinding* bindingFor(std::string_view odName) {
-  for (const auto& b : kBindings) {
-    if (b.odName == odName) return &b;
-  }
-  return nullptr;
-}
-
 int modeCode(f::Mode m) { return static_cast<int>(toWireMode(m)); }
 
 std::string modeName(f::Mode m) {
@@ -162,13 +132,16 @@ class AdcsOdHandler final : public p::OdHandler {
       exec_.setSensorDeadline_ns(static_cast<std::int64_t>(std::llround(phys * 1e9)));
       return {};
     }
-    if (const OdBinding* b = bindingFor(e.name)) {
-      const f::ParamInfo* info = f::findParameter(b->flightName);
+    // OD parameters bound to flight parameters by the table (OdEntry::flightParameter; docs/icd.md OD
+    // table "lives in"): physical OD value * flightFactor = flight value. bdotGain: the ICD carries the
+    // seed's gain (field in nT), flight/core works in tesla, hence 1e9 (JNANAM "B-dot gain 1").
+    if (!e.flightParameter.empty()) {
+      const f::ParamInfo* info = f::findParameter(e.flightParameter);
       if (info == nullptr) return tl::make_unexpected(p::SdoAbortCode::GeneralError);
-      auto r = exec_.core().setParameter(info->id, phys * b->factor);
+      auto r = exec_.core().setParameter(info->id, phys * e.flightFactor);
       if (!r) {
         return tl::make_unexpected(r.error().code == f::ParamErrorCode::OutOfRange
-                                       ? (phys * b->factor > r.error().max ? p::SdoAbortCode::ValueTooHigh
+                                       ? (phys * e.flightFactor > r.error().max ? p::SdoAbortCode::ValueTooHigh
                                                                            : p::SdoAbortCode::ValueTooLow)
                                        : p::SdoAbortCode::InvalidValue);
       }
@@ -227,12 +200,12 @@ class AdcsOdHandler final : public p::OdHandler {
     if (a == p::od::kTleEpoch) {
       return tleEpoch_ms_.value_or(0);  // 0: no TLE uploaded yet (0x3100:2 then reads empty)
     }
-    if (const OdBinding* b = bindingFor(e.name)) {
-      const f::ParamInfo* info = f::findParameter(b->flightName);
+    if (!e.flightParameter.empty()) {
+      const f::ParamInfo* info = f::findParameter(e.flightParameter);
       if (info == nullptr) return tl::make_unexpected(p::SdoAbortCode::GeneralError);
       auto v = exec_.core().getParameter(info->id);
       if (!v) return tl::make_unexpected(p::SdoAbortCode::GeneralError);
-      return fromPhys(*v / b->factor);
+      return fromPhys(*v / e.flightFactor);
     }
     return tl::make_unexpected(p::SdoAbortCode::UnsupportedAccess);
   }

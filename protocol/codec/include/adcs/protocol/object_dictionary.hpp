@@ -41,6 +41,11 @@ struct OdEntry {
   std::int64_t defaultRaw = 0;
   std::string_view defaultText{};  // VisibleString default (const strings are answered from it)
   bool pdoMappable = false;
+  // Where a parameter's value lives: the flight/core parameter (flight/core parameter_table, by name) that
+  // adcs-fsw reads and writes for it; the parameter's SI value = physical * flightFactor. Empty: the value
+  // is the table's (const), a PDO field (pdoMappable) or the flight app's own state (docs/icd.md "lives in").
+  std::string_view flightParameter{};
+  double flightFactor = 1.0;
 };
 
 std::size_t odTypeSize(OdType t);   // bytes of a numeric type, 0 for VisibleString
