@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "adcs/flight/flight_core.hpp"
+#include "adcs/flight/parameter_table.hpp"
 #include "adcs/fsw/executive.hpp"
 #include "adcs/protocol/codec.hpp"
 #include "adcs/protocol/object_dictionary.hpp"
@@ -209,5 +210,65 @@ TEST(FswObjectDictionary, ErrorHistoryAndConsumerHeartbeat) {
   ASSERT_TRUE(n.sdo({0x1003, 0}, std::vector<std::uint8_t>{0}).ok);
   EXPECT_EQ(le(n.sdo({0x1003, 0}).data), 0);
   EXPECT_EQ(le(n.sdo({0x1003, 1}).data), 0);
+}
+}  // namespace
+
+namespace {
+// docs/icd.md "PDO communication and mapping": the PDO parameters are const (static mapping), and the
+// mapped objects read the fields of the last PDO received (RPDO) or sent (TPDO).
+TEST(FswObjectDictionary, PdoParametersAreStaticAndMappedObjectsReadTheLastPdo) {
+  Node n(true);
+  EXPECT_EQ(n.sdo({0x1A00, 1}, u32(0x2480'0110)).abort, 0x0601'0002u);  // mapping entries are read-only
+  EXPECT_EQ(n.sdo({0x1800, 1}, u32(0x0000'0190)).abort, 0x0601'0002u);
+  EXPECT_EQ(le(n.sdo({0x1805, 1}).data), 0x4000'0213);                  // TPDO6: MtqCommand, no RTR
+  EXPECT_EQ(le(n.sdo({0x1A04, 0}).data), 8);                            // 0x1D0: eight UNSIGNED8 fields
+  n.frame(p::encode(p::NmtCommand{p::NmtCommandSpecifier::Start, 0}));
+  n.frame(p::encode(p::Sync{1}));
+  p::MagnetometerSample m;
+  m.magField_S_T = {30e-6, -15e-6, 3e-7};  // DBC scale 3e-7 T: raw 100, -50, 1
+  m.status.valid = true;
+  m.status.stale = true;
+  m.syncCounter = 1;
+  n.frame(p::encode(m));
+  EXPECT_EQ(static_cast<std::int16_t>(le(n.sdo({0x2400, 1}).data)), 100);
+  EXPECT_EQ(static_cast<std::int16_t>(le(n.sdo({0x2400, 2}).data)), -50);
+  EXPECT_EQ(static_cast<std::int16_t>(le(n.sdo({0x2400, 3}).data)), 1);
+  EXPECT_EQ(le(n.sdo({0x2400, 4}).data), 0b101);  // Valid, Stale
+  EXPECT_EQ(le(n.sdo({0x2400, 5}).data), 1);      // SYNC counter
+  // The cycle closes at its deadline; the coil command it sends is what TPDO6's objects then read.
+  std::optional<p::CanFrame> cmd;
+  for (int i = 0; i < 50 && !cmd; ++i) {
+    n.now += 10 * kMs;
+    n.exec.poll(n.now, n.out);
+    for (const auto& f : n.out) {
+      if (f.id == 0x213) cmd = f;
+    }
+    n.out.clear();
+  }
+  ASSERT_TRUE(cmd.has_value());
+  EXPECT_EQ(le(n.sdo({0x2485, 5}).data), cmd->data[7]);  // SYNC counter of the command sent
+  EXPECT_EQ(le(n.sdo({0x2485, 4}).data), cmd->data[6]);  // enable bits
+  EXPECT_EQ(static_cast<std::int16_t>(le(n.sdo({0x2485, 1}).data)), static_cast<std::int16_t>(cmd->data[0] | (cmd->data[1] << 8)));
+}
+}  // namespace
+
+namespace {
+// docs/icd.md OD table "lives in": every flight binding of the table names a flight/core parameter, and a
+// write through the SDO server lands in that parameter (physical * flightFactor).
+TEST(FswObjectDictionary, FlightBindingsOfTheTableNameFlightParameters) {
+  Node n(true);
+  int bound = 0;
+  for (const auto& e : p::adcsObjectDictionary()) {
+    if (e.flightParameter.empty()) continue;
+    SCOPED_TRACE(std::string(e.name));
+    ++bound;
+    EXPECT_EQ(e.access, p::OdAccess::ReadWrite);
+    EXPECT_NE(adcs::flight::findParameter(e.flightParameter), nullptr);
+  }
+  EXPECT_EQ(bound, 20);  // 0x2100:1..12, 0x2110:1..4, 0x2120:1..4
+  ASSERT_TRUE(n.sdo({0x2100, 10}, u16(250)).ok);  // maxDipole_X 0.25 A m^2
+  const auto* info = adcs::flight::findParameter("actuator.maxDipole.x");
+  ASSERT_NE(info, nullptr);
+  EXPECT_NEAR(*n.exec.core().getParameter(info->id), 0.25, 1e-12);
 }
 }  // namespace

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <map>
 #include <optional>
 #include <fmt/format.h>
 
@@ -10,6 +11,7 @@
 #include "adcs/flight/parameter_table.hpp"
 #include "adcs/protocol/codec.hpp"
 #include "adcs/protocol/object_dictionary.hpp"
+#include "adcs/protocol/pdo_map.hpp"
 
 namespace adcs::fsw {
 namespace p = adcs::protocol;
@@ -19,36 +21,6 @@ namespace {
 constexpr std::int64_t kNsPerS = 1'000'000'000;
 // A TIME frame up to this many periods ahead, outside an open cycle, is one whose SYNC was lost.
 constexpr std::int64_t kMaxLostSyncsForTime = 10;
-
-// OD parameter entries bound to flight parameters: physical OD value * factor = flight value
-// (docs/running.md "Object dictionary binding"). bdotGain: the ICD carries the seed's gain (field in nT),
-// flight/core works in tesla, hence 1e9 (JNANAM "B-dot gain 1" = 1e9 A m^2 s/T).
-struct OdBinding {
-  std::string_view odName;
-  std::string_view flightName;
-  double factor;
-};
-constexpr OdBinding kBindings[] = {
-    {"kpGain_X", "control.kp.x", 1.0},          {"kpGain_Y", "control.kp.y", 1.0},
-    {"kpGain_Z", "control.kp.z", 1.0},          {"kdGain_X", "control.kd.x", 1.0},
-    {"kdGain_Y", "control.kd.y", 1.0},          {"kdGain_Z", "control.kd.z", 1.0},
-    {"eclipseKpFactor", "control.eclipseKpScale", 1.0}, {"eclipseKdFactor", "control.eclipseKdScale", 1.0},
-    {"bdotGain", "detumble.bdotGain", 1e9},     {"maxDipole_X", "actuator.maxDipole.x", 1.0},
-    {"maxDipole_Y", "actuator.maxDipole.y", 1.0}, {"maxDipole_Z", "actuator.maxDipole.z", 1.0},
-    {"detumbleToNominalRate", "mode.detumbleToNominalRate", 1.0},
-    {"nominalToDetumbleRate", "mode.nominalToDetumbleRate", 1.0},
-    {"standbyToDetumbleRate", "mode.standbyToDetumbleRate", 1.0},
-    {"safeModeStateOfCharge", "mode.safeBatteryEnter", 1.0},
-    {"magSigma", "estimator.magSigma", 1.0},    {"sunSigma", "estimator.sunSigma", 1.0},
-    {"gyroArw", "estimator.gyroArw", 1.0},      {"gyroRrw", "estimator.gyroRrw", 1.0},
-};
-
-const OdBinding* bindingFor(std::string_view odName) {
-  for (const auto& b : kBindings) {
-    if (b.odName == odName) return &b;
-  }
-  return nullptr;
-}
 
 int modeCode(f::Mode m) { return static_cast<int>(toWireMode(m)); }
 
@@ -66,7 +38,21 @@ std::string modeName(f::Mode m) {
 // ------------------------------------------------------------------------------------------ OD handler
 class AdcsOdHandler final : public p::OdHandler {
  public:
-  explicit AdcsOdHandler(Executive& exec) : exec_(exec) {}
+  explicit AdcsOdHandler(Executive& exec) : exec_(exec) {
+    // The PDO-mapped objects (0x2400..0x24FF) are served from the last payload of their PDO: the
+    // mapping parameters of the OD table say where each one sits (docs/icd.md "PDO communication and mapping").
+    for (const auto& l : p::pdoLayouts(p::adcsObjectDictionary())) {
+      lastPdo_.emplace(l.cobId, LastPdo{l.transmit, {}});
+      for (const auto& m : l.entries) mapped_.emplace(key(m.object), p::PdoFieldLocation{l.cobId, m});
+    }
+  }
+
+  // Keep the payload of one of the ADCS's PDOs: an RPDO received (decoded), a TPDO sent.
+  void rememberPdo(const p::CanFrame& f, bool sent) {
+    if (f.extended || f.rtr || f.error) return;
+    auto it = lastPdo_.find(static_cast<std::uint16_t>(f.id));
+    if (it != lastPdo_.end() && it->second.transmit == sent) it->second.frame = f;
+  }
 
   tl::expected<std::size_t, p::SdoAbortCode> read(const p::OdEntry& e, std::span<std::uint8_t> out) override {
     const p::SdoAddress a{e.index, e.subindex};
@@ -146,13 +132,16 @@ class AdcsOdHandler final : public p::OdHandler {
       exec_.setSensorDeadline_ns(static_cast<std::int64_t>(std::llround(phys * 1e9)));
       return {};
     }
-    if (const OdBinding* b = bindingFor(e.name)) {
-      const f::ParamInfo* info = f::findParameter(b->flightName);
+    // OD parameters bound to flight parameters by the table (OdEntry::flightParameter; docs/icd.md OD
+    // table "lives in"): physical OD value * flightFactor = flight value. bdotGain: the ICD carries the
+    // seed's gain (field in nT), flight/core works in tesla, hence 1e9 (JNANAM "B-dot gain 1").
+    if (!e.flightParameter.empty()) {
+      const f::ParamInfo* info = f::findParameter(e.flightParameter);
       if (info == nullptr) return tl::make_unexpected(p::SdoAbortCode::GeneralError);
-      auto r = exec_.core().setParameter(info->id, phys * b->factor);
+      auto r = exec_.core().setParameter(info->id, phys * e.flightFactor);
       if (!r) {
         return tl::make_unexpected(r.error().code == f::ParamErrorCode::OutOfRange
-                                       ? (phys * b->factor > r.error().max ? p::SdoAbortCode::ValueTooHigh
+                                       ? (phys * e.flightFactor > r.error().max ? p::SdoAbortCode::ValueTooHigh
                                                                            : p::SdoAbortCode::ValueTooLow)
                                        : p::SdoAbortCode::InvalidValue);
       }
@@ -164,8 +153,17 @@ class AdcsOdHandler final : public p::OdHandler {
   int activeProfileCode() const { return profileApplied_; }
 
  private:
+  static std::uint32_t key(p::SdoAddress a) { return (std::uint32_t{a.index} << 8) | a.subindex; }
+
   tl::expected<std::int64_t, p::SdoAbortCode> rawValue(const p::OdEntry& e) {
     const p::SdoAddress a{e.index, e.subindex};
+    if (auto m = mapped_.find(key(a)); m != mapped_.end()) {
+      const p::CanFrame& f = lastPdo_.at(m->second.cobId).frame;  // dlc 0 before the first: the field reads 0
+      const bool isSigned = e.type == p::OdType::I8 || e.type == p::OdType::I16 || e.type == p::OdType::I32 ||
+                            e.type == p::OdType::I64;
+      return p::pdoFieldRaw(m->second.entry, isSigned, std::span(f.data.data(), std::min<std::size_t>(f.dlc, 8)))
+          .value_or(0);
+    }
     const auto fromPhys = [&](double v) { return p::odRawFromPhysical(e, v); };
     const f::CycleOutputs& out = exec_.core().outputs();
     if (a == p::od::kErrorRegister) return exec_.errorRegister();
@@ -202,12 +200,12 @@ class AdcsOdHandler final : public p::OdHandler {
     if (a == p::od::kTleEpoch) {
       return tleEpoch_ms_.value_or(0);  // 0: no TLE uploaded yet (0x3100:2 then reads empty)
     }
-    if (const OdBinding* b = bindingFor(e.name)) {
-      const f::ParamInfo* info = f::findParameter(b->flightName);
+    if (!e.flightParameter.empty()) {
+      const f::ParamInfo* info = f::findParameter(e.flightParameter);
       if (info == nullptr) return tl::make_unexpected(p::SdoAbortCode::GeneralError);
       auto v = exec_.core().getParameter(info->id);
       if (!v) return tl::make_unexpected(p::SdoAbortCode::GeneralError);
-      return fromPhys(*v / b->factor);
+      return fromPhys(*v / e.flightFactor);
     }
     return tl::make_unexpected(p::SdoAbortCode::UnsupportedAccess);
   }
@@ -221,6 +219,12 @@ class AdcsOdHandler final : public p::OdHandler {
   }
 
   Executive& exec_;
+  std::map<std::uint32_t, p::PdoFieldLocation> mapped_;  // key(object) -> where it sits
+  struct LastPdo {
+    bool transmit = false;
+    p::CanFrame frame;
+  };
+  std::map<std::uint16_t, LastPdo> lastPdo_;  // COB-ID -> last payload
   std::string activeTle_;
   std::optional<std::int64_t> tleEpoch_ms_;
   int profileId_ = 2;
@@ -522,7 +526,9 @@ void Executive::stepCycle(const ClosedCycle& c, std::vector<p::CanFrame>& out) {
   const bool slow = perSecond > 0 && static_cast<std::int64_t>(cycleIndex_) % perSecond == 0;
   const bool coilsAllowed = !coilsInhibited_;
   coilsInhibited_ = false;
+  const std::size_t first = out.size();
   encodeCycleOutputs(o, c.syncCounter, coilsAllowed, slow, telemetryCounters(), out);
+  for (std::size_t i = first; i < out.size(); ++i) od_->rememberPdo(out[i], true);
 }
 
 void Executive::onFrame(const p::CanFrame& frame, std::int64_t now_ns, std::vector<p::CanFrame>& out) {
@@ -533,6 +539,7 @@ void Executive::onFrame(const p::CanFrame& frame, std::int64_t now_ns, std::vect
     ++counters_.decodeErrors;
     return;
   }
+  od_->rememberPdo(frame, false);  // a decodable PDO of the ADCS's RPDO set (0x2400.. mapped objects)
   if (const auto* s = std::get_if<p::Sync>(&*msg)) {
     onSync(s->counter, now_ns, out);
     return;
@@ -628,6 +635,7 @@ void Executive::poll(std::int64_t now_ns, std::vector<p::CanFrame>& out) {
     p::MtqCommand off;
     off.syncCounter = lastSync_ == 0 ? std::uint8_t{1} : lastSync_;
     out.push_back(p::encode(off));
+    od_->rememberPdo(out.back(), true);
     log(1, fmt::format("no SYNC for {:.2f} s of wall time: magnetorquers commanded off",
                        static_cast<double>(syncWatchdog_.coilsOffTimeout_ns()) * 1e-9));
   }
