@@ -44,9 +44,24 @@ TEST(SunGate, TheEclipseExitOfTheMainJobIsAtTheEdge) {
 
 TEST(SunGate, MarginGrowsWithTheAttitudeSigma) {
   EXPECT_DOUBLE_EQ(fovEdgeMargin_rad(0.1, 0.0), 0.1);
-  EXPECT_DOUBLE_EQ(fovEdgeMargin_rad(0.1, 0.02), 0.16);
+  EXPECT_DOUBLE_EQ(fovEdgeMargin_rad(0.1, 0.005), 0.115);
   EXPECT_DOUBLE_EQ(fovEdgeMargin_rad(0.0, 0.02), 0.0);  // the gate off stays off
   EXPECT_DOUBLE_EQ(fovEdgeMargin_rad(0.1, NAN), 0.1);
+}
+
+TEST(SunGate, TheSigmaTermIsCappedSoTheGateCannotLockItselfOut) {
+  // A large sigma (3 deg after an eclipse, 0.1 rad right after Wahba) must not widen the band around the
+  // six edges to most of the sphere: the margin stops at the fixed margin + kMaxFovEdgeSigmaTerm_rad.
+  EXPECT_DOUBLE_EQ(fovEdgeMargin_rad(0.02, 0.1), 0.02 + kMaxFovEdgeSigmaTerm_rad);
+  EXPECT_DOUBLE_EQ(fovEdgeMargin_rad(0.02, 3 * kDeg), 0.02 + kMaxFovEdgeSigmaTerm_rad);
+  EXPECT_DOUBLE_EQ(fovEdgeMargin_rad(0.02, 1e3), 0.02 + kMaxFovEdgeSigmaTerm_rad);
+  // The eclipse exit of the main job (sun 2.2 deg outside +Z's edge, 3 deg knowledge error) is still gated
+  // with the default 0.02 rad margin at the cap.
+  const Vec3 s = Vec3(0.247, 0.846, 0.473).normalized();
+  EXPECT_TRUE(sunNearFovEdge(s, kFov, fovEdgeMargin_rad(0.02, 3 * kDeg)));
+  // A sun direction 4 deg inside every edge band is never skipped, whatever sigma says: +X at 56 deg.
+  const Vec3 inside(std::cos(56 * kDeg), std::sin(56 * kDeg), 0);
+  EXPECT_FALSE(sunNearFovEdge(inside, kFov, fovEdgeMargin_rad(0.02, 0.1)));
 }
 
 TEST(SunGate, WahbaRefusesTheSingleFaceVectorOfTheEclipseExit) {

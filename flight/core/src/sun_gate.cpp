@@ -20,7 +20,9 @@ bool sunNearFovEdge(const Vec3& s_B, double fovHalfAngle_rad, double margin_rad)
 
 double fovEdgeMargin_rad(double fixedMargin_rad, double attitudeSigmaMax_rad) noexcept {
   if (!(fixedMargin_rad > 0.0)) return 0.0;
-  return fixedMargin_rad + 3.0 * (std::isfinite(attitudeSigmaMax_rad) ? std::max(0.0, attitudeSigmaMax_rad) : 0.0);
+  const double sigma_rad = std::isfinite(attitudeSigmaMax_rad) ? std::max(0.0, attitudeSigmaMax_rad) : 0.0;
+  // The 3-sigma term is capped (kMaxFovEdgeSigmaTerm_rad, sun_gate.hpp): uncapped, the gate locked itself out.
+  return fixedMargin_rad + std::min(3.0 * sigma_rad, kMaxFovEdgeSigmaTerm_rad);
 }
 
 bool sunFitForWahba(double intensity, double minIntensity) noexcept {

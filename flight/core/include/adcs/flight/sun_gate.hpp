@@ -23,8 +23,18 @@ namespace adcs::flight {
 /// | angle(s_B, n_f) - fovHalfAngle | < margin for a face normal n_f (photodiodeNormals_B). margin <= 0: never.
 bool sunNearFovEdge(const Vec3& s_B, double fovHalfAngle_rad, double margin_rad) noexcept;
 
-/// The margin for sunNearFovEdge: the fixed margin plus 3 sigma of the filter's attitude (largest axis):
-/// an estimate that may be 3 sigma off must not decide which faces are lit.
+/// The most the attitude sigma may add to the FOV-edge margin (rad). Uncapped, the gate locks itself out:
+/// a skipped sun update lets sigma grow, a larger sigma widens the band around the six 60 deg edges, and at
+/// sigma = 3 deg (after an eclipse, or after a Wahba initialisation at estimator.initAttitudeSigma = 0.1 rad)
+/// the band m + 3 sigma = 10-19 deg covers 70-92 % of all sun directions; in Nominal the body sun direction
+/// moves slowly, so the sun was not fused for 1000+ s (tests/faults TenPercentLossOnceConverged..., fault-free
+/// sunlit APE 18.7 deg instead of 2.1 deg). 0.03 rad (1.7 deg: with the 0.02 rad default at most 2.9 deg,
+/// 24 % of directions) still covers the 2 deg of the eclipse-exit case below (docs/flight.md).
+inline constexpr double kMaxFovEdgeSigmaTerm_rad = 0.03;
+
+/// The margin for sunNearFovEdge: the fixed margin plus 3 sigma of the filter's attitude (largest axis),
+/// the sigma term capped at kMaxFovEdgeSigmaTerm_rad: an estimate that may be 3 sigma off must not decide
+/// which faces are lit, but the gate must not starve the filter of the sun that brings sigma down.
 double fovEdgeMargin_rad(double fixedMargin_rad, double attitudeSigmaMax_rad) noexcept;
 
 /// True when a measured sun vector of intensity |u| / I_s (SunVectorResult::intensity) may seed Wahba:
