@@ -139,6 +139,19 @@ bool Daemon::waitForAdcs() {
   // A master that starts after a node finds it the CiA 301 way: NMT reset communication to all nodes,
   // then the boot-up it answers with (or, from an ADCS started later, its own boot-up; in real time also
   // its heartbeat every 0x1017 ms). docs/icd.md "Heartbeat timing".
+  // What is already queued was sent before our reset: an ADCS that started first has its own boot-up
+  // waiting here. Read (and log) it now, so the heartbeat we wait for below answers the reset; otherwise
+  // the stale boot-up is taken as the answer and the real one is read, out of order, after the first SYNC
+  // (bus.log then disagreed with any other listener's record of the run: BenchAttach).
+  while (true) {
+    auto rx = bus_.receive(0);
+    if (!rx) {
+      spdlog::error("receive: {}", rx.error());
+      return false;
+    }
+    if (!*rx) break;
+    log_.write(**rx, logTime_ns());
+  }
   session_.masterBoot(out_);
   sendAll(out_);
   const std::int64_t end = d::monotonicNow_ns() + static_cast<std::int64_t>(o_.waitAdcs_s * 1e9);
@@ -150,10 +163,9 @@ bool Daemon::waitForAdcs() {
       spdlog::error("receive: {}", rx.error());
       return false;
     }
-    if (*rx && (*rx)->id == p::heartbeatCobId(p::NodeId::Adcs)) {
-      log_.write(**rx, logTime_ns());
-      return true;
-    }
+    if (!*rx) continue;
+    log_.write(**rx, logTime_ns());  // bus.log holds every frame received, not only the one awaited
+    if ((*rx)->id == p::heartbeatCobId(p::NodeId::Adcs)) return true;
   }
   return false;
 }
