@@ -162,7 +162,11 @@ TEST_F(RecordedRun, ReplayToAFreshRealFlightSoftwareMatchesTheRecording) {
       ++i;
     }
   }
-  EXPECT_NE(slurp(dir / "fsw-args").find(run.string() + "/flight-parameters.toml"), std::string::npos) << slurp(dir / "fsw-args");
+  // The harness gives adcs-fsw RUN_DIR/scenario.toml, whose [flight] names the copied parameter file
+  // (docs/running.md "adcs-fsw --scenario"; h-config).
+  EXPECT_NE(slurp(dir / "fsw-args").find("--scenario\n" + run.string() + "/scenario.toml\n"), std::string::npos) << slurp(dir / "fsw-args");
+  EXPECT_NE(slurp(run / "scenario.toml").find("parameters_file = \"flight-parameters.toml\""), std::string::npos);
+  EXPECT_TRUE(fs::exists(run / "flight-parameters.toml"));
   EXPECT_NE(slurp(dir / "fsw-args").find("lockstep"), std::string::npos);
   auto fsw = b::ChildProcess::spawn("adcs-fsw", argv, (dir / "replay-fsw.log").string());
   ASSERT_TRUE(fsw.has_value()) << fsw.error();

@@ -130,7 +130,9 @@ tl::expected<Trace, std::string> traceFromLogText(std::string_view text, const s
     const auto excerpt = [&] { return std::string(line.substr(0, 60)) + (line.size() > 60 ? "..." : ""); };
     const auto ts = timestampNs(line);
     if (!ts) {
-      return tl::make_unexpected(fmt::format("{}:{}: not a candump -L line: no \"(seconds.fraction)\" timestamp: '{}'", name, lineNo, excerpt()));
+      // A recorder killed mid-line can cut the timestamp as well as the frame: the same hint for both.
+      return tl::make_unexpected(fmt::format("{}:{}: not a candump -L line: no \"(seconds.fraction)\" timestamp{}: '{}'", name, lineNo,
+                                             lastLine ? " - a truncated log?" : "", excerpt()));
     }
     auto parsed = p::parseFrameText(line);
     if (!parsed) {
