@@ -1,6 +1,7 @@
 #include "adcs/bench/watch/decimating_history.hpp"
 
 #include <algorithm>
+#include <iterator>
 
 namespace adcs::bench::watch {
 
@@ -26,7 +27,10 @@ std::vector<HistoryRow> DecimatingHistory::rowsAfter(std::uint64_t after) const 
   std::vector<HistoryRow> out;
   auto it = std::upper_bound(rows_.begin(), rows_.end(), after,
                              [](std::uint64_t s, const HistoryRow& r) { return s < r.seq; });
-  out.assign(it, rows_.end());
+  // Row by row rather than vector::assign(deque iterators): GCC 12 -O3 inlines the latter into a copy
+  // loop it flags with a false -Wnull-dereference (an error under CI's -Werror).
+  out.reserve(static_cast<std::size_t>(std::distance(it, rows_.end())));
+  for (; it != rows_.end(); ++it) out.push_back(*it);
   return out;
 }
 
