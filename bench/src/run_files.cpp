@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "adcs/bench/csv_fields.hpp"
 #include "adcs/protocol/codec.hpp"
 #include "adcs/protocol/frame_text.hpp"
 
@@ -12,17 +13,6 @@ namespace adcs::bench {
 namespace p = adcs::protocol;
 
 namespace {
-std::vector<std::string_view> splitCommas(std::string_view line) {
-  std::vector<std::string_view> out;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t c = line.find(',', start);
-    out.push_back(line.substr(start, c == std::string_view::npos ? std::string_view::npos : c - start));
-    if (c == std::string_view::npos) break;
-    start = c + 1;
-  }
-  return out;
-}
 
 bool toDouble(std::string_view s, double& v) {
   const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);

@@ -5,6 +5,8 @@
 #include <limits>
 #include <map>
 
+#include "adcs/bench/csv_fields.hpp"
+
 namespace adcs::bench::watch {
 
 namespace {
@@ -12,17 +14,6 @@ constexpr double kDeg = 180.0 / M_PI;
 constexpr const char* kNeeded[] = {"t_s",      "q_BI_w",   "q_BI_x",     "q_BI_y",     "q_BI_z",     "r_I_km_x",
                                    "r_I_km_y", "r_I_km_z", "v_I_km_s_x", "v_I_km_s_y", "v_I_km_s_z", "sun_fraction"};
 constexpr std::size_t kNeededCount = std::size(kNeeded);
-
-std::vector<std::string_view> split(std::string_view line) {
-  std::vector<std::string_view> out;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t c = line.find(',', start);
-    out.push_back(line.substr(start, c == std::string_view::npos ? std::string_view::npos : c - start));
-    if (c == std::string_view::npos) return out;
-    start = c + 1;
-  }
-}
 
 Vec3 degrees(const Vec3& v) { return {v[0] * kDeg, v[1] * kDeg, v[2] * kDeg}; }
 double norm(const Vec3& v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
@@ -49,7 +40,7 @@ std::vector<double> TruthFollower::toRow(const TruthRow& r) {
 }
 
 std::optional<TruthRow> TruthFollower::parse(const std::string& line) {
-  const auto f = split(line);
+  const auto f = splitCommas(line);
   double v[kNeededCount];
   for (std::size_t i = 0; i < kNeededCount; ++i) {
     const auto col = static_cast<std::size_t>(at_[i]);
@@ -99,7 +90,7 @@ std::vector<TruthRow> TruthFollower::poll() {
       if (!haveHeader_) {
         haveHeader_ = true;
         std::map<std::string, int> index;
-        const auto cols = split(line);
+        const auto cols = splitCommas(line);
         for (std::size_t i = 0; i < cols.size(); ++i) index[std::string(cols[i])] = static_cast<int>(i);
         at_.clear();
         for (const char* name : kNeeded) {
