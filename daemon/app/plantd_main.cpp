@@ -75,6 +75,7 @@ class Daemon {
   void sendAll(std::vector<p::CanFrame>& frames);
   void handle(const p::CanFrame& f, std::int64_t offset_ns);
   bool waitForAdcs();
+  bool settleAfterBoot();
   int runLockstep();
   int runPaced();
   void progress(bool force);
@@ -165,9 +166,26 @@ bool Daemon::waitForAdcs() {
     }
     if (!*rx) continue;
     log_.write(**rx, logTime_ns());  // bus.log holds every frame received, not only the one awaited
-    if ((*rx)->id == p::heartbeatCobId(p::NodeId::Adcs)) return true;
+    if ((*rx)->id == p::heartbeatCobId(p::NodeId::Adcs)) return settleAfterBoot();
   }
   return false;
+}
+
+bool Daemon::settleAfterBoot() {
+  // An ADCS that booted in the instant between the drain above and our reset answers twice: its own
+  // boot-up, then the one for the reset. Keep reading (and logging) for a short quiet window so that the
+  // second one is in bus.log before the first SYNC, where every other listener also sees it.
+  constexpr std::int64_t kSettle_ns = 50'000'000;
+  const std::int64_t end = d::monotonicNow_ns() + kSettle_ns;
+  for (std::int64_t now = d::monotonicNow_ns(); now < end && !gStop.load(); now = d::monotonicNow_ns()) {
+    auto rx = bus_.receive(end - now);
+    if (!rx) {
+      spdlog::error("receive: {}", rx.error());
+      return false;
+    }
+    if (*rx) log_.write(**rx, logTime_ns());
+  }
+  return true;
 }
 
 void Daemon::progress(bool force) {
