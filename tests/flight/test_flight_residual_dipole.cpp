@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <algorithm>
+#include <functional>
 #include <random>
 
 #include "adcs/flight/residual_dipole.hpp"
@@ -83,4 +85,97 @@ TEST(FlightResidualDipole, AGyroOutlierIsCountedAndDoesNotMoveTheDipole) {
   ASSERT_TRUE(est.update(Vec3(0.5, 0, 0), b, Vec3::Zero(), Vec3::Zero(), J, 0.1, p));
   EXPECT_EQ(est.rejected(), 1);
   EXPECT_EQ(est.dipole_B(), before);
+}
+
+namespace {
+// A closed loop of the filter and a body: the command cancels the estimate plus a small dither, as in
+// the first test. mResAt(t) gives the true dipole; returns the RMS estimate error over [tFrom, tEnd]:
+// per axis, or (normalOnly) of its part normal to the field, the part that torques the body
+// (|dm x b_hat| / sqrt(2)); the part along b makes no torque and is not observable at that instant.
+template <class TrueDipole>
+double closedLoopRmsError(TrueDipole mResAt, const Vec3& mPrior, const Vec3& jModel, double tEnd, double tFrom,
+                          Vec3* finalError = nullptr, bool normalOnly = false) {
+  Body body;
+  ResidualDipoleEstimator est;
+  ResidualDipoleParameters p;
+  std::mt19937 rng(11);
+  std::normal_distribution<double> n(0.0, 2.7e-4);
+  const double dt = 0.1;
+  Vec3 mCmd = Vec3::Zero();
+  double sum2 = 0.0;
+  int count = 0;
+  for (int k = 0; k * dt < tEnd; ++k) {
+    const double t = k * dt;
+    body.mRes = mResAt(t);
+    const Vec3 b = field(t);
+    const Vec3 gyro = body.w + Vec3(n(rng), n(rng), n(rng));
+    EXPECT_TRUE(est.update(gyro, b, mCmd, mPrior, jModel, dt, p));
+    mCmd = -est.dipole_B() + 0.01 * Vec3(std::sin(0.01 * t), std::cos(0.013 * t), std::sin(0.007 * t));
+    body.advance(mCmd, b, dt);
+    if (t >= tFrom) {
+      const Vec3 dm = est.dipole_B() - body.mRes;
+      sum2 += normalOnly ? dm.cross(b.normalized()).squaredNorm() / 2.0 : dm.squaredNorm() / 3.0;
+      ++count;
+    }
+  }
+  if (finalError) *finalError = est.dipole_B() - body.mRes;
+  return std::sqrt(sum2 / std::max(count, 1));
+}
+
+// JNANAM eq. 63's variable part as the plant draws it: first-order Gauss-Markov, tau 600 s, sigma
+// m_const / 9 per axis (config/spacecraft/jnanam.toml residual_dipole_var_*), sampled every 0.1 s.
+struct GaussMarkovDipole {
+  Vec3 mConst{0.052, 0.047, 0.041};
+  Vec3 mVar{Vec3::Zero()};
+  double lastT{0.0};
+  std::mt19937 rng{23};
+  std::normal_distribution<double> n{0.0, 1.0};
+  double varSquareSum{0.0};  // of the variable part normal to the field, per axis (as the error)
+  int samples{0};
+  Vec3 operator()(double t) {
+    const double tau = 600.0, dt = t - lastT;
+    lastT = t;
+    const double phi = std::exp(-dt / tau);
+    const Vec3 sigma = mConst / 9.0;
+    for (int i = 0; i < 3; ++i) mVar[i] = phi * mVar[i] + sigma[i] * std::sqrt(1.0 - phi * phi) * n(rng);
+    varSquareSum += mVar.cross(field(t).normalized()).squaredNorm() / 2.0;
+    ++samples;
+    return mConst + mVar;
+  }
+};
+}  // namespace
+
+TEST(FlightResidualDipole, TracksTheGaussMarkovVariablePart) {
+  // Bound: over the second half of 6000 s the RMS of the error's torquing part (normal to b) is below
+  // half that of the variable part itself, i.e. the filter follows the 600 s Gauss-Markov drift
+  // instead of only its mean (a filter frozen at the constant part would score about 1.0). Measured:
+  // 0.27 (1.4 mA m^2 against 5.1 mA m^2).
+  GaussMarkovDipole truth;
+  const double rms =
+      closedLoopRmsError(std::ref(truth), Vec3(0.048, 0.051, 0.047), Body{}.J, 6000.0, 3000.0, nullptr, true);
+  const double varRms = std::sqrt(truth.varSquareSum / truth.samples);
+  ASSERT_GT(varRms, 1e-3);  // the drift is there to follow (~5 mA m^2)
+  EXPECT_LT(rms, 0.5 * varRms) << "rms error " << rms << " A m^2 against a variable part of " << varRms;
+}
+
+TEST(FlightResidualDipole, StaysAtZeroWhenThereIsNoDipole) {
+  // A clean spacecraft: prior zero, truth zero; the estimate must not wander (bound 0.5 mA m^2 RMS
+  // over the whole 4000 s, the filter's own noise), nor diverge from a wrong prior (m_hat given, truth
+  // zero: back within 1 mA m^2 by the end).
+  const auto zero = [](double) { return Vec3::Zero(); };
+  EXPECT_LT(closedLoopRmsError(zero, Vec3::Zero(), Body{}.J, 4000.0, 0.0), 5e-4);
+  Vec3 finalError;
+  closedLoopRmsError(zero, Vec3(0.048, 0.051, 0.047), Body{}.J, 4000.0, 2000.0, &finalError);
+  EXPECT_LT(finalError.cwiseAbs().maxCoeff(), 1e-3) << finalError.transpose();
+}
+
+TEST(FlightResidualDipole, AFivePercentInertiaErrorCostsLittle) {
+  // The flight's J is the 2.17e-3 kg m^2 cube; the campaigns disperse each moment by 5 %. With the
+  // model 5 % light, the commanded torque is mis-scaled by 5 %, which the filter can only explain as a
+  // dipole; with small commands (the loop cancels the estimate) the effect must stay below 2 mA m^2.
+  const Vec3 jLight = Body{}.J * 0.95;
+  const auto constant = [](double) { return Vec3(0.052, 0.047, 0.041); };
+  Vec3 finalError;
+  closedLoopRmsError(constant, Vec3(0.048, 0.051, 0.047), jLight, 3000.0, 1500.0, &finalError);
+  EXPECT_LT(finalError.cwiseAbs().maxCoeff(), 2e-3) << finalError.transpose();
 }

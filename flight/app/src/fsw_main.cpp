@@ -94,6 +94,13 @@ void writeStats(const std::string& path, const w::Executive& e, const adcs::prot
   j["lqr_prediction_failures"] = fc.lqrPredictionFailures;
   const auto& o = e.core().outputs();
   j["aid_sources"] = {{"magnetometer", aidSourceJson(o.magAidSummary)}, {"sun", aidSourceJson(o.sunAidSummary)}};
+  const auto& th = o.gyroThermal;
+  auto vec = [](const f::Vec3& v) { return nlohmann::ordered_json::array({v.x(), v.y(), v.z()}); };
+  j["gyro_thermal"] = {{"samples", th.samples},
+                       {"span_K", th.span_K},
+                       {"coefficient_rad_s_K", vec(th.coefficient_B_radpsPerK)},
+                       {"coefficient_sigma_rad_s_K", vec(th.coefficientSigma_B_radpsPerK)},
+                       {"bias_sigma_max_rad_s", th.biasSigmaMax_radps}};
   j["bus_sent"] = bc.sent;
   j["bus_received"] = bc.received;
   j["bus_dropped"] = bc.dropped;

@@ -37,6 +37,7 @@ void AttitudeDetermination::reset() noexcept {
   gyroGap_s_ = 0.0;
   haveLastGyro_ = false;
   haveLastTemp_ = false;
+  temperatureRate_Kps_ = 0.0;
   omega_BI_B_radps_.setZero();
   consecutiveRejects_ = 0;
   consecutiveSunRejects_ = 0;
@@ -50,7 +51,7 @@ AttitudeEstimate AttitudeDetermination::update(bool run, const SensedState& sens
     bias_.reset();
     out.state = EstimatorState::Off;
   } else if (!mekf_.initialised()) {
-    collect(sensed.sensors, env, time.dt_s, p.estimator, out);
+    collect(sensed.sensors, env, time.dt_s, time.t_s, p.estimator, out);
   } else {
     runFilter(sensed.sensors, env, time, p, out);
   }
@@ -58,7 +59,7 @@ AttitudeEstimate AttitudeDetermination::update(bool run, const SensedState& sens
   return out;
 }
 
-void AttitudeDetermination::collect(const ProcessedSensors& s, const Environment& env, double dt_s,
+void AttitudeDetermination::collect(const ProcessedSensors& s, const Environment& env, double dt_s, double time_s,
                                     const EstimatorParameters& e, AttitudeEstimate& out) noexcept {
   // Initialisation: Wahba solutions (Algorithm 3) spaced in time, then the bias of eq. 20-23.
   out.state = EstimatorState::Collecting;
@@ -90,6 +91,7 @@ void AttitudeDetermination::collect(const ProcessedSensors& s, const Environment
   if (bias_.done(e.wahbaSamples)) {
     // Propagate the last solution to now with the gyro it was collected with.
     mekf_.initialise(bias_.lastSolution(), bias_.bias(), e.initAttitudeSigma_rad, e.initBiasSigma_radps);
+    filterStart_s_ = time_s;
     consecutiveRejects_ = 0;
     consecutiveSunRejects_ = 0;
     out.state = EstimatorState::Running;
@@ -107,13 +109,19 @@ void AttitudeDetermination::runFilter(const ProcessedSensors& s, const Environme
     return;
   }
   const Vec3 omegaMeas = s.gyroUsable ? s.omega_B_radps : Vec3(omega_BI_B_radps_ + mekf_.bias());
-  const ProcessNoise q = policy.processNoise(c, e, time.dt_s);
-  // The learned thermal drift of the bias since the last cycle (gyro_thermal.hpp), then Algorithm 4.
+  ProcessNoise q = policy.processNoise(c, e, time.dt_s);
+  // The learned thermal drift of the bias since the last cycle (gyro_thermal.hpp), then Algorithm 4
+  // with the unknown part of that drift as extra bias process noise.
   if (s.temperatureUsable) {
-    if (haveLastTemp_) mekf_.shiftBias(thermal_.coefficient(e.thermal) * (s.temperature_K - lastTemp_K_));
+    if (haveLastTemp_) {
+      const double dT_K = s.temperature_K - lastTemp_K_;
+      mekf_.shiftBias(thermal_.coefficient(e.thermal) * dT_K);
+      trackTemperatureRate(dT_K, time.dt_s, e.thermal);
+    }
     lastTemp_K_ = s.temperature_K;
     haveLastTemp_ = true;
   }
+  if (policy.learnsThermalBias(e)) q.sigmaU2 += thermalDriftNoise(e.thermal);
   mekf_.propagate(omegaMeas, time.dt_s, q.sigmaV2, q.sigmaU2, e.discretisation);
   out.state = EstimatorState::Running;
 
@@ -132,10 +140,28 @@ void AttitudeDetermination::runFilter(const ProcessedSensors& s, const Environme
   if (out.sun.fused) consecutiveSunRejects_ = 0;
   // Learn the thermal coefficient only while the sun and the field both hold the bias.
   if (policy.learnsThermalBias(e) && s.temperatureUsable && env.sunForEstimator && env.eph.sunValid && refsOk &&
-      !rejected) {
+      !rejected && time.t_s - filterStart_s_ >= e.thermal.offerSettleTime_s) {
     thermal_.offer(time.t_s, s.temperature_K, mekf_.bias(), e.thermal);
   }
   supervise(rejected, sunOnlyRejected, e, out);
+}
+
+double AttitudeDetermination::biasSigmaMax_radps() const noexcept {
+  return std::sqrt(std::max(0.0, mekf_.covariance().diagonal().tail<3>().maxCoeff()));
+}
+
+void AttitudeDetermination::trackTemperatureRate(double dT_K, double dt_s, const GyroThermalParameters& p) noexcept {
+  if (!(dt_s > 0.0) || !std::isfinite(dT_K)) return;
+  // First-order filter: the register steps by 0.002 K, one step every few cycles at eclipse entry.
+  const double a = std::clamp(dt_s / std::max(p.rateTimeConstant_s, dt_s), 0.0, 1.0);
+  temperatureRate_Kps_ += a * (dT_K / dt_s - temperatureRate_Kps_);
+}
+
+double AttitudeDetermination::thermalDriftNoise(const GyroThermalParameters& p) const noexcept {
+  // sigma_u^2 [(rad/s^2)^2/Hz] of the unknown drift dk x dT/dt, held for the correlation time
+  // (gyro_thermal.hpp): the largest axis sigma, as Mekf::propagate takes one scalar.
+  const double sk = thermal_.coefficientSigma(p).maxCoeff();
+  return sk * sk * temperatureRate_Kps_ * temperatureRate_Kps_ * p.driftCorrelationTime_s;
 }
 
 void AttitudeDetermination::fuseMagnetometer(const ProcessedSensors& s, const Environment& env,
@@ -214,6 +240,13 @@ void AttitudeDetermination::publish(const SensedState& sensed, const EstimatorPa
     out.notConverged = true;
   }
   omega_BI_B_radps_ = out.omega_BI_B_radps;
+  GyroThermalStatus& th = out.thermal;
+  th.samples = thermal_.samples();
+  th.span_K = thermal_.span_K();
+  th.coefficient_B_radpsPerK = thermal_.coefficient(e.thermal);
+  th.coefficientSigma_B_radpsPerK = thermal_.coefficientSigma(e.thermal);
+  th.biasSigmaMax_radps = out.initialised ? biasSigmaMax_radps() : 0.0;
+  th.driftNoise_radps2PerRtHz = std::sqrt(thermalDriftNoise(e.thermal));
 }
 
 void AttitudeDetermination::discardNonFinite(AttitudeEstimate& estimate) noexcept {

@@ -24,6 +24,8 @@ bool GyroThermalModel::offer(double t_s, double T_K, const Vec3& bias_B, const G
   for (int i = 0; i < 3; ++i) {
     const double e = bias_B[i] - x.dot(theta_.col(i));
     theta_.col(i) += gain * e;
+    // A-priori residual, weighted like the regression (first sample: its own square).
+    residualVar_[i] = n_ == 0 ? e * e : lambda * residualVar_[i] + (1.0 - lambda) * e * e;
   }
   P_ = (P_ - gain * Px.transpose()) / lambda;
   P_ = 0.5 * (P_ + P_.transpose());
@@ -37,6 +39,14 @@ Vec3 GyroThermalModel::coefficient(const GyroThermalParameters& p) const noexcep
   if (!p.enabled || n_ < p.minSamples || span_K() < p.minSpan_K) return Vec3::Zero();
   const Vec3 k = theta_.row(1).transpose();
   return k.cwiseMax(-p.maxCoeff_radpsPerK).cwiseMin(p.maxCoeff_radpsPerK);
+}
+
+Vec3 GyroThermalModel::coefficientSigma(const GyroThermalParameters& p) const noexcept {
+  if (!p.enabled) return Vec3::Zero();
+  if (n_ < p.minSamples || span_K() < p.minSpan_K) return Vec3::Constant(p.coeffSigmaFloor_radpsPerK);
+  const double pkk = std::max(0.0, P_(1, 1));
+  Vec3 s = (residualVar_ * pkk).cwiseSqrt();
+  return s.cwiseMax(p.coeffSigmaFloor_radpsPerK).cwiseMin(p.maxCoeff_radpsPerK);
 }
 
 }  // namespace adcs::flight

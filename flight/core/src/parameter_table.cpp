@@ -129,6 +129,10 @@ const std::array kTable = {
     ADCS_REAL(0x0524, "estimator.thermalMaxCoeff", "rad/s/K", 0.0, 0.01, estimator.thermal.maxCoeff_radpsPerK),
     ADCS_REAL(0x0530, "estimator.sunFovEdgeMargin", "rad", 0.0, 0.5, estimator.sunFovEdgeMargin_rad),
     ADCS_REAL(0x0531, "estimator.wahbaSunMinIntensity", "-", 0.0, 1.0, estimator.wahbaSunMinIntensity),
+    ADCS_REAL(0x0532, "estimator.thermalOfferSettleTime", "s", 0.0, 1e5, estimator.thermal.offerSettleTime_s),
+    ADCS_REAL(0x0533, "estimator.thermalCoeffSigmaFloor", "rad/s/K", 0.0, 0.01, estimator.thermal.coeffSigmaFloor_radpsPerK),
+    ADCS_REAL(0x0534, "estimator.thermalDriftCorrelationTime", "s", 0.0, 1e5, estimator.thermal.driftCorrelationTime_s),
+    ADCS_REAL(0x0535, "estimator.temperatureRateTimeConstant", "s", 0.1, 1e4, estimator.thermal.rateTimeConstant_s),
     // 0x06 control
     ADCS_ENUM(0x0601, "control.law", 0.0, 2.0, control.law, AttitudeLaw),
     ADCS_VEC(0x0602, "control.kp", "N m", 0.0, 1.0, control.kp_Nm),

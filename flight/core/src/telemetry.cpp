@@ -73,6 +73,7 @@ void Telemetry::fillEstimation(const CycleResults& r) noexcept {
   out_.sunAid = e.sun;
   out_.magAidSummary = magAidSummary_;
   out_.sunAidSummary = sunAidSummary_;
+  out_.gyroThermal = e.thermal;
   const PointingTarget& g = r.pointing;
   out_.profile = g.profile;
   out_.q_TI = g.target.q_TI;

@@ -38,6 +38,7 @@ struct AttitudeEstimate {
   bool sunFovEdgeSkip{false};           // sun update skipped: a face near its FOV edge (sun_gate.hpp)
   bool sunWahbaSkip{false};             // sun sample kept from Wahba: a lit face missing (sun_gate.hpp)
   bool reset{false};                    // the filter diverged and went back to Wahba this cycle
+  GyroThermalStatus thermal{};
 };
 
 class AttitudeDetermination {
@@ -51,8 +52,8 @@ class AttitudeDetermination {
   void reset() noexcept;
 
  private:
-  void collect(const ProcessedSensors& s, const Environment& env, double dt_s, const EstimatorParameters& e,
-               AttitudeEstimate& out) noexcept;
+  void collect(const ProcessedSensors& s, const Environment& env, double dt_s, double time_s,
+               const EstimatorParameters& e, AttitudeEstimate& out) noexcept;
   void runFilter(const ProcessedSensors& s, const Environment& env, const CycleTime& time, const FlightParameters& p,
                  AttitudeEstimate& out) noexcept;
   void fuseMagnetometer(const ProcessedSensors& s, const Environment& env, const EstimatorPolicy& policy,
@@ -61,6 +62,9 @@ class AttitudeDetermination {
                const FilterConditions& c, const FlightParameters& p, AttitudeEstimate& out) noexcept;
   void supervise(bool rejected, bool sunOnlyRejected, const EstimatorParameters& e, AttitudeEstimate& out) noexcept;
   void publish(const SensedState& sensed, const EstimatorParameters& e, AttitudeEstimate& out) noexcept;
+  [[nodiscard]] double biasSigmaMax_radps() const noexcept;
+  void trackTemperatureRate(double dT_K, double dt_s, const GyroThermalParameters& p) noexcept;
+  [[nodiscard]] double thermalDriftNoise(const GyroThermalParameters& p) const noexcept;
 
   Mekf mekf_{};
   InitialBiasEstimator bias_{};
@@ -70,6 +74,8 @@ class AttitudeDetermination {
   bool haveLastGyro_{false};
   bool haveLastTemp_{false};
   double lastTemp_K_{0.0};                   // the last usable board temperature (thermal shift)
+  double filterStart_s_{0.0};                // cycle time of the last MEKF initialisation (thermal settle)
+  double temperatureRate_Kps_{0.0};          // filtered dT/dt of the board (thermal drift noise)
   Vec3 omega_BI_B_radps_{Vec3::Zero()};      // the last published rate (held when the gyro drops out)
   int consecutiveRejects_{0};
   int consecutiveSunRejects_{0};             // sun rejected while the magnetometer was accepted

@@ -181,6 +181,16 @@ struct AidSourceSummary {
   double testRatioMax{0.0};
 };
 
+/// The learned gyro thermal drift (gyro_thermal.hpp), fsw.json "gyro_thermal".
+struct GyroThermalStatus {
+  int samples{0};                            // regression samples taken
+  double span_K{0.0};                        // temperature span they cover
+  Vec3 coefficient_B_radpsPerK{Vec3::Zero()};  // applied (zero until learned)
+  Vec3 coefficientSigma_B_radpsPerK{Vec3::Zero()};
+  double biasSigmaMax_radps{0.0};            // the MEKF's largest bias sigma this cycle
+  double driftNoise_radps2PerRtHz{0.0};      // the extra bias process noise sqrt(sigma_u^2) this cycle
+};
+
 struct CycleOutputs {
   Mode mode{Mode::Standby};
   bool modeChanged{false};
@@ -211,6 +221,7 @@ struct CycleOutputs {
   AidSourceStatus sunAid{};  // this cycle's sun update
   AidSourceSummary magAidSummary{};
   AidSourceSummary sunAidSummary{};
+  GyroThermalStatus gyroThermal{};
 
   // Guidance.
   Profile profile{Profile::Nadir};

@@ -21,6 +21,20 @@ struct GyroThermalParameters {
   double minSpan_K{4.0};           // temperature span the samples must cover before k is used
   double maxCoeff_radpsPerK{1.0e-3};  // clamp: the data sheet's 0.05 deg/s/K is 8.7e-4 rad/s/K
   int minSamples{10};              // and at least this many samples (100 s at the 10 s period) before k is used
+  // A sample is offered only once the MEKF has run this long since its initialisation or reset: right
+  // after one the bias can be off by mrad/s, and one such sample bent k_z by 20 % in jnanam-nominal
+  // (docs/flight.md "Gyro thermal drift"). Not a covariance gate: the drift noise below raises the bias
+  // covariance, and a gate on it locked the learning out.
+  double offerSettleTime_s{0.0};
+  // Uncertainty of the applied coefficient, for the MEKF's bias process noise: the RLS sigma
+  // (residual rms x sqrt(P_kk)), never below this floor, and the floor while k is not yet used (the
+  // clamp there, 1e-3 rad/s/K, made the bias noise so large that the magnetometer alone lost the
+  // attitude in every eclipse).
+  double coeffSigmaFloor_radpsPerK{3.0e-5};
+  // The unknown part of the drift, dk x dT/dt, is a slowly changing bias rate; it enters the MEKF as
+  // rate random walk with this correlation time: sigma_u^2 += sigma_k^2 (dT/dt)^2 tau.
+  double driftCorrelationTime_s{0.0};
+  double rateTimeConstant_s{60.0};  // first-order filter on dT/dt (the register's 0.002 K LSB steps)
 };
 
 class GyroThermalModel {
@@ -31,6 +45,9 @@ class GyroThermalModel {
   bool offer(double t_s, double T_K, const Vec3& bias_B_radps, const GyroThermalParameters& p) noexcept;
   /// The coefficient to apply (zero until the samples span minSpan_K) [rad/s/K].
   Vec3 coefficient(const GyroThermalParameters& p) const noexcept;
+  /// 1-sigma of the applied coefficient per axis [rad/s/K]: the floor until it is used, then the RLS
+  /// sigma with the floor.
+  Vec3 coefficientSigma(const GyroThermalParameters& p) const noexcept;
   int samples() const noexcept { return n_; }
   double span_K() const noexcept { return n_ > 0 ? tMax_K_ - tMin_K_ : 0.0; }
 
@@ -43,6 +60,7 @@ class GyroThermalModel {
   // Per axis: parameters [c, k] and their 2x2 information inverse (RLS covariance).
   Eigen::Matrix<double, 2, 3> theta_{Eigen::Matrix<double, 2, 3>::Zero()};
   Eigen::Matrix2d P_{Eigen::Matrix2d::Identity() * 1e6};
+  Vec3 residualVar_{Vec3::Zero()};  // exponentially weighted a-priori residual variance per axis [(rad/s)^2]
 };
 
 }  // namespace adcs::flight
