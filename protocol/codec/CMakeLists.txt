@@ -2,6 +2,7 @@
 add_library(adcs_protocol_codec STATIC
   src/codec.cpp
   src/eds.cpp
+  src/fault_counter_frame.cpp
   src/frame_text.cpp
   src/object_dictionary.cpp
   src/pdo_map.cpp

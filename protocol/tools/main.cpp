@@ -70,7 +70,15 @@ std::string valueLocation(const OdEntry& e) {
       return c;
     }
   }
-  return "adcs-fsw";
+  // adcs-fsw's own state, by its typed binding (OdEntry::app): the element for array values.
+  std::string s = "adcs-fsw `" + std::string(toString(e.app)) + "`";
+  switch (e.app) {
+    case OdApp::ErrorHistory: case OdApp::ConsumerHeartbeat: case OdApp::ProfileQuaternion: case OdApp::FaultCounter:
+      s += "[" + std::to_string(e.slot) + "]";
+      break;
+    default: break;
+  }
+  return s;
 }
 
 int runOd() {

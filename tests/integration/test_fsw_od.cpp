@@ -272,3 +272,43 @@ TEST(FswObjectDictionary, FlightBindingsOfTheTableNameFlightParameters) {
   EXPECT_NEAR(*n.exec.core().getParameter(info->id), 0.25, 1e-12);
 }
 }  // namespace
+
+namespace {
+// The fault counters through the one binding: what the SDO server answers for 0x2210:n (32 bits), the
+// byte n of the 0x1D0 frame adcs-fsw sent and 0x2484:n (read back from that frame) are the same counter.
+// Cycles closed at their deadline (no sensor PDOs) count missed deadlines; skipped SYNCs count SYNC errors.
+TEST(FswObjectDictionary, FaultCountersOfTheOdAreTheFrameBytes) {
+  Node n(false);  // real time: the 50 ms sensor deadline, 10 Hz SYNC on the test's clock
+  n.frame(p::encode(p::NmtCommand{p::NmtCommandSpecifier::Start, 0}));
+  std::optional<p::CanFrame> faults;
+  std::uint8_t sync = 1;
+  for (int cycle = 0; cycle < 25; ++cycle) {
+    n.frame(p::encode(p::Sync{sync}));
+    sync = static_cast<std::uint8_t>(sync + (cycle % 7 == 3 ? 2 : 1));  // a skip now and then
+    for (int i = 0; i < 10; ++i) {  // one period, past the sensor deadline
+      n.now += 10 * kMs;
+      n.exec.poll(n.now, n.out);
+    }
+    for (const auto& f : n.out) {
+      if (f.id == p::cob::kAdcsFaultCounters) faults = f;
+    }
+    n.out.clear();
+  }
+  ASSERT_TRUE(faults.has_value());
+  const p::AdcsFaultCounts counts = n.exec.faultCounts();
+  EXPECT_GT(counts[p::slotOf(p::AdcsFaultCounter::MissedDeadlines)], 0u);
+  EXPECT_GT(counts[p::slotOf(p::AdcsFaultCounter::SyncErrors)], 0u);
+  for (std::uint8_t sub = 1; sub <= p::kAdcsFaultCounterCount; ++sub) {
+    SCOPED_TRACE("0x2210:" + std::to_string(sub));
+    const auto full = n.sdo({p::od::kFaultCounters, sub});
+    ASSERT_TRUE(full.ok);
+    EXPECT_EQ(full.data.size(), 4u);
+    EXPECT_EQ(le(full.data), counts[sub - 1u]);
+    // The frame of the last 1 Hz cycle: the counters may have moved since, by at most that cycle's worth.
+    const auto byte = n.sdo({0x2484, sub});
+    ASSERT_TRUE(byte.ok);
+    EXPECT_EQ(le(byte.data), faults->data[sub - 1u]);
+    EXPECT_LE(static_cast<std::uint32_t>((counts[sub - 1u] - faults->data[sub - 1u]) & 0xFFu), 10u);
+  }
+}
+}  // namespace

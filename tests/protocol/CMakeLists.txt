@@ -45,7 +45,7 @@ if(ADCS_BUILD_BENCHMARKS)
 endif()
 
 # The PDO communication and mapping parameters agree with the DBC and the codec (test_pdo_map.cpp).
-add_executable(test_protocol_pdo_map test_pdo_map.cpp)
+add_executable(test_protocol_pdo_map test_pdo_map.cpp test_od_bindings.cpp)
 target_link_libraries(test_protocol_pdo_map PRIVATE adcs_protocol_codec GTest::gtest_main)
 target_compile_definitions(test_protocol_pdo_map PRIVATE ADCS_DBC_PATH="${PROJECT_SOURCE_DIR}/protocol/icd/adcs.dbc")
 adcs_set_warnings(test_protocol_pdo_map)

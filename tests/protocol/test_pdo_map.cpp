@@ -13,6 +13,8 @@
 #include <vector>
 
 #include "adcs/protocol/codec.hpp"
+#include "adcs/protocol/fault_counter_frame.hpp"
+#include "adcs/protocol/schedule.hpp"
 #include "adcs/protocol/pdo_map.hpp"
 
 namespace {
@@ -187,6 +189,108 @@ TEST(PdoMap, FieldExtractionSignExtendsNarrowFields) {
   EXPECT_EQ(p::pdoFieldRaw({{0, 0}, 56, 8}, false, payload), 0xCD);
   EXPECT_FALSE(p::pdoFieldRaw({{0, 0}, 60, 8}, false, payload).has_value());  // beyond the payload
   EXPECT_FALSE(p::pdoFieldRaw({{0, 0}, 0, 0}, false, payload).has_value());
+}
+
+// The 0x1D0 frame packed from the table (TPDO5's mapping + the fault-counter bindings) is the frame the
+// codec's encoder writes from the ICD's byte list (docs/icd.md "0x1D0": bytes 0..6 in the order missed
+// deadlines .. SDO aborts, modulo 256, byte 7 the SYNC counter): the table, the OD read of 0x2210 and the
+// frame cannot drift apart.
+TEST(FaultCounters, FrameFromTheTableIsTheIcdFrame) {
+  using C = p::AdcsFaultCounter;
+  const std::pair<C, std::uint8_t p::AdcsFaultCounters::*> icdOrder[] = {
+      {C::MissedDeadlines, &p::AdcsFaultCounters::missedDeadlines}, {C::StaleSensorFrames, &p::AdcsFaultCounters::staleSensorFrames},
+      {C::SyncErrors, &p::AdcsFaultCounters::syncErrors}, {C::InvalidMeasurements, &p::AdcsFaultCounters::invalidMeasurements},
+      {C::EstimatorResets, &p::AdcsFaultCounters::estimatorResets}, {C::CanErrors, &p::AdcsFaultCounters::canErrors},
+      {C::SdoAborts, &p::AdcsFaultCounters::sdoAborts}};
+  ASSERT_EQ(std::size(icdOrder), p::kAdcsFaultCounterCount);
+  for (std::uint32_t seed : {0u, 1u, 77u, 1000u}) {
+    p::AdcsFaultCounts counts{};
+    p::AdcsFaultCounters wire;
+    for (std::size_t i = 0; i < std::size(icdOrder); ++i) {
+      const std::uint32_t v = seed * 2654435761u + static_cast<std::uint32_t>(i) * 40503u;  // > 255: wraps
+      counts[p::slotOf(icdOrder[i].first)] = v;
+      wire.*(icdOrder[i].second) = static_cast<std::uint8_t>(v & 0xFF);
+    }
+    for (std::uint8_t sync : {std::uint8_t{1}, std::uint8_t{10}, std::uint8_t{240}}) {
+      wire.syncCounter = sync;
+      EXPECT_EQ(p::encodeAdcsFaultCounters(counts, sync), p::encode(wire)) << "seed " << seed << " sync " << int(sync);
+    }
+  }
+  // Out-of-range SYNC counters are clamped as the codec clamps them.
+  p::AdcsFaultCounters wire;
+  wire.syncCounter = 0;
+  EXPECT_EQ(p::encodeAdcsFaultCounters({}, 0), p::encode(wire));
+  wire.syncCounter = 250;
+  EXPECT_EQ(p::encodeAdcsFaultCounters({}, 250), p::encode(wire));
+}
+
+TEST(FaultCounters, EachCounterIsBoundOnceInTheOdAndOnceInTheFrame) {
+  const auto od = p::adcsObjectDictionary();
+  std::map<std::size_t, std::vector<std::pair<std::uint16_t, std::uint8_t>>> where;
+  for (const auto& e : od) {
+    if (e.app == p::OdApp::FaultCounter) where[e.slot].push_back({e.index, e.subindex});
+  }
+  ASSERT_EQ(where.size(), p::kAdcsFaultCounterCount);
+  const auto tpdo = p::locatePdoField(od, {0x2484, 1});
+  ASSERT_TRUE(tpdo.has_value());
+  EXPECT_EQ(tpdo->cobId, 0x1D0);
+  for (const auto& [slot, at] : where) {
+    SCOPED_TRACE("counter slot " + std::to_string(slot));
+    ASSERT_EQ(at.size(), 2u);  // 0x2210:n (32 bits) and 0x2484:n (the frame's byte)
+    const auto* full = p::findOdEntry(od, {at[0].first, at[0].second});
+    EXPECT_EQ(at[0], (std::pair<std::uint16_t, std::uint8_t>{0x2210, static_cast<std::uint8_t>(slot + 1)}));
+    EXPECT_EQ(full->type, p::OdType::U32);
+    EXPECT_EQ(full->access, p::OdAccess::ReadOnly);
+    const auto loc = p::locatePdoField(od, {at[1].first, at[1].second});
+    ASSERT_TRUE(loc.has_value());
+    EXPECT_EQ(loc->cobId, 0x1D0);
+    EXPECT_EQ(loc->entry.bitOffset, 8 * slot);  // byte n of the frame
+  }
+  const auto* highest = p::findOdEntry(od, {0x2210, 0});
+  ASSERT_NE(highest, nullptr);
+  EXPECT_EQ(static_cast<std::size_t>(highest->minRaw), p::kAdcsFaultCounterCount);
+}
+
+// The nodes adcs-plantd emulates carry the other end of every ADCS PDO (docs/icd.md "PDO communication
+// and mapping (emulated nodes)"): the same layouts, checked against the DBC like the ADCS's.
+TEST(PdoMap, EmulatedNodesCarryTheOtherEndOfEveryAdcsPdo) {
+  const auto dbc = readDbc();
+  const std::map<p::NodeId, std::pair<std::set<std::uint16_t>, std::set<std::uint16_t>>> expected{  // rx, tx
+      {p::NodeId::Obc, {{0x190, 0x290, 0x390, 0x490, 0x1D0}, {}}},
+      {p::NodeId::Bmx160, {{}, {0x191, 0x291, 0x391}}},
+      {p::NodeId::SunEps, {{}, {0x192, 0x292, 0x392, 0x492}}},
+      {p::NodeId::Mtq, {{0x213}, {0x193}}},
+      {p::NodeId::Gnss, {{}, {0x194, 0x294, 0x394}}}};
+  std::map<std::uint16_t, double> rate_Hz;
+  for (const auto& f : p::icdSchedule()) rate_Hz[static_cast<std::uint16_t>(f.cobId)] = f.rate_Hz;
+  for (const auto& [node, sets] : expected) {
+    SCOPED_TRACE("node 0x" + std::to_string(p::toRaw(node)));
+    const auto od = p::emulatedNodeObjectDictionary(node);
+    const auto v = mismatches(od, dbc);
+    EXPECT_TRUE(v.empty()) << v.size() << " mismatches, first: " << (v.empty() ? "" : v.front());
+    std::set<std::uint16_t> rx, tx;
+    for (const auto& l : p::pdoLayouts(od)) {
+      (l.transmit ? tx : rx).insert(l.cobId);
+      const int type = !l.transmit ? 254 : (rate_Hz.at(l.cobId) >= 10.0 ? 1 : 10);
+      EXPECT_EQ(l.transmissionType, type) << l.cobId;
+      // The same bit layout as the ADCS's PDO on that COB-ID.
+      bool found = false;
+      for (const auto& a : p::pdoLayouts(p::adcsObjectDictionary())) {
+        if (a.cobId != l.cobId) continue;
+        found = true;
+        EXPECT_NE(a.transmit, l.transmit);
+        ASSERT_EQ(a.entries.size(), l.entries.size());
+        for (std::size_t i = 0; i < a.entries.size(); ++i) {
+          EXPECT_EQ(a.entries[i].bitOffset, l.entries[i].bitOffset);
+          EXPECT_EQ(a.entries[i].bitLength, l.entries[i].bitLength);
+        }
+      }
+      EXPECT_TRUE(found) << l.cobId;
+    }
+    EXPECT_EQ(rx, sets.first);
+    EXPECT_EQ(tx, sets.second);
+    for (const auto& e : od) EXPECT_EQ(e.app, p::OdApp::None) << e.name;  // no ADCS state on another node
+  }
 }
 
 TEST(PdoMap, CheckerRejectsOneDefectEach) {

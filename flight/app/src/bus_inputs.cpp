@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "adcs/protocol/fault_counter_frame.hpp"
+
 namespace adcs::fsw {
 namespace p = adcs::protocol;
 namespace f = adcs::flight;
@@ -132,7 +134,7 @@ f::CycleInputs BusInputs::build(const ClosedCycle& cycle, const f::MissionTime& 
 }
 
 void encodeCycleOutputs(const f::CycleOutputs& out, std::uint8_t counter, bool coilsAllowed, bool slow,
-                        const TelemetryCounters& c, std::vector<p::CanFrame>& frames) {
+                        const p::AdcsFaultCounts& c, std::vector<p::CanFrame>& frames) {
   p::AdcsAttitudeEstimate att;
   const f::Quat qb = f::positiveScalar(f::normalized(out.q_BI));
   att.q_BI = {qb.w, qb.x, qb.y, qb.z};
@@ -169,19 +171,7 @@ void encodeCycleOutputs(const f::CycleOutputs& out, std::uint8_t counter, bool c
   err.syncCounter = counter;
   frames.push_back(p::encode(err));
 
-  if (slow) {
-    const auto u8 = [](std::uint32_t v) { return static_cast<std::uint8_t>(v & 0xFFu); };
-    p::AdcsFaultCounters fc;
-    fc.missedDeadlines = u8(c.missedDeadlines);
-    fc.staleSensorFrames = u8(c.staleSensorFrames);
-    fc.syncErrors = u8(c.syncErrors);
-    fc.invalidMeasurements = u8(c.invalidMeasurements);
-    fc.estimatorResets = u8(c.estimatorResets);
-    fc.canErrors = u8(c.canErrors);
-    fc.sdoAborts = u8(c.sdoAborts);
-    fc.syncCounter = counter;
-    frames.push_back(p::encode(fc));
-  }
+  if (slow) frames.push_back(p::encodeAdcsFaultCounters(c, counter));
 
   p::MtqCommand cmd;
   for (std::size_t i = 0; i < 3; ++i) {

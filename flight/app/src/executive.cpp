@@ -36,14 +36,25 @@ std::string modeName(f::Mode m) {
 }  // namespace
 
 // ------------------------------------------------------------------------------------------ OD handler
+// Every entry that is not const is served from where the table says it lives: the last PDO
+// (pdoMappable, through the mapping parameters), adcs-fsw's own state (OdEntry::app, a typed binding:
+// an exhaustive switch, no names) or a flight/core parameter (OdEntry::flightParameter, resolved to its
+// parameter once, here).
 class AdcsOdHandler final : public p::OdHandler {
  public:
   explicit AdcsOdHandler(Executive& exec) : exec_(exec) {
+    const auto od = p::adcsObjectDictionary();
     // The PDO-mapped objects (0x2400..0x24FF) are served from the last payload of their PDO: the
     // mapping parameters of the OD table say where each one sits (docs/icd.md "PDO communication and mapping").
-    for (const auto& l : p::pdoLayouts(p::adcsObjectDictionary())) {
+    for (const auto& l : p::pdoLayouts(od)) {
       lastPdo_.emplace(l.cobId, LastPdo{l.transmit, {}});
       for (const auto& m : l.entries) mapped_.emplace(key(m.object), p::PdoFieldLocation{l.cobId, m});
+    }
+    // OD parameters bound to flight parameters by the table (docs/icd.md OD table "lives in"); one that
+    // names no flight parameter answers 0x08000000 (test FlightBindingsOfTheTableNameFlightParameters).
+    for (const auto& e : od) {
+      if (e.flightParameter.empty()) continue;
+      if (const f::ParamInfo* info = f::findParameter(e.flightParameter)) params_.emplace(key({e.index, e.subindex}), info->id);
     }
   }
 
@@ -55,9 +66,8 @@ class AdcsOdHandler final : public p::OdHandler {
   }
 
   tl::expected<std::size_t, p::SdoAbortCode> read(const p::OdEntry& e, std::span<std::uint8_t> out) override {
-    const p::SdoAddress a{e.index, e.subindex};
     if (e.type == p::OdType::VisibleString) {
-      if (a == p::od::kTleActive) {
+      if (e.app == p::OdApp::TleActive) {
         const std::size_t n = std::min(activeTle_.size(), out.size());
         std::memcpy(out.data(), activeTle_.data(), n);
         return n;
@@ -70,75 +80,55 @@ class AdcsOdHandler final : public p::OdHandler {
   }
 
   tl::expected<void, p::SdoAbortCode> write(const p::OdEntry& e, std::span<const std::uint8_t> value) override {
-    const p::SdoAddress a{e.index, e.subindex};
-    if (a == p::od::kTleUpload) {
-      std::string text(value.begin(), value.end());
-      const auto nl = text.find('\n');
-      if (nl == std::string::npos) return tl::make_unexpected(p::SdoAbortCode::CannotStore);
-      std::string l1 = text.substr(0, nl);
-      std::string l2 = text.substr(nl + 1);
-      while (!l2.empty() && (l2.back() == '\n' || l2.back() == '\r')) l2.pop_back();
-      while (!l1.empty() && l1.back() == '\r') l1.pop_back();
-      auto r = exec_.core().uploadTle(l1, l2);
-      if (!r) return tl::make_unexpected(p::SdoAbortCode::CannotStore);
-      activeTle_ = l1 + "\n" + l2 + "\n";
-      // 0x3100:3 tleEpoch (ICD-034): the accepted TLE's epoch, UTC ms since 1970.
-      if (auto epoch = f::tleEpochUnix_ms(l1, l2)) tleEpoch_ms_ = *epoch;
-      return {};
-    }
+    if (e.app == p::OdApp::TleUpload) return uploadTle(value);
     auto raw = p::odRawFromBytes(e, value);
     if (!raw) return tl::make_unexpected(raw.error());
     const double phys = p::odPhysicalFromRaw(e, *raw);
-    if (a == p::od::kModeRequest) {
-      switch (static_cast<p::AdcsMode>(*raw)) {
-        case p::AdcsMode::Standby: exec_.requestMode(f::ModeRequest::Standby); return {};
-        case p::AdcsMode::Detumbling: exec_.requestMode(f::ModeRequest::Detumbling); return {};
-        case p::AdcsMode::Nominal: exec_.requestMode(f::ModeRequest::Nominal); return {};
-        case p::AdcsMode::Safe: return tl::make_unexpected(p::SdoAbortCode::CannotStoreDeviceState);  // battery-driven only
-      }
-      return tl::make_unexpected(p::SdoAbortCode::InvalidValue);
+    switch (e.app) {
+      case p::OdApp::ModeRequest:
+        switch (static_cast<p::AdcsMode>(*raw)) {
+          case p::AdcsMode::Standby: exec_.requestMode(f::ModeRequest::Standby); return {};
+          case p::AdcsMode::Detumbling: exec_.requestMode(f::ModeRequest::Detumbling); return {};
+          case p::AdcsMode::Nominal: exec_.requestMode(f::ModeRequest::Nominal); return {};
+          case p::AdcsMode::Safe: return tl::make_unexpected(p::SdoAbortCode::CannotStoreDeviceState);  // battery-driven only
+        }
+        return tl::make_unexpected(p::SdoAbortCode::InvalidValue);
+      case p::OdApp::ProfileId: profileId_ = static_cast<int>(*raw); return {};
+      case p::OdApp::ProfileQuaternion:
+        if (e.slot >= q_RO_.size()) return tl::make_unexpected(p::SdoAbortCode::GeneralError);
+        q_RO_[e.slot] = phys;
+        return {};
+      case p::OdApp::ProfileApply: return applyProfile();
+      case p::OdApp::TimeSet: exec_.setTime(*raw); return {};
+      case p::OdApp::ErrorCount:
+        // CiA 301: writing 0 deletes the history; any other value is refused.
+        if (*raw != 0) return tl::make_unexpected(p::SdoAbortCode::InvalidValue);
+        exec_.clearErrorHistory();
+        return {};
+      case p::OdApp::ConsumerHeartbeat:
+        if (!exec_.setConsumerHeartbeat(e.slot, static_cast<std::uint32_t>(*raw))) {
+          return tl::make_unexpected(p::SdoAbortCode::ParameterIncompatibility);
+        }
+        return {};
+      case p::OdApp::ProducerHeartbeat: exec_.setHeartbeatPeriod_ms(static_cast<std::uint16_t>(*raw)); return {};
+      case p::OdApp::SensorTimeout:
+        exec_.setSensorDeadline_ns(static_cast<std::int64_t>(std::llround(phys * 1e9)));
+        return {};
+      case p::OdApp::None: break;
+      // Read-only state (the SDO server refuses writes to ro/const entries before the handler).
+      case p::OdApp::ErrorRegister: case p::OdApp::ErrorHistory: case p::OdApp::CobIdSync:
+      case p::OdApp::CommunicationCyclePeriod: case p::OdApp::CobIdEmcy: case p::OdApp::CurrentMode:
+      case p::OdApp::Uptime: case p::OdApp::CycleCount: case p::OdApp::LastSyncCounter:
+      case p::OdApp::ActiveProfile: case p::OdApp::FaultCounter: case p::OdApp::CycleSyncCounter:
+      case p::OdApp::TleUpload: case p::OdApp::TleActive: case p::OdApp::TleEpoch:
+        return tl::make_unexpected(p::SdoAbortCode::UnsupportedAccess);
     }
-    if (e.index == p::od::kAttitudeProfile) {
-      if (e.subindex == 1) {
-        profileId_ = static_cast<int>(*raw);
-      } else if (e.subindex >= 2 && e.subindex <= 5) {
-        q_RO_[static_cast<std::size_t>(e.subindex - 2)] = phys;
-      } else if (e.subindex == 6) {
-        return applyProfile();
-      }
-      return {};
-    }
-    if (a == p::od::kTimeSet) {
-      exec_.setTime(*raw);
-      return {};
-    }
-    if (e.index == p::od::kErrorHistory && e.subindex == 0) {
-      // CiA 301: writing 0 deletes the history; any other value is refused.
-      if (*raw != 0) return tl::make_unexpected(p::SdoAbortCode::InvalidValue);
-      exec_.clearErrorHistory();
-      return {};
-    }
-    if (e.index == p::od::kConsumerHeartbeatTime && e.subindex >= 1) {
-      if (!exec_.setConsumerHeartbeat(e.subindex - 1u, static_cast<std::uint32_t>(*raw))) {
-        return tl::make_unexpected(p::SdoAbortCode::ParameterIncompatibility);
-      }
-      return {};
-    }
-    if (a == p::od::kProducerHeartbeatTime) {
-      exec_.setHeartbeatPeriod_ms(static_cast<std::uint16_t>(*raw));
-      return {};
-    }
-    if (e.name == "sensorTimeout") {
-      exec_.setSensorDeadline_ns(static_cast<std::int64_t>(std::llround(phys * 1e9)));
-      return {};
-    }
-    // OD parameters bound to flight parameters by the table (OdEntry::flightParameter; docs/icd.md OD
-    // table "lives in"): physical OD value * flightFactor = flight value. bdotGain: the ICD carries the
-    // seed's gain (field in nT), flight/core works in tesla, hence 1e9 (JNANAM "B-dot gain 1").
+    // physical OD value * flightFactor = flight value. bdotGain: the ICD carries the seed's gain (field
+    // in nT), flight/core works in tesla, hence 1e9 (JNANAM "B-dot gain 1").
     if (!e.flightParameter.empty()) {
-      const f::ParamInfo* info = f::findParameter(e.flightParameter);
-      if (info == nullptr) return tl::make_unexpected(p::SdoAbortCode::GeneralError);
-      auto r = exec_.core().setParameter(info->id, phys * e.flightFactor);
+      const auto id = params_.find(key({e.index, e.subindex}));
+      if (id == params_.end()) return tl::make_unexpected(p::SdoAbortCode::GeneralError);
+      auto r = exec_.core().setParameter(id->second, phys * e.flightFactor);
       if (!r) {
         return tl::make_unexpected(r.error().code == f::ParamErrorCode::OutOfRange
                                        ? (phys * e.flightFactor > r.error().max ? p::SdoAbortCode::ValueTooHigh
@@ -155,9 +145,24 @@ class AdcsOdHandler final : public p::OdHandler {
  private:
   static std::uint32_t key(p::SdoAddress a) { return (std::uint32_t{a.index} << 8) | a.subindex; }
 
+  tl::expected<void, p::SdoAbortCode> uploadTle(std::span<const std::uint8_t> value) {
+    std::string text(value.begin(), value.end());
+    const auto nl = text.find('\n');
+    if (nl == std::string::npos) return tl::make_unexpected(p::SdoAbortCode::CannotStore);
+    std::string l1 = text.substr(0, nl);
+    std::string l2 = text.substr(nl + 1);
+    while (!l2.empty() && (l2.back() == '\n' || l2.back() == '\r')) l2.pop_back();
+    while (!l1.empty() && l1.back() == '\r') l1.pop_back();
+    auto r = exec_.core().uploadTle(l1, l2);
+    if (!r) return tl::make_unexpected(p::SdoAbortCode::CannotStore);
+    activeTle_ = l1 + "\n" + l2 + "\n";
+    // 0x3100:3 tleEpoch (ICD-034): the accepted TLE's epoch, UTC ms since 1970.
+    if (auto epoch = f::tleEpochUnix_ms(l1, l2)) tleEpoch_ms_ = *epoch;
+    return {};
+  }
+
   tl::expected<std::int64_t, p::SdoAbortCode> rawValue(const p::OdEntry& e) {
-    const p::SdoAddress a{e.index, e.subindex};
-    if (auto m = mapped_.find(key(a)); m != mapped_.end()) {
+    if (auto m = mapped_.find(key({e.index, e.subindex})); m != mapped_.end()) {
       const p::CanFrame& f = lastPdo_.at(m->second.cobId).frame;  // dlc 0 before the first: the field reads 0
       const bool isSigned = e.type == p::OdType::I8 || e.type == p::OdType::I16 || e.type == p::OdType::I32 ||
                             e.type == p::OdType::I64;
@@ -166,44 +171,41 @@ class AdcsOdHandler final : public p::OdHandler {
     }
     const auto fromPhys = [&](double v) { return p::odRawFromPhysical(e, v); };
     const f::CycleOutputs& out = exec_.core().outputs();
-    if (a == p::od::kErrorRegister) return exec_.errorRegister();
-    if (e.index == p::od::kErrorHistory) {
-      if (e.subindex == 0) return static_cast<std::int64_t>(exec_.errorCount());
-      return exec_.errorHistory(static_cast<std::size_t>(e.subindex - 1));  // no error recorded there: 0
-    }
-    if (a == p::od::kCobIdSync) return p::cob::kSync;
-    if (a == p::od::kCommunicationCyclePeriod) return exec_.period_ns() / 1000;
-    if (a == p::od::kCobIdEmcy) return p::emcyCobId(p::NodeId::Adcs);
-    if (e.index == p::od::kConsumerHeartbeatTime && e.subindex >= 1) return exec_.consumerHeartbeat(e.subindex - 1u);
-    if (a == p::od::kProducerHeartbeatTime) return exec_.heartbeatPeriod_ms();
-    if (a == p::od::kModeRequest || a == p::od::kCurrentMode) return modeCode(out.mode);
-    if (e.index == p::od::kAttitudeProfile) {
-      if (e.subindex == 1) return profileId_;
-      if (e.subindex >= 2 && e.subindex <= 5) return fromPhys(q_RO_[static_cast<std::size_t>(e.subindex - 2)]);
-    }
-    if (e.index == p::od::kStatus) {
-      switch (e.subindex) {
-        case 1: return static_cast<std::int64_t>(std::max<std::int64_t>(0, uptime_s_));
-        case 2: return static_cast<std::int64_t>(exec_.cyclesStepped() & 0xFFFF'FFFFu);
-        case 3: return exec_.lastSync();
-        case 4: return out.mode == f::Mode::Nominal ? 2 : (out.mode == f::Mode::Detumbling ? 1 : 0);
-        default: break;
+    switch (e.app) {
+      case p::OdApp::ErrorRegister: return exec_.errorRegister();
+      case p::OdApp::ErrorCount: return static_cast<std::int64_t>(exec_.errorCount());
+      case p::OdApp::ErrorHistory: return exec_.errorHistory(e.slot);  // no error recorded there: 0
+      case p::OdApp::CobIdSync: return p::cob::kSync;
+      case p::OdApp::CommunicationCyclePeriod: return exec_.period_ns() / 1000;
+      case p::OdApp::CobIdEmcy: return p::emcyCobId(p::NodeId::Adcs);
+      case p::OdApp::ConsumerHeartbeat: return exec_.consumerHeartbeat(e.slot);
+      case p::OdApp::ProducerHeartbeat: return exec_.heartbeatPeriod_ms();
+      case p::OdApp::ModeRequest: case p::OdApp::CurrentMode: return modeCode(out.mode);
+      case p::OdApp::ProfileId: return profileId_;
+      case p::OdApp::ProfileQuaternion:
+        if (e.slot >= q_RO_.size()) return tl::make_unexpected(p::SdoAbortCode::GeneralError);
+        return fromPhys(q_RO_[e.slot]);
+      case p::OdApp::Uptime: return static_cast<std::int64_t>(std::max<std::int64_t>(0, uptime_s_));
+      case p::OdApp::CycleCount: return static_cast<std::int64_t>(exec_.cyclesStepped() & 0xFFFF'FFFFu);
+      case p::OdApp::LastSyncCounter: return exec_.lastSync();
+      case p::OdApp::ActiveProfile: return out.mode == f::Mode::Nominal ? 2 : (out.mode == f::Mode::Detumbling ? 1 : 0);
+      case p::OdApp::FaultCounter: {
+        const p::AdcsFaultCounts c = exec_.faultCounts();
+        if (e.slot >= c.size()) return tl::make_unexpected(p::SdoAbortCode::GeneralError);
+        return c[e.slot];
       }
-    }
-    if (e.index == p::od::kFaultCounters) {
-      const TelemetryCounters c = exec_.telemetryCounters();
-      const std::uint32_t v[] = {c.missedDeadlines, c.staleSensorFrames, c.syncErrors, c.invalidMeasurements,
-                                 c.estimatorResets, c.canErrors, c.sdoAborts};
-      if (e.subindex >= 1 && e.subindex <= 7) return v[e.subindex - 1];
-    }
-    if (e.name == "sensorTimeout") return fromPhys(static_cast<double>(exec_.sensorDeadline_ns()) * 1e-9);
-    if (a == p::od::kTleEpoch) {
-      return tleEpoch_ms_.value_or(0);  // 0: no TLE uploaded yet (0x3100:2 then reads empty)
+      case p::OdApp::SensorTimeout: return fromPhys(static_cast<double>(exec_.sensorDeadline_ns()) * 1e-9);
+      case p::OdApp::TleEpoch: return tleEpoch_ms_.value_or(0);  // 0: no TLE uploaded yet (0x3100:2 then reads empty)
+      case p::OdApp::None: break;
+      // Write-only or strings (read() answers strings), and the PDO-only SYNC counter (mapped_ above).
+      case p::OdApp::ProfileApply: case p::OdApp::TimeSet: case p::OdApp::TleUpload: case p::OdApp::TleActive:
+      case p::OdApp::CycleSyncCounter:
+        return tl::make_unexpected(p::SdoAbortCode::UnsupportedAccess);
     }
     if (!e.flightParameter.empty()) {
-      const f::ParamInfo* info = f::findParameter(e.flightParameter);
-      if (info == nullptr) return tl::make_unexpected(p::SdoAbortCode::GeneralError);
-      auto v = exec_.core().getParameter(info->id);
+      const auto id = params_.find(key({e.index, e.subindex}));
+      if (id == params_.end()) return tl::make_unexpected(p::SdoAbortCode::GeneralError);
+      auto v = exec_.core().getParameter(id->second);
       if (!v) return tl::make_unexpected(p::SdoAbortCode::GeneralError);
       return fromPhys(*v / e.flightFactor);
     }
@@ -220,6 +222,7 @@ class AdcsOdHandler final : public p::OdHandler {
 
   Executive& exec_;
   std::map<std::uint32_t, p::PdoFieldLocation> mapped_;  // key(object) -> where it sits
+  std::map<std::uint32_t, std::uint16_t> params_;          // key(object) -> its flight parameter
   struct LastPdo {
     bool transmit = false;
     p::CanFrame frame;
@@ -359,18 +362,19 @@ void Executive::boot(std::int64_t now_ns, std::vector<p::CanFrame>& out) {
   }
 }
 
-TelemetryCounters Executive::telemetryCounters() const {
-  TelemetryCounters t;
+p::AdcsFaultCounts Executive::faultCounts() const {
+  using C = p::AdcsFaultCounter;
+  p::AdcsFaultCounts t{};
   const auto& cc = collector_.counters();
   const auto& fc = core_.outputs().faults;
   const auto u32 = [](std::uint64_t v) { return static_cast<std::uint32_t>(v & 0xFFFF'FFFFu); };
-  t.missedDeadlines = u32(cc.deadlineClosed + cc.overrun);
-  t.staleSensorFrames = u32(cc.stalePdos);
-  t.syncErrors = u32(counters_.syncErrors);
-  t.invalidMeasurements = fc.magUnusable + fc.gyroUnusable + fc.sunUnusable + fc.gnssUnusable;
-  t.estimatorResets = fc.estimatorResets;
-  t.canErrors = u32(counters_.decodeErrors);
-  t.sdoAborts = sdo_ ? sdo_->counters().abortsSent + sdo_->counters().abortsReceived : 0;
+  t[p::slotOf(C::MissedDeadlines)] = u32(cc.deadlineClosed + cc.overrun);
+  t[p::slotOf(C::StaleSensorFrames)] = u32(cc.stalePdos);
+  t[p::slotOf(C::SyncErrors)] = u32(counters_.syncErrors);
+  t[p::slotOf(C::InvalidMeasurements)] = fc.magUnusable + fc.gyroUnusable + fc.sunUnusable + fc.gnssUnusable;
+  t[p::slotOf(C::EstimatorResets)] = fc.estimatorResets;
+  t[p::slotOf(C::CanErrors)] = u32(counters_.decodeErrors);
+  t[p::slotOf(C::SdoAborts)] = sdo_ ? sdo_->counters().abortsSent + sdo_->counters().abortsReceived : 0;
   return t;
 }
 
@@ -527,7 +531,7 @@ void Executive::stepCycle(const ClosedCycle& c, std::vector<p::CanFrame>& out) {
   const bool coilsAllowed = !coilsInhibited_;
   coilsInhibited_ = false;
   const std::size_t first = out.size();
-  encodeCycleOutputs(o, c.syncCounter, coilsAllowed, slow, telemetryCounters(), out);
+  encodeCycleOutputs(o, c.syncCounter, coilsAllowed, slow, faultCounts(), out);
   for (std::size_t i = first; i < out.size(); ++i) od_->rememberPdo(out[i], true);
 }
 

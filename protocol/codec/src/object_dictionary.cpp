@@ -2,10 +2,17 @@
 // server applies before an OdHandler sees a write. Defaults and ranges cite JNANAM where it gives them.
 #include "adcs/protocol/object_dictionary.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <deque>
 #include <limits>
+#include <string>
 #include <string_view>
+#include <vector>
 
+#include "adcs/protocol/pdo_map.hpp"
+#include "adcs/protocol/schedule.hpp"
 #include "adcs/protocol/tle_validator.hpp"
 
 namespace adcs::protocol {
@@ -19,29 +26,29 @@ constexpr std::int64_t kI64Max = std::numeric_limits<std::int64_t>::max();
 // Sorted by (index, subindex). Const entries are answered by the server from minRaw (== maxRaw).
 constexpr OdEntry kAdcsOd[] = {
     {0x1000, 0, "deviceType", T::U32, A::Const, 0, 0, 1, "-", 0, OdValidator::None, "CiA 301 device type: no standard profile"},
-    {0x1001, 0, "errorRegister", T::U8, A::ReadOnly, 0, 0xBF, 1, "-", 0, OdValidator::None, "CiA 301 error register (bit 6 reserved)"},
-    {0x1003, 0, "preDefinedErrorFieldHighestSub", T::U8, A::ReadWrite, 0, 8, 1, "-", 0, OdValidator::None, "CiA 301 error history: number of errors recorded (0..8); write 0 clears it, any other value is refused (0x06090030)"},
-    {0x1003, 1, "errorHistory1", T::U32, A::ReadOnly, 0, kU32Max, 1, "-", 0, OdValidator::None, "newest EMCY: bits 0..15 error code, 16..23 ADCS fault code (EMCY byte 3); 0 = none"},
-    {0x1003, 2, "errorHistory2", T::U32, A::ReadOnly, 0, kU32Max, 1, "-", 0, OdValidator::None, "the EMCY before, same coding"},
-    {0x1003, 3, "errorHistory3", T::U32, A::ReadOnly, 0, kU32Max, 1, "-", 0, OdValidator::None, "older EMCY, same coding"},
-    {0x1003, 4, "errorHistory4", T::U32, A::ReadOnly, 0, kU32Max, 1, "-", 0, OdValidator::None, "older EMCY, same coding"},
-    {0x1003, 5, "errorHistory5", T::U32, A::ReadOnly, 0, kU32Max, 1, "-", 0, OdValidator::None, "older EMCY, same coding"},
-    {0x1003, 6, "errorHistory6", T::U32, A::ReadOnly, 0, kU32Max, 1, "-", 0, OdValidator::None, "older EMCY, same coding"},
-    {0x1003, 7, "errorHistory7", T::U32, A::ReadOnly, 0, kU32Max, 1, "-", 0, OdValidator::None, "older EMCY, same coding"},
-    {0x1003, 8, "errorHistory8", T::U32, A::ReadOnly, 0, kU32Max, 1, "-", 0, OdValidator::None, "oldest EMCY kept, same coding"},
-    {0x1005, 0, "cobIdSync", T::U32, A::ReadOnly, 0x80, 0x80, 1, "-", 0, OdValidator::None, "CiA 301 COB-ID SYNC: 0x080, consumer (bit 30 = 0); fixed in this ICD (ro)", 0x80},
-    {0x1006, 0, "communicationCyclePeriod", T::U32, A::ReadOnly, 100000, 100000, 1e-6, "s", 0, OdValidator::None, "CiA 301 communication cycle period: 100 ms (JNANAM 'Sampling frequency' 10 Hz), the period the SYNC watchdog counts in; fixed (ro)", 100000},
+    bindApp({0x1001, 0, "errorRegister", T::U8, A::ReadOnly, 0, 0xBF, 1, "-", 0, OdValidator::None, "CiA 301 error register (bit 6 reserved)"}, OdApp::ErrorRegister),
+    bindApp({0x1003, 0, "preDefinedErrorFieldHighestSub", T::U8, A::ReadWrite, 0, 8, 1, "-", 0, OdValidator::None, "CiA 301 error history: number of errors recorded (0..8); write 0 clears it, any other value is refused (0x06090030)"}, OdApp::ErrorCount),
+    bindApp({0x1003, 1, "errorHistory1", T::U32, A::ReadOnly, 0, kU32Max, 1, "-", 0, OdValidator::None, "newest EMCY: bits 0..15 error code, 16..23 ADCS fault code (EMCY byte 3); 0 = none"}, OdApp::ErrorHistory),
+    bindApp({0x1003, 2, "errorHistory2", T::U32, A::ReadOnly, 0, kU32Max, 1, "-", 0, OdValidator::None, "the EMCY before, same coding"}, OdApp::ErrorHistory, 1),
+    bindApp({0x1003, 3, "errorHistory3", T::U32, A::ReadOnly, 0, kU32Max, 1, "-", 0, OdValidator::None, "older EMCY, same coding"}, OdApp::ErrorHistory, 2),
+    bindApp({0x1003, 4, "errorHistory4", T::U32, A::ReadOnly, 0, kU32Max, 1, "-", 0, OdValidator::None, "older EMCY, same coding"}, OdApp::ErrorHistory, 3),
+    bindApp({0x1003, 5, "errorHistory5", T::U32, A::ReadOnly, 0, kU32Max, 1, "-", 0, OdValidator::None, "older EMCY, same coding"}, OdApp::ErrorHistory, 4),
+    bindApp({0x1003, 6, "errorHistory6", T::U32, A::ReadOnly, 0, kU32Max, 1, "-", 0, OdValidator::None, "older EMCY, same coding"}, OdApp::ErrorHistory, 5),
+    bindApp({0x1003, 7, "errorHistory7", T::U32, A::ReadOnly, 0, kU32Max, 1, "-", 0, OdValidator::None, "older EMCY, same coding"}, OdApp::ErrorHistory, 6),
+    bindApp({0x1003, 8, "errorHistory8", T::U32, A::ReadOnly, 0, kU32Max, 1, "-", 0, OdValidator::None, "oldest EMCY kept, same coding"}, OdApp::ErrorHistory, 7),
+    bindApp({0x1005, 0, "cobIdSync", T::U32, A::ReadOnly, 0x80, 0x80, 1, "-", 0, OdValidator::None, "CiA 301 COB-ID SYNC: 0x080, consumer (bit 30 = 0); fixed in this ICD (ro)", 0x80}, OdApp::CobIdSync),
+    bindApp({0x1006, 0, "communicationCyclePeriod", T::U32, A::ReadOnly, 100000, 100000, 1e-6, "s", 0, OdValidator::None, "CiA 301 communication cycle period: 100 ms (JNANAM 'Sampling frequency' 10 Hz), the period the SYNC watchdog counts in; fixed (ro)", 100000}, OdApp::CommunicationCyclePeriod),
     {0x1008, 0, "manufacturerDeviceName", T::VisibleString, A::Const, 0, 0, 1, "-", 8, OdValidator::None, "CiA 301 device name", 0, "adcs-fsw"},
     {0x1009, 0, "manufacturerHardwareVersion", T::VisibleString, A::Const, 0, 0, 1, "-", 8, OdValidator::None, "CiA 301 hardware version (the HIL bench's emulated board)", 0, "hil-1"},
     {0x100A, 0, "manufacturerSoftwareVersion", T::VisibleString, A::Const, 0, 0, 1, "-", 8, OdValidator::None, "CiA 301 software version", 0, "1.15"},
-    {0x1014, 0, "cobIdEmcy", T::U32, A::ReadOnly, 0x90, 0x90, 1, "-", 0, OdValidator::None, "CiA 301 COB-ID EMCY: 0x080 + node ID; fixed (ro)", 0x90},
+    bindApp({0x1014, 0, "cobIdEmcy", T::U32, A::ReadOnly, 0x90, 0x90, 1, "-", 0, OdValidator::None, "CiA 301 COB-ID EMCY: 0x080 + node ID; fixed (ro)", 0x90}, OdApp::CobIdEmcy),
     {0x1016, 0, "consumerHeartbeatTimeHighestSub", T::U8, A::Const, 5, 5, 1, "-", 0, OdValidator::None, "highest sub-index of 0x1016"},
-    {0x1016, 1, "consumerHeartbeatBmx160", T::U32, A::ReadWrite, 0, 0x7F'FFFF, 1, "-", 0, OdValidator::None, "CiA 301 consumer heartbeat time: bits 16..22 node ID, 0..15 time in ms (0 = not monitored); BMX160, 3000 ms", 0x11'0BB8},
-    {0x1016, 2, "consumerHeartbeatSunEps", T::U32, A::ReadWrite, 0, 0x7F'FFFF, 1, "-", 0, OdValidator::None, "sun-sensor/EPS node, 3000 ms", 0x12'0BB8},
-    {0x1016, 3, "consumerHeartbeatMtq", T::U32, A::ReadWrite, 0, 0x7F'FFFF, 1, "-", 0, OdValidator::None, "magnetorquer driver, 3000 ms", 0x13'0BB8},
-    {0x1016, 4, "consumerHeartbeatGnss", T::U32, A::ReadWrite, 0, 0x7F'FFFF, 1, "-", 0, OdValidator::None, "GNSS receiver, 3000 ms", 0x14'0BB8},
-    {0x1016, 5, "consumerHeartbeatObc", T::U32, A::ReadWrite, 0, 0x7F'FFFF, 1, "-", 0, OdValidator::None, "OBC, 3000 ms", 0x01'0BB8},
-    {0x1017, 0, "producerHeartbeatTime", T::U16, A::ReadWrite, 0, 65535, 1e-3, "s", 0, OdValidator::None, "heartbeat period, 1000 ms default, 0 = off; own timer in every NMT state", 1000},
+    bindApp({0x1016, 1, "consumerHeartbeatBmx160", T::U32, A::ReadWrite, 0, 0x7F'FFFF, 1, "-", 0, OdValidator::None, "CiA 301 consumer heartbeat time: bits 16..22 node ID, 0..15 time in ms (0 = not monitored); BMX160, 3000 ms", 0x11'0BB8}, OdApp::ConsumerHeartbeat),
+    bindApp({0x1016, 2, "consumerHeartbeatSunEps", T::U32, A::ReadWrite, 0, 0x7F'FFFF, 1, "-", 0, OdValidator::None, "sun-sensor/EPS node, 3000 ms", 0x12'0BB8}, OdApp::ConsumerHeartbeat, 1),
+    bindApp({0x1016, 3, "consumerHeartbeatMtq", T::U32, A::ReadWrite, 0, 0x7F'FFFF, 1, "-", 0, OdValidator::None, "magnetorquer driver, 3000 ms", 0x13'0BB8}, OdApp::ConsumerHeartbeat, 2),
+    bindApp({0x1016, 4, "consumerHeartbeatGnss", T::U32, A::ReadWrite, 0, 0x7F'FFFF, 1, "-", 0, OdValidator::None, "GNSS receiver, 3000 ms", 0x14'0BB8}, OdApp::ConsumerHeartbeat, 3),
+    bindApp({0x1016, 5, "consumerHeartbeatObc", T::U32, A::ReadWrite, 0, 0x7F'FFFF, 1, "-", 0, OdValidator::None, "OBC, 3000 ms", 0x01'0BB8}, OdApp::ConsumerHeartbeat, 4),
+    bindApp({0x1017, 0, "producerHeartbeatTime", T::U16, A::ReadWrite, 0, 65535, 1e-3, "s", 0, OdValidator::None, "heartbeat period, 1000 ms default, 0 = off; own timer in every NMT state", 1000}, OdApp::ProducerHeartbeat),
     {0x1018, 0, "identityHighestSub", T::U8, A::Const, 4, 4, 1, "-", 0, OdValidator::None, "highest sub-index of 0x1018"},
     {0x1018, 1, "vendorId", T::U32, A::Const, 0, 0, 1, "-", 0, OdValidator::None, "CiA vendor ID (none assigned: 0)"},
     {0x1018, 2, "productCode", T::U32, A::Const, 0x10, 0x10, 1, "-", 0, OdValidator::None, "product code: the node ID of this ICD"},
@@ -201,15 +208,15 @@ constexpr OdEntry kAdcsOd[] = {
     {0x1A05, 3, "tpdo6Map3", T::U32, A::Const, 0x24850310, 0x24850310, 1, "-", 0, OdValidator::None, "0x2485:3 dutyZ, 16 bits at bit 32"},
     {0x1A05, 4, "tpdo6Map4", T::U32, A::Const, 0x24850408, 0x24850408, 1, "-", 0, OdValidator::None, "0x2485:4 flags, 8 bits at bit 48"},
     {0x1A05, 5, "tpdo6Map5", T::U32, A::Const, 0x24850508, 0x24850508, 1, "-", 0, OdValidator::None, "0x2485:5 syncCounter, 8 bits at bit 56"},
-    {0x2000, 0, "modeRequest", T::U8, A::ReadWrite, 0, 3, 1, "-", 0, OdValidator::None, "requested ADCS mode: 0 stand-by, 1 detumbling, 2 nominal, 3 safe"},
-    {0x2001, 0, "currentMode", T::U8, A::ReadOnly, 0, 3, 1, "-", 0, OdValidator::None, "ADCS mode now (same coding as 0x2000)"},
+    bindApp({0x2000, 0, "modeRequest", T::U8, A::ReadWrite, 0, 3, 1, "-", 0, OdValidator::None, "requested ADCS mode: 0 stand-by, 1 detumbling, 2 nominal, 3 safe"}, OdApp::ModeRequest),
+    bindApp({0x2001, 0, "currentMode", T::U8, A::ReadOnly, 0, 3, 1, "-", 0, OdValidator::None, "ADCS mode now (same coding as 0x2000)"}, OdApp::CurrentMode),
     {0x2010, 0, "attitudeProfileHighestSub", T::U8, A::Const, 6, 6, 1, "-", 0, OdValidator::None, "highest sub-index of 0x2010"},
-    {0x2010, 1, "profileId", T::U8, A::ReadWrite, 0, 2, 1, "-", 0, OdValidator::None, "attitude profile: 0 S-01 stand-by, 1 D-01 detumbling, 2 N-01 nadir (JNANAM 'Attitude profiles')", 2},
-    {0x2010, 2, "q_RO_w", T::I16, A::ReadWrite, -32767, 32767, 1.0 / 32767.0, "-", 0, OdValidator::None, "desired attitude w.r.t. the orbit frame, scalar (JNANAM x_desired = [1 0 0 0])", 32767},
-    {0x2010, 3, "q_RO_x", T::I16, A::ReadWrite, -32767, 32767, 1.0 / 32767.0, "-", 0, OdValidator::None, "desired attitude, x"},
-    {0x2010, 4, "q_RO_y", T::I16, A::ReadWrite, -32767, 32767, 1.0 / 32767.0, "-", 0, OdValidator::None, "desired attitude, y"},
-    {0x2010, 5, "q_RO_z", T::I16, A::ReadWrite, -32767, 32767, 1.0 / 32767.0, "-", 0, OdValidator::None, "desired attitude, z"},
-    {0x2010, 6, "profileApply", T::U8, A::WriteOnly, 1, 1, 1, "-", 0, OdValidator::None, "write 1: normalise sub 2..5 and apply the profile atomically"},
+    bindApp({0x2010, 1, "profileId", T::U8, A::ReadWrite, 0, 2, 1, "-", 0, OdValidator::None, "attitude profile: 0 S-01 stand-by, 1 D-01 detumbling, 2 N-01 nadir (JNANAM 'Attitude profiles')", 2}, OdApp::ProfileId),
+    bindApp({0x2010, 2, "q_RO_w", T::I16, A::ReadWrite, -32767, 32767, 1.0 / 32767.0, "-", 0, OdValidator::None, "desired attitude w.r.t. the orbit frame, scalar (JNANAM x_desired = [1 0 0 0])", 32767}, OdApp::ProfileQuaternion),
+    bindApp({0x2010, 3, "q_RO_x", T::I16, A::ReadWrite, -32767, 32767, 1.0 / 32767.0, "-", 0, OdValidator::None, "desired attitude, x"}, OdApp::ProfileQuaternion, 1),
+    bindApp({0x2010, 4, "q_RO_y", T::I16, A::ReadWrite, -32767, 32767, 1.0 / 32767.0, "-", 0, OdValidator::None, "desired attitude, y"}, OdApp::ProfileQuaternion, 2),
+    bindApp({0x2010, 5, "q_RO_z", T::I16, A::ReadWrite, -32767, 32767, 1.0 / 32767.0, "-", 0, OdValidator::None, "desired attitude, z"}, OdApp::ProfileQuaternion, 3),
+    bindApp({0x2010, 6, "profileApply", T::U8, A::WriteOnly, 1, 1, 1, "-", 0, OdValidator::None, "write 1: normalise sub 2..5 and apply the profile atomically"}, OdApp::ProfileApply),
     {0x2100, 0, "controllerHighestSub", T::U8, A::Const, 12, 12, 1, "-", 0, OdValidator::None, "highest sub-index of 0x2100"},
     {0x2100, 1, "kpGain_X", T::U32, A::ReadWrite, 0, kU32Max, 1e-9, "-", 0, OdValidator::None, "PD proportional gain x (JNANAM Kp_gain 17e-5)", 5, {}, false, "control.kp.x"},
     {0x2100, 2, "kpGain_Y", T::U32, A::ReadWrite, 0, kU32Max, 1e-9, "-", 0, OdValidator::None, "PD proportional gain y (JNANAM 161e-5)", 48, {}, false, "control.kp.y"},
@@ -233,22 +240,22 @@ constexpr OdEntry kAdcsOd[] = {
     {0x2120, 2, "nominalToDetumbleRate", T::U32, A::ReadWrite, 0, 10'000'000, 1e-6, "rad/s", 0, OdValidator::None, "per-axis rate above which nominal -> detumbling (JNANAM 0.087)", 87000, {}, false, "mode.nominalToDetumbleRate"},
     {0x2120, 3, "standbyToDetumbleRate", T::U32, A::ReadWrite, 0, 10'000'000, 1e-6, "rad/s", 0, OdValidator::None, "rate magnitude above which stand-by -> detumbling (JNANAM 2.72)", 2720000, {}, false, "mode.standbyToDetumbleRate"},
     {0x2120, 4, "safeModeStateOfCharge", T::U16, A::ReadWrite, 0, 1000, 1e-3, "-", 0, OdValidator::None, "battery state of charge below which any mode -> safe (fraction)", 150, {}, false, "mode.safeBatteryEnter"},
-    {0x2120, 5, "sensorTimeout", T::U16, A::ReadWrite, 1, 65535, 1e-3, "s", 0, OdValidator::None, "wait for the sensor PDOs of a cycle after SYNC", 50},
+    bindApp({0x2120, 5, "sensorTimeout", T::U16, A::ReadWrite, 1, 65535, 1e-3, "s", 0, OdValidator::None, "wait for the sensor PDOs of a cycle after SYNC", 50}, OdApp::SensorTimeout),
     {0x2130, 0, "timeHighestSub", T::U8, A::Const, 1, 1, 1, "-", 0, OdValidator::None, "highest sub-index of 0x2130"},
-    {0x2130, 1, "timeSetUtc", T::I64, A::WriteOnly, 0, kI64Max, 1e-9, "s", 0, OdValidator::None, "set the ADCS clock: UTC ns since 1970-01-01 (POSIX)"},
+    bindApp({0x2130, 1, "timeSetUtc", T::I64, A::WriteOnly, 0, kI64Max, 1e-9, "s", 0, OdValidator::None, "set the ADCS clock: UTC ns since 1970-01-01 (POSIX)"}, OdApp::TimeSet),
     {0x2200, 0, "statusHighestSub", T::U8, A::Const, 4, 4, 1, "-", 0, OdValidator::None, "highest sub-index of 0x2200"},
-    {0x2200, 1, "uptime", T::U32, A::ReadOnly, 0, kU32Max, 1, "s", 0, OdValidator::None, "seconds since boot"},
-    {0x2200, 2, "cycleCount", T::U32, A::ReadOnly, 0, kU32Max, 1, "-", 0, OdValidator::None, "control cycles executed"},
-    {0x2200, 3, "lastSyncCounter", T::U8, A::ReadOnly, 0, 240, 1, "-", 0, OdValidator::None, "counter of the last SYNC (0 = none yet)"},
-    {0x2200, 4, "activeProfile", T::U8, A::ReadOnly, 0, 2, 1, "-", 0, OdValidator::None, "profile in use (coding of 0x2010 sub 1)"},
+    bindApp({0x2200, 1, "uptime", T::U32, A::ReadOnly, 0, kU32Max, 1, "s", 0, OdValidator::None, "seconds since boot"}, OdApp::Uptime),
+    bindApp({0x2200, 2, "cycleCount", T::U32, A::ReadOnly, 0, kU32Max, 1, "-", 0, OdValidator::None, "control cycles executed"}, OdApp::CycleCount),
+    bindApp({0x2200, 3, "lastSyncCounter", T::U8, A::ReadOnly, 0, 240, 1, "-", 0, OdValidator::None, "counter of the last SYNC (0 = none yet)"}, OdApp::LastSyncCounter),
+    bindApp({0x2200, 4, "activeProfile", T::U8, A::ReadOnly, 0, 2, 1, "-", 0, OdValidator::None, "profile in use (coding of 0x2010 sub 1)"}, OdApp::ActiveProfile),
     {0x2210, 0, "faultCountersHighestSub", T::U8, A::Const, 7, 7, 1, "-", 0, OdValidator::None, "highest sub-index of 0x2210"},
-    {0x2210, 1, "missedDeadlines", T::U32, A::ReadOnly, 0, kU32Max, 1, "-", 0, OdValidator::None, "cycles whose sensor set was incomplete at the deadline"},
-    {0x2210, 2, "staleSensorFrames", T::U32, A::ReadOnly, 0, kU32Max, 1, "-", 0, OdValidator::None, "sensor frames carrying an old SYNC counter"},
-    {0x2210, 3, "syncErrors", T::U32, A::ReadOnly, 0, kU32Max, 1, "-", 0, OdValidator::None, "repeated, skipped, stale or invalid SYNC counters"},
-    {0x2210, 4, "invalidMeasurements", T::U32, A::ReadOnly, 0, kU32Max, 1, "-", 0, OdValidator::None, "measurements flagged invalid or rejected"},
-    {0x2210, 5, "estimatorResets", T::U32, A::ReadOnly, 0, kU32Max, 1, "-", 0, OdValidator::None, "MEKF re-initialisations"},
-    {0x2210, 6, "canErrors", T::U32, A::ReadOnly, 0, kU32Max, 1, "-", 0, OdValidator::None, "error frames and undecodable frames"},
-    {0x2210, 7, "sdoAborts", T::U32, A::ReadOnly, 0, kU32Max, 1, "-", 0, OdValidator::None, "SDO transfers aborted"},
+    bindApp({0x2210, 1, "missedDeadlines", T::U32, A::ReadOnly, 0, kU32Max, 1, "-", 0, OdValidator::None, "cycles whose sensor set was incomplete at the deadline"}, OdApp::FaultCounter, static_cast<std::uint8_t>(slotOf(AdcsFaultCounter::MissedDeadlines))),
+    bindApp({0x2210, 2, "staleSensorFrames", T::U32, A::ReadOnly, 0, kU32Max, 1, "-", 0, OdValidator::None, "sensor frames carrying an old SYNC counter"}, OdApp::FaultCounter, static_cast<std::uint8_t>(slotOf(AdcsFaultCounter::StaleSensorFrames))),
+    bindApp({0x2210, 3, "syncErrors", T::U32, A::ReadOnly, 0, kU32Max, 1, "-", 0, OdValidator::None, "repeated, skipped, stale or invalid SYNC counters"}, OdApp::FaultCounter, static_cast<std::uint8_t>(slotOf(AdcsFaultCounter::SyncErrors))),
+    bindApp({0x2210, 4, "invalidMeasurements", T::U32, A::ReadOnly, 0, kU32Max, 1, "-", 0, OdValidator::None, "measurements flagged invalid or rejected"}, OdApp::FaultCounter, static_cast<std::uint8_t>(slotOf(AdcsFaultCounter::InvalidMeasurements))),
+    bindApp({0x2210, 5, "estimatorResets", T::U32, A::ReadOnly, 0, kU32Max, 1, "-", 0, OdValidator::None, "MEKF re-initialisations"}, OdApp::FaultCounter, static_cast<std::uint8_t>(slotOf(AdcsFaultCounter::EstimatorResets))),
+    bindApp({0x2210, 6, "canErrors", T::U32, A::ReadOnly, 0, kU32Max, 1, "-", 0, OdValidator::None, "error frames and undecodable frames"}, OdApp::FaultCounter, static_cast<std::uint8_t>(slotOf(AdcsFaultCounter::CanErrors))),
+    bindApp({0x2210, 7, "sdoAborts", T::U32, A::ReadOnly, 0, kU32Max, 1, "-", 0, OdValidator::None, "SDO transfers aborted"}, OdApp::FaultCounter, static_cast<std::uint8_t>(slotOf(AdcsFaultCounter::SdoAborts))),
     // The PDO-mapped application objects: one record per PDO (0x2400 + n-1: RPDO n, 0x2480 + n-1: TPDO n),
     // one sub-index per mapped field, raw wire integers (the DBC/ICD give scale and offset); the value read
     // by SDO is the field of the last such PDO received or sent (0 before the first).
@@ -338,14 +345,14 @@ constexpr OdEntry kAdcsOd[] = {
     {0x2483, 4, "tpdo4Flags", T::U8, A::ReadOnly, 0, 255, 1, "-", 0, OdValidator::None, "bit field byte 6: bit 0 ReferenceValid, bit 1 TorqueSaturated", 0, {}, true},
     {0x2483, 5, "tpdo4SyncCounter", T::U8, A::ReadOnly, 0, 255, 1, "-", 0, OdValidator::None, "SyncCounter, 8 bits", 0, {}, true},
     {0x2484, 0, "tpdo5DataHighestSub", T::U8, A::Const, 8, 8, 1, "-", 0, OdValidator::None, "highest sub-index of 0x2484 (AdcsFaultCounters 0x1D0 as last sent)"},
-    {0x2484, 1, "tpdo5MissedDeadlines", T::U8, A::ReadOnly, 0, 255, 1, "-", 0, OdValidator::None, "MissedDeadlines, 8 bits", 0, {}, true},
-    {0x2484, 2, "tpdo5StaleSensorFrames", T::U8, A::ReadOnly, 0, 255, 1, "-", 0, OdValidator::None, "StaleSensorFrames, 8 bits", 0, {}, true},
-    {0x2484, 3, "tpdo5SyncErrors", T::U8, A::ReadOnly, 0, 255, 1, "-", 0, OdValidator::None, "SyncErrors, 8 bits", 0, {}, true},
-    {0x2484, 4, "tpdo5InvalidMeasurements", T::U8, A::ReadOnly, 0, 255, 1, "-", 0, OdValidator::None, "InvalidMeasurements, 8 bits", 0, {}, true},
-    {0x2484, 5, "tpdo5EstimatorResets", T::U8, A::ReadOnly, 0, 255, 1, "-", 0, OdValidator::None, "EstimatorResets, 8 bits", 0, {}, true},
-    {0x2484, 6, "tpdo5CanErrors", T::U8, A::ReadOnly, 0, 255, 1, "-", 0, OdValidator::None, "CanErrors, 8 bits", 0, {}, true},
-    {0x2484, 7, "tpdo5SdoAborts", T::U8, A::ReadOnly, 0, 255, 1, "-", 0, OdValidator::None, "SdoAborts, 8 bits", 0, {}, true},
-    {0x2484, 8, "tpdo5SyncCounter", T::U8, A::ReadOnly, 0, 255, 1, "-", 0, OdValidator::None, "SyncCounter, 8 bits", 0, {}, true},
+    bindApp({0x2484, 1, "tpdo5MissedDeadlines", T::U8, A::ReadOnly, 0, 255, 1, "-", 0, OdValidator::None, "MissedDeadlines, 8 bits", 0, {}, true}, OdApp::FaultCounter, static_cast<std::uint8_t>(slotOf(AdcsFaultCounter::MissedDeadlines))),
+    bindApp({0x2484, 2, "tpdo5StaleSensorFrames", T::U8, A::ReadOnly, 0, 255, 1, "-", 0, OdValidator::None, "StaleSensorFrames, 8 bits", 0, {}, true}, OdApp::FaultCounter, static_cast<std::uint8_t>(slotOf(AdcsFaultCounter::StaleSensorFrames))),
+    bindApp({0x2484, 3, "tpdo5SyncErrors", T::U8, A::ReadOnly, 0, 255, 1, "-", 0, OdValidator::None, "SyncErrors, 8 bits", 0, {}, true}, OdApp::FaultCounter, static_cast<std::uint8_t>(slotOf(AdcsFaultCounter::SyncErrors))),
+    bindApp({0x2484, 4, "tpdo5InvalidMeasurements", T::U8, A::ReadOnly, 0, 255, 1, "-", 0, OdValidator::None, "InvalidMeasurements, 8 bits", 0, {}, true}, OdApp::FaultCounter, static_cast<std::uint8_t>(slotOf(AdcsFaultCounter::InvalidMeasurements))),
+    bindApp({0x2484, 5, "tpdo5EstimatorResets", T::U8, A::ReadOnly, 0, 255, 1, "-", 0, OdValidator::None, "EstimatorResets, 8 bits", 0, {}, true}, OdApp::FaultCounter, static_cast<std::uint8_t>(slotOf(AdcsFaultCounter::EstimatorResets))),
+    bindApp({0x2484, 6, "tpdo5CanErrors", T::U8, A::ReadOnly, 0, 255, 1, "-", 0, OdValidator::None, "CanErrors, 8 bits", 0, {}, true}, OdApp::FaultCounter, static_cast<std::uint8_t>(slotOf(AdcsFaultCounter::CanErrors))),
+    bindApp({0x2484, 7, "tpdo5SdoAborts", T::U8, A::ReadOnly, 0, 255, 1, "-", 0, OdValidator::None, "SdoAborts, 8 bits", 0, {}, true}, OdApp::FaultCounter, static_cast<std::uint8_t>(slotOf(AdcsFaultCounter::SdoAborts))),
+    bindApp({0x2484, 8, "tpdo5SyncCounter", T::U8, A::ReadOnly, 0, 255, 1, "-", 0, OdValidator::None, "SyncCounter, 8 bits", 0, {}, true}, OdApp::CycleSyncCounter),
     {0x2485, 0, "tpdo6DataHighestSub", T::U8, A::Const, 5, 5, 1, "-", 0, OdValidator::None, "highest sub-index of 0x2485 (MtqCommand 0x213 as last sent)"},
     {0x2485, 1, "tpdo6DutyX", T::I16, A::ReadOnly, -32768, 32767, 0.0001, "-", 0, OdValidator::None, "DutyX, 16 bits", 0, {}, true},
     {0x2485, 2, "tpdo6DutyY", T::I16, A::ReadOnly, -32768, 32767, 0.0001, "-", 0, OdValidator::None, "DutyY, 16 bits", 0, {}, true},
@@ -353,13 +360,14 @@ constexpr OdEntry kAdcsOd[] = {
     {0x2485, 4, "tpdo6Flags", T::U8, A::ReadOnly, 0, 255, 1, "-", 0, OdValidator::None, "bit field byte 6: bit 0 EnableX, bit 1 EnableY, bit 2 EnableZ", 0, {}, true},
     {0x2485, 5, "tpdo6SyncCounter", T::U8, A::ReadOnly, 0, 255, 1, "-", 0, OdValidator::None, "SyncCounter, 8 bits", 0, {}, true},
     {0x3100, 0, "tleHighestSub", T::U8, A::Const, 3, 3, 1, "-", 0, OdValidator::None, "highest sub-index of 0x3100"},
-    {0x3100, 1, "tleUpload", T::VisibleString, A::WriteOnly, 0, 0, 1, "-", 141, OdValidator::TlePair, "new TLE: line1 LF line2 [LF]; validated (format, checksums, same satellite) before it replaces the active one"},
-    {0x3100, 2, "tleActive", T::VisibleString, A::ReadOnly, 0, 0, 1, "-", 141, OdValidator::None, "the TLE in use, same format"},
-    {0x3100, 3, "tleEpoch", T::I64, A::ReadOnly, std::numeric_limits<std::int64_t>::min(), kI64Max, 1e-3, "s", 0, OdValidator::None, "epoch of the active TLE, UTC ms since 1970-01-01"},
+    bindApp({0x3100, 1, "tleUpload", T::VisibleString, A::WriteOnly, 0, 0, 1, "-", 141, OdValidator::TlePair, "new TLE: line1 LF line2 [LF]; validated (format, checksums, same satellite) before it replaces the active one"}, OdApp::TleUpload),
+    bindApp({0x3100, 2, "tleActive", T::VisibleString, A::ReadOnly, 0, 0, 1, "-", 141, OdValidator::None, "the TLE in use, same format"}, OdApp::TleActive),
+    bindApp({0x3100, 3, "tleEpoch", T::I64, A::ReadOnly, std::numeric_limits<std::int64_t>::min(), kI64Max, 1e-3, "s", 0, OdValidator::None, "epoch of the active TLE, UTC ms since 1970-01-01"}, OdApp::TleEpoch),
 };
 
 // The emulated nodes: CiA 301 mandatory objects and the fixed 1000 ms heartbeat (docs/icd.md
-// "Heartbeat timing"). One table per node (the product code is the node ID).
+// "Heartbeat timing"), the product code being the node ID; their PDO parameters follow
+// (emulatedNodeObjectDictionary).
 #define ADCS_EMULATED_NODE_OD(name, id)                                                                          \
   constexpr OdEntry name[] = {                                                                                     \
       {0x1000, 0, "deviceType", T::U32, A::Const, 0, 0, 1, "-", 0, OdValidator::None, "CiA 301 device type: no standard profile"}, \
@@ -378,18 +386,174 @@ ADCS_EMULATED_NODE_OD(kMtqOd, 0x13);
 ADCS_EMULATED_NODE_OD(kGnssOd, 0x14);
 #undef ADCS_EMULATED_NODE_OD
 
+constexpr std::uint16_t kRpdoComm = 0x1400, kRpdoMap = 0x1600, kTpdoComm = 0x1800, kTpdoMap = 0x1A00;
+constexpr std::uint16_t kRpdoData = 0x2400, kTpdoData = 0x2480;  // mapped objects, as on the ADCS
+constexpr std::int64_t kTpdoNoRtr = 0x4000'0000;                 // COB-ID bit 30 (docs/icd.md)
+
+// The ADCS partner of each of its PDOs: the producer of an RPDO is the node of its COB-ID (0x191:
+// BMX160); a TPDO goes to the node its COB-ID names (0x213: the MTQ's RPDO1), else to the OBC, the
+// consumer of the ADCS telemetry (0x190..0x490, 0x1D0).
+NodeId partnerOf(const PdoLayout& l) {
+  const auto n = nodeIdFromRaw(static_cast<std::uint8_t>(l.cobId & 0x7F));
+  if (!l.transmit) return n.value_or(NodeId::Adcs);
+  return n && *n != NodeId::Adcs ? *n : NodeId::Obc;
+}
+
+// CiA 301 transmission type of a node's TPDO: synchronous after every SYNC (1) for the 10 Hz frames,
+// after every 10th SYNC (10) for the 1 Hz ones, as the schedule sends them (docs/icd.md "Bus load").
+std::int64_t transmissionTypeOf(std::uint32_t cobId) {
+  for (const auto& f : icdSchedule()) {
+    if (f.cobId == cobId && !f.sporadic) return f.rate_Hz >= 10.0 ? 1 : 10;
+  }
+  return 1;
+}
+
+// The message name the ADCS table gives a PDO's mapped record ("... (Magnetometer 0x191 as ...)").
+std::string messageName(std::span<const OdEntry> od, std::uint16_t dataIndex) {
+  const OdEntry* e = findOdEntry(od, {dataIndex, 0});
+  if (e == nullptr) return "?";
+  const std::string d(e->description);
+  const auto open = d.find('(');
+  if (open == std::string::npos) return "?";
+  const auto cob = d.find(" 0x", open);
+  if (cob == std::string::npos) return "?";
+  return d.substr(open + 1, cob - open - 1);
+}
+
+// "rpdo1MagX" -> "MagX": the field part of a mapped object's name.
+std::string fieldName(std::string_view name) {
+  const auto i = name.find_first_of("ABCDEFGHIJKLMNOPQRSTUVWXYZ");
+  return std::string(i == std::string_view::npos ? name : name.substr(i));
+}
+
+std::string hex(unsigned v, int digits) {
+  char b[16];
+  std::snprintf(b, sizeof b, "0x%0*X", digits, v);
+  return b;
+}
+
+// One emulated node's object dictionary: its CiA 301 objects and, mirrored from the ADCS table's PDO
+// parameters (the one description of every PDO layout), the communication, mapping and mapped objects
+// of each PDO it produces or consumes, numbered in the ADCS table's order. Static mapping, const like
+// the ADCS's. Built once.
+struct NodeOd {
+  std::deque<std::string> text;  // storage of the generated names and descriptions
+  std::vector<OdEntry> entries;
+  std::string_view keep(std::string s) { return text.emplace_back(std::move(s)); }
+};
+
+NodeOd buildNodeOd(NodeId node, std::span<const OdEntry> base) {
+  NodeOd n;
+  n.entries.assign(base.begin(), base.end());
+  const auto adcs = adcsObjectDictionary();
+  std::uint16_t rx = 0, tx = 0;
+  for (const auto& l : pdoLayouts(adcs)) {
+    if (partnerOf(l) != node || l.entries.empty()) continue;
+    const bool transmit = !l.transmit;  // the ADCS's RPDO is this node's TPDO and the other way round
+    const std::uint16_t offset = transmit ? tx++ : rx++;
+    const std::string pdo = std::string(transmit ? "tpdo" : "rpdo") + std::to_string(offset + 1);
+    const std::string PDO = std::string(transmit ? "TPDO" : "RPDO") + std::to_string(offset + 1);
+    const auto comm = static_cast<std::uint16_t>((transmit ? kTpdoComm : kRpdoComm) + offset);
+    const auto map = static_cast<std::uint16_t>((transmit ? kTpdoMap : kRpdoMap) + offset);
+    const auto data = static_cast<std::uint16_t>((transmit ? kTpdoData : kRpdoData) + offset);
+    const std::string msg = messageName(adcs, l.entries.front().object.index);
+    const std::int64_t cob = transmit ? (kTpdoNoRtr | l.cobId) : l.cobId;
+    const std::int64_t type = transmit ? transmissionTypeOf(l.cobId) : 254;
+    const auto add = [&](std::uint16_t index, std::uint8_t sub, std::string name, OdType t, std::int64_t v, std::string desc) {
+      OdEntry e{index, sub, n.keep(std::move(name)), t, OdAccess::Const, v, v, 1, "-", 0, OdValidator::None, n.keep(std::move(desc))};
+      e.defaultRaw = v;
+      n.entries.push_back(e);
+    };
+    add(comm, 0, pdo + "CommHighestSub", OdType::U8, 2, "highest sub-index of " + hex(comm, 4));
+    add(comm, 1, pdo + "CobId", OdType::U32, cob,
+        PDO + " COB-ID " + hex(l.cobId, 3) + " " + msg + (transmit ? " (bit 30 set: no RTR)" : "") + "; fixed (ro)");
+    add(comm, 2, pdo + "TransmissionType", OdType::U8, type,
+        !transmit  ? "transmission type 254: event-driven, used on reception; fixed (ro)"
+        : type == 1 ? "transmission type 1: synchronous, after every SYNC; fixed (ro)"
+                    : "transmission type 10: synchronous, after every 10th SYNC (1 Hz, the TIME cycles); fixed (ro)");
+    add(map, 0, pdo + "MappedObjects", OdType::U8, static_cast<std::int64_t>(l.entries.size()),
+        PDO + " " + msg + ": " + std::to_string(l.entries.size()) + " mapped objects, " + std::to_string(l.totalBits()) +
+            " bits; static mapping (const)");
+    std::uint8_t k = 0;
+    for (const auto& m : l.entries) {
+      ++k;
+      const OdEntry* src = findOdEntry(adcs, m.object);
+      add(map, k, pdo + "Map" + std::to_string(k), OdType::U32,
+          (std::int64_t{data} << 16) | (std::int64_t{k} << 8) | static_cast<std::int64_t>(m.bitLength),
+          hex(data, 4) + ":" + std::to_string(k) + " " + (src != nullptr ? fieldName(src->name) : "?") + ", " +
+              std::to_string(m.bitLength) + " bits at bit " + std::to_string(m.bitOffset));
+    }
+    // The mapped record: the ADCS's record of this PDO (types, ranges, scales, descriptions), renumbered.
+    add(data, 0, pdo + "DataHighestSub", OdType::U8, static_cast<std::int64_t>(l.entries.size()),
+        "highest sub-index of " + hex(data, 4) + " (" + msg + " " + hex(l.cobId, 3) + (transmit ? " as sent)" : " as received)"));
+    k = 0;
+    for (const auto& m : l.entries) {
+      ++k;
+      const OdEntry* src = findOdEntry(adcs, m.object);
+      if (src == nullptr) continue;  // no such ADCS object: the PDO map test fails on the ADCS table
+      OdEntry e = *src;
+      e.index = data;
+      e.subindex = k;
+      e.name = n.keep(pdo + fieldName(src->name));
+      e.app = OdApp::None;  // the ADCS's own state, not this node's
+      e.slot = 0;
+      n.entries.push_back(e);
+    }
+  }
+  std::stable_sort(n.entries.begin(), n.entries.end(), [](const OdEntry& a, const OdEntry& b) {
+    return a.index != b.index ? a.index < b.index : a.subindex < b.subindex;
+  });
+  return n;
+}
+
 }  // namespace
 
 std::span<const OdEntry> emulatedNodeObjectDictionary(NodeId node) {
+  static const NodeOd kObc = buildNodeOd(NodeId::Obc, kObcOd);
+  static const NodeOd kBmx160 = buildNodeOd(NodeId::Bmx160, kBmx160Od);
+  static const NodeOd kSunEps = buildNodeOd(NodeId::SunEps, kSunEpsOd);
+  static const NodeOd kMtq = buildNodeOd(NodeId::Mtq, kMtqOd);
+  static const NodeOd kGnss = buildNodeOd(NodeId::Gnss, kGnssOd);
   switch (node) {
-    case NodeId::Obc: return kObcOd;
-    case NodeId::Bmx160: return kBmx160Od;
-    case NodeId::SunEps: return kSunEpsOd;
-    case NodeId::Mtq: return kMtqOd;
-    case NodeId::Gnss: return kGnssOd;
+    case NodeId::Obc: return kObc.entries;
+    case NodeId::Bmx160: return kBmx160.entries;
+    case NodeId::SunEps: return kSunEps.entries;
+    case NodeId::Mtq: return kMtq.entries;
+    case NodeId::Gnss: return kGnss.entries;
     case NodeId::Adcs: break;
   }
   return {};
+}
+
+std::string_view toString(OdApp a) {
+  switch (a) {
+    case OdApp::None: return "none";
+    case OdApp::ErrorRegister: return "errorRegister";
+    case OdApp::ErrorCount: return "errorCount";
+    case OdApp::ErrorHistory: return "errorHistory";
+    case OdApp::CobIdSync: return "cobIdSync";
+    case OdApp::CommunicationCyclePeriod: return "period";
+    case OdApp::CobIdEmcy: return "cobIdEmcy";
+    case OdApp::ConsumerHeartbeat: return "consumerHeartbeat";
+    case OdApp::ProducerHeartbeat: return "heartbeatPeriod";
+    case OdApp::ModeRequest: return "modeRequest";
+    case OdApp::CurrentMode: return "mode";
+    case OdApp::ProfileId: return "profileId";
+    case OdApp::ProfileQuaternion: return "q_RO";
+    case OdApp::ProfileApply: return "applyProfile";
+    case OdApp::SensorTimeout: return "sensorDeadline";
+    case OdApp::TimeSet: return "setTime";
+    case OdApp::Uptime: return "uptime";
+    case OdApp::CycleCount: return "cyclesStepped";
+    case OdApp::LastSyncCounter: return "lastSync";
+    case OdApp::ActiveProfile: return "activeProfile";
+    case OdApp::FaultCounter: return "faultCounter";
+    case OdApp::CycleSyncCounter: return "cycleSyncCounter";
+    case OdApp::TleUpload: return "uploadTle";
+    case OdApp::TleActive: return "activeTle";
+    case OdApp::TleEpoch: return "tleEpoch";
+  }
+  return "?";
 }
 
 std::size_t odTypeSize(OdType t) {

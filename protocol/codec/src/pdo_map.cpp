@@ -74,4 +74,18 @@ std::optional<std::int64_t> pdoFieldRaw(const PdoMappingEntry& e, bool isSigned,
   return static_cast<std::int64_t>(u);
 }
 
+bool pdoFieldStore(const PdoMappingEntry& e, std::uint64_t raw, std::span<std::uint8_t> payload) {
+  if (e.bitLength == 0 || e.bitLength > 64 || e.bitOffset + e.bitLength > payload.size() * 8) return false;
+  for (std::size_t i = 0; i < e.bitLength; ++i) {
+    const std::size_t b = e.bitOffset + i;
+    const auto bit = static_cast<std::uint8_t>(1u << (b % 8));
+    if (((raw >> i) & 1u) != 0) {
+      payload[b / 8] = static_cast<std::uint8_t>(payload[b / 8] | bit);
+    } else {
+      payload[b / 8] = static_cast<std::uint8_t>(payload[b / 8] & ~bit);
+    }
+  }
+  return true;
+}
+
 }  // namespace adcs::protocol

@@ -11,6 +11,7 @@
 #include "adcs/protocol/can_frame.hpp"
 #include "adcs/protocol/codec.hpp"
 #include "adcs/protocol/messages.hpp"
+#include "adcs/protocol/object_dictionary.hpp"
 
 namespace adcs::fsw {
 
@@ -61,20 +62,12 @@ class BusInputs {
   bool batteryFresh_ = false;
 };
 
-struct TelemetryCounters {
-  std::uint32_t missedDeadlines = 0;
-  std::uint32_t staleSensorFrames = 0;
-  std::uint32_t syncErrors = 0;
-  std::uint32_t invalidMeasurements = 0;
-  std::uint32_t estimatorResets = 0;
-  std::uint32_t canErrors = 0;
-  std::uint32_t sdoAborts = 0;
-};
 
 // The ADCS frames answering SYNC `counter`, in send order: attitude, rate, gyro bias, attitude error,
 // [fault counters when slow], then the magnetorquer command LAST, so that in lock-step the plant has
-// every frame of the cycle once it sees the command (docs/running.md).
+// every frame of the cycle once it sees the command (docs/running.md). The fault-counter frame is packed
+// from the OD table (protocol/fault_counter_frame.hpp).
 void encodeCycleOutputs(const flight::CycleOutputs& out, std::uint8_t counter, bool coilsAllowed, bool slow,
-                        const TelemetryCounters& counters, std::vector<protocol::CanFrame>& frames);
+                        const protocol::AdcsFaultCounts& counters, std::vector<protocol::CanFrame>& frames);
 
 }  // namespace adcs::fsw

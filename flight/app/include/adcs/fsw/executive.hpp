@@ -105,7 +105,8 @@ class Executive {
   void setSensorDeadline_ns(std::int64_t d);
   std::uint16_t heartbeatPeriod_ms() const { return hb_.period_ms(); }
   void setHeartbeatPeriod_ms(std::uint16_t ms);
-  TelemetryCounters telemetryCounters() const;
+  // The fault counters (OD 0x2210, the 0x1D0 frame), indexed by protocol::AdcsFaultCounter.
+  protocol::AdcsFaultCounts faultCounts() const;
   // The raw value of a numeric OD entry as an SDO upload would read it (const: the table's), for the
   // stats file (fsw.json "od", generated from the table); nullopt for strings, wo entries, read errors.
   std::optional<std::int64_t> readOd(const protocol::OdEntry& e, std::int64_t now_ns) const;

@@ -6,6 +6,7 @@
 // The SDO server checks existence, access, size and the raw range [minRaw, maxRaw] of numeric entries,
 // and runs the entry's validator (e.g. the TLE pair check) BEFORE it calls OdHandler::write, so a
 // handler only ever sees values that passed the ICD's checks.
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -22,6 +23,52 @@ namespace adcs::protocol {
 enum class OdType : std::uint8_t { Boolean, U8, U16, U32, U64, I8, I16, I32, I64, VisibleString };
 enum class OdAccess : std::uint8_t { ReadOnly, WriteOnly, ReadWrite, Const };
 enum class OdValidator : std::uint8_t { None, TlePair };
+
+// The ADCS fault counters (docs/icd.md "0x1D0 AdcsFaultCounters"), in the order of OD 0x2210 sub 1..7
+// and of TPDO5's bytes 0..6. The OD table binds each one (OdApp::FaultCounter, slot = this value) to
+// its 32-bit object 0x2210:n and to its 8-bit mapped object 0x2484:n, and adcs-fsw keeps the counts in
+// an AdcsFaultCounts indexed by it, so the SDO server, the stats file's "od" member and the 0x1D0 frame
+// (encodeAdcsFaultCounters, packed by TPDO5's mapping) all read the one table.
+enum class AdcsFaultCounter : std::uint8_t {
+  MissedDeadlines, StaleSensorFrames, SyncErrors, InvalidMeasurements, EstimatorResets, CanErrors, SdoAborts,
+};
+inline constexpr std::size_t kAdcsFaultCounterCount = 7;
+using AdcsFaultCounts = std::array<std::uint32_t, kAdcsFaultCounterCount>;
+constexpr std::size_t slotOf(AdcsFaultCounter c) { return static_cast<std::size_t>(c); }
+
+// Which piece of adcs-fsw's own state an entry is (the "lives in adcs-fsw" entries of docs/icd.md), so
+// the application dispatches on a typed value, never on a name or a hand-kept address list. `slot`
+// selects the element of an array value (fault counter, error-history depth, 0x1016 entry, q_RO
+// component). None: the value is the table's (const), a flight/core parameter (flightParameter) or the
+// last PDO (pdoMappable) only.
+enum class OdApp : std::uint8_t {
+  None,
+  ErrorRegister,             // 0x1001
+  ErrorCount,                // 0x1003:0 (write 0: clear)
+  ErrorHistory,              // 0x1003:1..8, slot 0..7 (newest first)
+  CobIdSync,                 // 0x1005
+  CommunicationCyclePeriod,  // 0x1006
+  CobIdEmcy,                 // 0x1014
+  ConsumerHeartbeat,         // 0x1016:1..5, slot 0..4
+  ProducerHeartbeat,         // 0x1017
+  ModeRequest,               // 0x2000
+  CurrentMode,               // 0x2001
+  ProfileId,                 // 0x2010:1
+  ProfileQuaternion,         // 0x2010:2..5, slot 0..3 (w, x, y, z)
+  ProfileApply,              // 0x2010:6
+  SensorTimeout,             // 0x2120:5
+  TimeSet,                   // 0x2130:1
+  Uptime,                    // 0x2200:1
+  CycleCount,                // 0x2200:2
+  LastSyncCounter,           // 0x2200:3
+  ActiveProfile,             // 0x2200:4
+  FaultCounter,              // 0x2210:1..7 and 0x2484:1..7, slot = AdcsFaultCounter
+  CycleSyncCounter,          // 0x2484:8: the SYNC counter the fault-counter frame answers
+  TleUpload,                 // 0x3100:1
+  TleActive,                 // 0x3100:2
+  TleEpoch,                  // 0x3100:3
+};
+std::string_view toString(OdApp a);
 
 struct OdEntry {
   std::uint16_t index = 0;
@@ -46,7 +93,17 @@ struct OdEntry {
   // is the table's (const), a PDO field (pdoMappable) or the flight app's own state (docs/icd.md "lives in").
   std::string_view flightParameter{};
   double flightFactor = 1.0;
+  // adcs-fsw's own state (see OdApp); set with bindApp() in the table.
+  OdApp app = OdApp::None;
+  std::uint8_t slot = 0;
 };
+
+// A table entry bound to adcs-fsw's state: bindApp({...}, OdApp::SensorTimeout).
+constexpr OdEntry bindApp(OdEntry e, OdApp app, std::uint8_t slot = 0) {
+  e.app = app;
+  e.slot = slot;
+  return e;
+}
 
 std::size_t odTypeSize(OdType t);   // bytes of a numeric type, 0 for VisibleString
 bool odReadable(OdAccess a);
@@ -81,6 +138,7 @@ inline constexpr std::uint16_t kAttitudeProfile = 0x2010;  // sub 1 profile id, 
 inline constexpr std::uint16_t kControllerParams = 0x2100;
 inline constexpr std::uint16_t kEstimatorParams = 0x2110;
 inline constexpr std::uint16_t kThresholds = 0x2120;
+inline constexpr SdoAddress kSensorTimeout{0x2120, 5};
 inline constexpr SdoAddress kTimeSet{0x2130, 1};
 inline constexpr std::uint16_t kStatus = 0x2200;
 inline constexpr std::uint16_t kFaultCounters = 0x2210;

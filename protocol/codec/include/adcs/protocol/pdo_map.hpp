@@ -40,5 +40,8 @@ std::optional<PdoFieldLocation> locatePdoField(std::span<const OdEntry> od, SdoA
 // The field's raw value in `payload` (little-endian bit order, CiA 301); sign-extended when `isSigned`.
 // nullopt when the payload is shorter than the field's end.
 std::optional<std::int64_t> pdoFieldRaw(const PdoMappingEntry& e, bool isSigned, std::span<const std::uint8_t> payload);
+// The inverse: writes the low bitLength bits of `raw` at the field's place; false (payload untouched)
+// when the payload is shorter than the field's end.
+bool pdoFieldStore(const PdoMappingEntry& e, std::uint64_t raw, std::span<std::uint8_t> payload);
 
 }  // namespace adcs::protocol
