@@ -280,21 +280,26 @@ namespace {
 TEST(FswObjectDictionary, FaultCountersOfTheOdAreTheFrameBytes) {
   Node n(false);  // real time: the 50 ms sensor deadline, 10 Hz SYNC on the test's clock
   n.frame(p::encode(p::NmtCommand{p::NmtCommandSpecifier::Start, 0}));
+  // Cycles until the second 0x1D0 frame: stop right after it, before anything can count again.
   std::optional<p::CanFrame> faults;
+  int frames = 0;
   std::uint8_t sync = 1;
-  for (int cycle = 0; cycle < 25; ++cycle) {
+  for (int cycle = 0; cycle < 40 && frames < 2; ++cycle) {
     n.frame(p::encode(p::Sync{sync}));
     sync = static_cast<std::uint8_t>(sync + (cycle % 7 == 3 ? 2 : 1));  // a skip now and then
-    for (int i = 0; i < 10; ++i) {  // one period, past the sensor deadline
+    for (int i = 0; i < 10 && frames < 2; ++i) {  // one period, past the sensor deadline
       n.now += 10 * kMs;
       n.exec.poll(n.now, n.out);
+      for (const auto& f : n.out) {
+        if (f.id == p::cob::kAdcsFaultCounters) {
+          faults = f;
+          ++frames;
+        }
+      }
+      n.out.clear();
     }
-    for (const auto& f : n.out) {
-      if (f.id == p::cob::kAdcsFaultCounters) faults = f;
-    }
-    n.out.clear();
   }
-  ASSERT_TRUE(faults.has_value());
+  ASSERT_EQ(frames, 2);
   const p::AdcsFaultCounts counts = n.exec.faultCounts();
   EXPECT_GT(counts[p::slotOf(p::AdcsFaultCounter::MissedDeadlines)], 0u);
   EXPECT_GT(counts[p::slotOf(p::AdcsFaultCounter::SyncErrors)], 0u);
@@ -304,11 +309,11 @@ TEST(FswObjectDictionary, FaultCountersOfTheOdAreTheFrameBytes) {
     ASSERT_TRUE(full.ok);
     EXPECT_EQ(full.data.size(), 4u);
     EXPECT_EQ(le(full.data), counts[sub - 1u]);
-    // The frame of the last 1 Hz cycle: the counters may have moved since, by at most that cycle's worth.
-    const auto byte = n.sdo({0x2484, sub});
+    EXPECT_EQ(counts[sub - 1u] & 0xFFu, faults->data[sub - 1u]);  // the frame's byte, modulo 256
+    const auto byte = n.sdo({0x2484, sub});  // the mapped object, read back from the frame sent
     ASSERT_TRUE(byte.ok);
     EXPECT_EQ(le(byte.data), faults->data[sub - 1u]);
-    EXPECT_LE(static_cast<std::uint32_t>((counts[sub - 1u] - faults->data[sub - 1u]) & 0xFFu), 10u);
   }
+  EXPECT_EQ(faults->data[7], n.exec.lastSync());
 }
 }  // namespace
