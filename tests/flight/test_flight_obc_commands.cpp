@@ -1,4 +1,5 @@
-// flight/core obc_commands: the ICD profile -> pointing command, and a TLE's epoch (moved from flight/app).
+// flight/core obc_commands: the ICD profile -> pointing command, a TLE's epoch and the mission time of
+// the OBC's UTC (moved from flight/app).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -40,5 +41,18 @@ TEST(FlightObcCommands, TleEpochInUnixMilliseconds) {
   ASSERT_TRUE(e.has_value());
   EXPECT_EQ(*e, 1'688'256'000'000);
   EXPECT_FALSE(f::tleEpochUnix_ms("garbage", "lines").has_value());
+}
+TEST(FlightObcCommands, MissionTimeSplitsTheEpochAsAJulianDate) {
+  // 1970-01-01T00:00Z is JD 2440587.5 (Meeus, Astronomical Algorithms, ch. 7).
+  auto t = f::missionTimeFromUtc(0, 1'500'000'000);
+  EXPECT_EQ(t.sinceEpoch_ns, 1'500'000'000);
+  EXPECT_EQ(t.epochJdUtcDay, 2440587.5);
+  EXPECT_EQ(t.epochJdUtcFraction, 0.0);
+  // 2023-07-02T18:00Z = 1688320800 s (date -u -d '2023-07-02 18:00' +%s): JD 2460128.25, split 2460127.5 + 0.75.
+  const std::int64_t epoch = 1'688'320'800LL * 1'000'000'000LL;
+  t = f::missionTimeFromUtc(epoch, epoch - 2'000'000'000);  // a UTC before the epoch: negative
+  EXPECT_EQ(t.sinceEpoch_ns, -2'000'000'000);
+  EXPECT_EQ(t.epochJdUtcDay, 2460127.5);
+  EXPECT_DOUBLE_EQ(t.epochJdUtcFraction, 0.75);
 }
 }  // namespace

@@ -12,6 +12,7 @@
 #include "adcs/protocol/codec.hpp"
 #include "adcs/protocol/object_dictionary.hpp"
 #include "adcs/protocol/pdo_map.hpp"
+#include "adcs/protocol/tle_validator.hpp"
 
 namespace adcs::fsw {
 namespace p = adcs::protocol;
@@ -146,13 +147,11 @@ class AdcsOdHandler final : public p::OdHandler {
   static std::uint32_t key(p::SdoAddress a) { return (std::uint32_t{a.index} << 8) | a.subindex; }
 
   tl::expected<void, p::SdoAbortCode> uploadTle(std::span<const std::uint8_t> value) {
-    std::string text(value.begin(), value.end());
-    const auto nl = text.find('\n');
-    if (nl == std::string::npos) return tl::make_unexpected(p::SdoAbortCode::CannotStore);
-    std::string l1 = text.substr(0, nl);
-    std::string l2 = text.substr(nl + 1);
-    while (!l2.empty() && (l2.back() == '\n' || l2.back() == '\r')) l2.pop_back();
-    while (!l1.empty() && l1.back() == '\r') l1.pop_back();
+    // The ICD's text form (protocol tle_validator, which the SDO server has already run): the two lines.
+    const std::string_view text(reinterpret_cast<const char*>(value.data()), value.size());
+    const auto lines = p::validateTlePair(text);
+    if (!lines) return tl::make_unexpected(p::SdoAbortCode::CannotStore);
+    const std::string l1(lines->line1), l2(lines->line2);
     auto r = exec_.core().uploadTle(l1, l2);
     if (!r) return tl::make_unexpected(p::SdoAbortCode::CannotStore);
     activeTle_ = l1 + "\n" + l2 + "\n";
@@ -398,16 +397,9 @@ void Executive::setTime(std::int64_t utc_ns) {
 }
 
 f::MissionTime Executive::missionTime(std::uint64_t cycleIndex) const {
-  f::MissionTime t;
-  if (!epochUtc_ns_) return t;  // no TIME yet: the core's default epoch, ephemeris marked by flight/core
+  if (!epochUtc_ns_) return {};  // no TIME yet: the core's default epoch, ephemeris marked by flight/core
   const std::int64_t utc = timeUtc_ns_ + (static_cast<std::int64_t>(cycleIndex) - static_cast<std::int64_t>(timeCycle_)) * options_.period_ns;
-  t.sinceEpoch_ns = utc - *epochUtc_ns_;
-  // Julian date of the epoch: JD 2440587.5 is 1970-01-01T00:00Z; split as astro::JulianDate (day ends in .5).
-  const std::int64_t days = *epochUtc_ns_ / (86400 * kNsPerS);
-  const std::int64_t rem = *epochUtc_ns_ - days * 86400 * kNsPerS;
-  t.epochJdUtcDay = 2440587.5 + static_cast<double>(days);
-  t.epochJdUtcFraction = static_cast<double>(rem) / (86400.0 * 1e9);
-  return t;
+  return f::missionTimeFromUtc(*epochUtc_ns_, utc);  // flight/core: the Julian-date split
 }
 
 void Executive::emcy(std::uint16_t code, std::uint8_t reg, std::uint8_t fault, std::vector<p::CanFrame>& out) {

@@ -39,4 +39,15 @@ std::optional<std::int64_t> tleEpochUnix_ms(std::string_view line1, std::string_
   return static_cast<std::int64_t>(std::llround(days * 86'400'000.0));
 }
 
+MissionTime missionTimeFromUtc(std::int64_t epochUtc_ns, std::int64_t utc_ns) {
+  constexpr std::int64_t kNsPerDay = 86'400'000'000'000;
+  MissionTime t;
+  t.sinceEpoch_ns = utc_ns - epochUtc_ns;
+  const std::int64_t days = epochUtc_ns / kNsPerDay;
+  const std::int64_t rem = epochUtc_ns - days * kNsPerDay;
+  t.epochJdUtcDay = 2440587.5 + static_cast<double>(days);
+  t.epochJdUtcFraction = static_cast<double>(rem) / (86400.0 * 1e9);
+  return t;
+}
+
 }  // namespace adcs::flight

@@ -1,7 +1,7 @@
 #pragma once
 // What the OBC's object-dictionary commands mean to the flight software (moved out of flight/app, issue
 // 15: the app holds no algorithms): the ICD attitude profile + desired attitude q_RO -> a pointing
-// command, and a TLE pair -> its epoch.
+// command, a TLE pair -> its epoch, and the OBC's UTC (TIME frame, 0x2130 time set) -> mission time.
 #include <array>
 #include <cstdint>
 #include <optional>
@@ -23,5 +23,11 @@ ProfileDecision profileCommandFromIcd(int profileId, const std::array<double, 4>
 
 // Epoch of a TLE pair as UTC ms since 1970-01-01 (JD 2440587.5); nullopt when the pair does not parse.
 std::optional<std::int64_t> tleEpochUnix_ms(std::string_view line1, std::string_view line2);
+
+// The mission time of UTC `utc_ns` for a mission whose epoch is `epochUtc_ns` (both ns since
+// 1970-01-01 UTC, POSIX): time since the epoch, and the epoch as a Julian date split like
+// astro::JulianDate (whole day ending in .5, JD 2440587.5 = 1970-01-01T00:00Z, + fraction of a day).
+// Pre-1970 epochs are not used by the ICD (the split then rounds the day towards 1970).
+MissionTime missionTimeFromUtc(std::int64_t epochUtc_ns, std::int64_t utc_ns);
 
 }  // namespace adcs::flight
