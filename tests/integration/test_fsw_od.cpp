@@ -315,5 +315,20 @@ TEST(FswObjectDictionary, FaultCountersOfTheOdAreTheFrameBytes) {
     EXPECT_EQ(le(byte.data), faults->data[sub - 1u]);
   }
   EXPECT_EQ(faults->data[7], n.exec.lastSync());
+  // The stats file's "od" member (fsw.json) names every readable numeric entry of the table, in table
+  // order, with the value the SDO server gives: the fault counters among them.
+  const auto snapshot = n.exec.odSnapshot(n.now);
+  std::size_t i = 0;
+  for (const auto& e : p::adcsObjectDictionary()) {
+    if (e.type == p::OdType::VisibleString || !p::odReadable(e.access)) continue;
+    SCOPED_TRACE(std::string(e.name));
+    ASSERT_LT(i, snapshot.size());
+    EXPECT_EQ(snapshot[i].name, e.name);
+    if (e.app == p::OdApp::FaultCounter && e.index == p::od::kFaultCounters) {
+      EXPECT_EQ(snapshot[i].raw, counts[e.slot]);
+    }
+    ++i;
+  }
+  EXPECT_EQ(i, snapshot.size());
 }
 }  // namespace

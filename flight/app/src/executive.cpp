@@ -389,6 +389,14 @@ std::optional<std::int64_t> Executive::readOd(const p::OdEntry& e, std::int64_t 
   return *raw;
 }
 
+std::vector<Executive::OdValue> Executive::odSnapshot(std::int64_t now_ns) const {
+  std::vector<OdValue> out;
+  for (const auto& e : p::adcsObjectDictionary()) {
+    if (auto v = readOd(e, now_ns)) out.push_back({e.name, *v});
+  }
+  return out;
+}
+
 void Executive::setTime(std::int64_t utc_ns) {
   timeUtc_ns_ = utc_ns;
   timeCycle_ = cycleIndex_;

@@ -59,9 +59,7 @@ void writeStats(const std::string& path, const w::Executive& e, const adcs::prot
   nlohmann::ordered_json j;
   // Every readable numeric entry of the ADCS object dictionary, named by the one table (issue 15).
   nlohmann::ordered_json od = nlohmann::ordered_json::object();
-  for (const auto& entry : adcs::protocol::adcsObjectDictionary()) {
-    if (auto v = e.readOd(entry, d::monotonicNow_ns())) od[std::string(entry.name)] = *v;
-  }
+  for (const auto& v : e.odSnapshot(d::monotonicNow_ns())) od[std::string(v.name)] = v.raw;
   j["od"] = std::move(od);
   j["wall_time_s"] = std::round(wall_s * 1e3) / 1e3;  // ms, as printed before
   j["cycles_stepped"] = cc.cycles;

@@ -17,6 +17,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "adcs/flight/flight_core.hpp"
@@ -110,6 +111,13 @@ class Executive {
   // The raw value of a numeric OD entry as an SDO upload would read it (const: the table's), for the
   // stats file (fsw.json "od", generated from the table); nullopt for strings, wo entries, read errors.
   std::optional<std::int64_t> readOd(const protocol::OdEntry& e, std::int64_t now_ns) const;
+  // Every readable numeric entry of the table, in table order, by its table name: the stats file's
+  // "od" member (fsw.json), so the stats name exactly what the SDO server serves.
+  struct OdValue {
+    std::string_view name;
+    std::int64_t raw = 0;
+  };
+  std::vector<OdValue> odSnapshot(std::int64_t now_ns) const;
   std::uint8_t errorRegister() const { return errorRegister_; }
   // OD 0x1003: the EMCY history, newest first (bits 0..15 error code, 16..23 fault code).
   std::size_t errorCount() const { return errorCount_; }
