@@ -5,7 +5,7 @@
 //   adcs-obc get NAME|INDEX:SUB         (object-dictionary entry, docs/icd.md)
 //   adcs-obc set NAME|INDEX:SUB VALUE   (physical value, scaled by the entry)
 //   adcs-obc nmt start|stop|preop|reset|reset-comm
-//   adcs-obc status                     (mode, cycle count, fault counters, heartbeat state)
+//   adcs-obc status                     (mode, cycle count, fault counters, heartbeat state, residual dipole)
 // Exit status: 0 done, 1 SDO abort / no answer, 2 bad command line, 3 bus error.
 #include <chrono>
 #include <cmath>
@@ -189,11 +189,21 @@ int main(int argc, char** argv) {
   if (status->parsed()) {
     std::optional<p::Heartbeat> hb;
     std::optional<p::AdcsRateEstimate> rate;
-    obc.listen(1.2, hb, rate);
+    std::optional<p::AdcsResidualDipole> residual;  // 1 Hz: the 1.2 s window holds one
+    obc.listen(1.2, hb, rate, &residual);
     if (!hb && !rate) return fail({1, fmt::format("no ADCS heartbeat or telemetry on the bus within 1.2 s")});
     if (hb) std::printf("heartbeat: NMT state 0x%02X\n", static_cast<unsigned>(hb->state));
     if (rate) std::printf("telemetry: mode %s, eclipse %s, estimate %s, SYNC %u\n", modeText(rate->mode),
                           rate->eclipse ? "yes" : "no", rate->estimateValid ? "valid" : "not valid", rate->syncCounter);
+    if (residual) {
+      const auto& m = residual->dipole_B_Am2;
+      const std::string sigma = residual->sigma_Am2 >= p::kResidualDipoleSigmaMax_Am2 - 1e-12
+                                    ? std::string(">= 0.0063 A m^2 (or no estimate)")
+                                    : fmt::format("{:.4f} A m^2", residual->sigma_Am2);
+      std::printf("residual dipole (0x3D0): %.5f %.5f %.5f A m^2 (%s, estimation %s), 1-sigma max %s\n", m[0], m[1],
+                  m[2], residual->estimateActive ? "online estimate" : "m_hat", residual->estimationEnabled ? "on" : "off",
+                  sigma.c_str());
+    }
     for (const char* name : {"currentMode", "cycleCount", "lastSyncCounter", "missedDeadlines", "staleSensorFrames",
                              "syncErrors", "invalidMeasurements", "estimatorResets", "canErrors", "sdoAborts"}) {
       const p::OdEntry* e = findEntry(name);

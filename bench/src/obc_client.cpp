@@ -50,7 +50,8 @@ tl::expected<void, ObcFailure> ObcClient::sendFrame(const p::CanFrame& f) {
   return {};
 }
 
-void ObcClient::listen(double wait_s, std::optional<p::Heartbeat>& hb, std::optional<p::AdcsRateEstimate>& rate) {
+void ObcClient::listen(double wait_s, std::optional<p::Heartbeat>& hb, std::optional<p::AdcsRateEstimate>& rate,
+                       std::optional<p::AdcsResidualDipole>* residual) {
   const std::int64_t end = nowNs() + static_cast<std::int64_t>(wait_s * 1e9);
   while (nowNs() < end) {
     auto rx = bus_->receive(std::chrono::nanoseconds(end - nowNs()));
@@ -59,6 +60,7 @@ void ObcClient::listen(double wait_s, std::optional<p::Heartbeat>& hb, std::opti
     if (!m) continue;
     if (auto* h = std::get_if<p::Heartbeat>(&*m); h && h->node == p::NodeId::Adcs) hb = *h;
     if (auto* r = std::get_if<p::AdcsRateEstimate>(&*m)) rate = *r;
+    if (auto* d = std::get_if<p::AdcsResidualDipole>(&*m); d && residual != nullptr) *residual = *d;
   }
 }
 

@@ -32,6 +32,7 @@ std::vector<CanFrame> exampleCycle() {
   v.push_back(encode(BatteryState{7.62, 0.35, 0.86, 295.15, {true, true, false}, k}));
   v.push_back(encode(MtqStatus{{0.126, -0.039, 0.0}, {}, k}));
   v.push_back(encode(AdcsFaultCounters{0, 1, 0, 2, 0, 0, 0, k}));
+  v.push_back(encode(AdcsResidualDipole{{0.0483, -0.0512, 0.0469}, true, true, 0.0012, k}));
   for (NodeId n : kAllNodes) v.push_back(encode(Heartbeat{n, NmtState::Operational}));
   v.push_back(encode(Emergency{NodeId::Bmx160, emcy::kDeviceHardware, emcy::kRegGeneric, {0x01, 0, 0, 0, 0}}));
   v.push_back(makeSdoRequestFrame(NodeId::Adcs, SdoInitiateDownload{{0x2000, 0}, true, true, 1, {2, 0, 0, 0}}));
@@ -49,7 +50,7 @@ std::vector<CanFrame> randomFrames(int count, std::uint64_t seed) {
   std::vector<CanFrame> v;
   for (int i = 0; i < count; ++i) {
     const NodeId node = kAllNodes[rng() % 6];
-    switch (rng() % 19) {
+    switch (rng() % 20) {
       case 0: v.push_back(encode(Sync{sync()})); break;
       case 1: v.push_back(encode(TimeOfDay{static_cast<std::uint32_t>(rng() % 86'400'000), static_cast<std::uint16_t>(rng())})); break;
       case 2: v.push_back(encode(Heartbeat{node, bit() ? NmtState::Operational : NmtState::PreOperational})); break;
@@ -95,6 +96,7 @@ std::vector<CanFrame> randomFrames(int count, std::uint64_t seed) {
         v.push_back(encode(c));
         break;
       }
+      case 18: v.push_back(encode(AdcsResidualDipole{tri(0.65), bit(), bit(), uni(0, 0.0065), sync()})); break;
       case 17: v.push_back(encode(NmtCommand{NmtCommandSpecifier::ResetNode, bit() ? std::uint8_t{0} : toRaw(node)})); break;
       default: v.push_back(encode(Heartbeat{node, NmtState::BootUp})); break;
     }

@@ -277,6 +277,13 @@ std::string messageJson(const Message& msg) {
           o.integer("CanErrors", m.canErrors);
           o.integer("SdoAborts", m.sdoAborts);
           o.integer("SyncCounter", m.syncCounter);
+        } else if constexpr (std::is_same_v<T, AdcsResidualDipole>) {
+          name = "AdcsResidualDipole";
+          triple(o, "Dipole", m.dipole_B_Am2);
+          o.flag("EstimationEnabled", m.estimationEnabled);
+          o.flag("EstimateActive", m.estimateActive);
+          o.num("DipoleSigma", m.sigma_Am2);
+          o.integer("SyncCounter", m.syncCounter);
         } else if constexpr (std::is_same_v<T, SdoRequest>) {
           name = "AdcsSdoRequest";
           return;

@@ -247,6 +247,9 @@ class FakeFsw final : public Peer {
       p::AdcsFaultCounters fc;
       fc.syncCounter = k;
       send(p::encode(fc));
+      p::AdcsResidualDipole rd;
+      rd.syncCounter = k;
+      send(p::encode(rd));
     }
     if (v("ICD-001") && opCycles_ == 8) {
       p::CanFrame f{};

@@ -111,6 +111,9 @@ Log conformLog(int cycles, bool realtime, const std::function<std::uint8_t(int)>
       p::AdcsFaultCounters fc;
       fc.syncCounter = k;
       fs_(p::encode(fc));
+      p::AdcsResidualDipole rd;
+      rd.syncCounter = k;
+      fs_(p::encode(rd));
     }
     p::MtqCommand cmd;
     cmd.syncCounter = k;

@@ -93,3 +93,43 @@ TEST(FlightTelemetry, AidSourceStatusAndSummaries) {
   accumulate(s, AidSourceStatus{});
   EXPECT_EQ(s.tested, 0u) << "an untested source adds nothing";
 }
+
+// The residual-dipole estimate and its status, from the control stage to CycleOutputs (what adcs-fsw
+// puts on the bus as 0x3D0 and in fsw.json): off -> m_hat, not active, no sigma; on -> the filter's
+// estimate, started from m_hat with its initial sigma (actuator.residualInitSigma) on every axis.
+TEST(FlightTelemetry, ResidualDipoleEstimateAndStatusReachTheOutputs) {
+  const OnboardEphemeris eph(adcs::astro::IgrfModel::builtin());
+  Results r;
+  r.time.dt_s = 0.1;
+  r.sensed.sensors.magUsable = true;
+  r.sensed.sensors.gyroUsable = true;
+  r.sensed.sensors.magField_B_T = Vec3(20e-6, -10e-6, 30e-6);
+  const auto cycle = [&](ControlStage& stage, const FlightParameters& p) {
+    r.command = stage.update({r.time, Mode::Detumbling, false, r.sensed, r.env, EstimatorPrior{}, r.estimate, r.pointing}, eph, p);
+    Telemetry t;
+    return t.publish(r.view(), p);
+  };
+  FlightParameters p;
+  ASSERT_FALSE(p.actuator.residualEstimator.enabled) << "off by default";
+  ControlStage off;
+  const CycleOutputs o = cycle(off, p);
+  EXPECT_FALSE(o.residualEstimationEnabled);
+  EXPECT_FALSE(o.residualEstimateActive);
+  EXPECT_EQ(o.residualDipoleEstimate_B_Am2, p.actuator.residualDipole_Am2);
+  EXPECT_EQ(o.residualDipoleSigma_B_Am2, Vec3::Zero());
+  EXPECT_EQ(o.residualRejected, 0u);
+
+  p.actuator.residualEstimator.enabled = true;
+  p.actuator.residualEstimator.initSigma_Am2 = 0.015;
+  ControlStage on;
+  const CycleOutputs o1 = cycle(on, p);
+  EXPECT_TRUE(o1.residualEstimationEnabled);
+  EXPECT_TRUE(o1.residualEstimateActive);
+  EXPECT_EQ(o1.residualDipoleEstimate_B_Am2, p.actuator.residualDipole_Am2) << "the filter starts from m_hat";
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(o1.residualDipoleSigma_B_Am2[i], 0.015, 1e-12) << i;
+  // A gyro step far beyond 5 sigma is an outlier: counted, and the count reaches the outputs.
+  r.sensed.sensors.omega_B_radps = Vec3(0.5, 0.0, 0.0);
+  const CycleOutputs o2 = cycle(on, p);
+  EXPECT_EQ(o2.residualRejected, 1u);
+  EXPECT_TRUE(o2.residualEstimateActive);
+}

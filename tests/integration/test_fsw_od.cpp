@@ -4,6 +4,7 @@
 // changes, 0x1003 EMCY history, 0x1016 consumer heartbeat times.
 #include <gtest/gtest.h>
 
+#include <optional>
 #include <vector>
 
 #include "adcs/flight/flight_core.hpp"
@@ -249,6 +250,53 @@ TEST(FswObjectDictionary, PdoParametersAreStaticAndMappedObjectsReadTheLastPdo) 
   EXPECT_EQ(le(n.sdo({0x2485, 5}).data), cmd->data[7]);  // SYNC counter of the command sent
   EXPECT_EQ(le(n.sdo({0x2485, 4}).data), cmd->data[6]);  // enable bits
   EXPECT_EQ(static_cast<std::int16_t>(le(n.sdo({0x2485, 1}).data)), static_cast<std::int16_t>(cmd->data[0] | (cmd->data[1] << 8)));
+}
+
+// TPDO7 0x3D0 (docs/icd.md "0x3D0 AdcsResidualDipole"): once every 10 cycles, before that cycle's 0x213,
+// with estimation off (the default) m_hat = (0.048, 0.051, 0.047) A m^2 at 2e-5 A m^2 = (2400, 2550, 2350),
+// both flags clear and sigma at its top code 63 ("no estimate"); 0x2486 reads the frame sent.
+TEST(FswObjectDictionary, ResidualDipoleTpdoOncePerSecondBeforeTheCommandAndReadBack) {
+  Node n(true);
+  EXPECT_EQ(le(n.sdo({0x1806, 1}).data), 0x4000'03D0);  // TPDO7, no RTR
+  EXPECT_EQ(le(n.sdo({0x1806, 2}).data), 10);           // every 10th SYNC
+  n.frame(p::encode(p::NmtCommand{p::NmtCommandSpecifier::Start, 0}));
+  std::vector<std::pair<int, std::size_t>> at;  // (cycle, position of 0x3D0 before 0x213 in that cycle's frames)
+  std::optional<p::CanFrame> last;
+  for (int k = 1; k <= 20; ++k) {
+    n.frame(p::encode(p::Sync{static_cast<std::uint8_t>(k)}));
+    std::vector<p::CanFrame> cycle;
+    for (int i = 0; i < 50; ++i) {
+      n.now += 10 * kMs;
+      n.exec.poll(n.now, n.out);
+      cycle.insert(cycle.end(), n.out.begin(), n.out.end());
+      n.out.clear();
+      if (!cycle.empty() && cycle.back().id == 0x213) break;
+    }
+    ASSERT_FALSE(cycle.empty());
+    ASSERT_EQ(cycle.back().id, 0x213u) << "the command closes every cycle";
+    for (std::size_t i = 0; i < cycle.size(); ++i) {
+      if (cycle[i].id == 0x3D0) {
+        at.emplace_back(k, cycle.size() - 1 - i);
+        last = cycle[i];
+      }
+    }
+  }
+  ASSERT_EQ(at.size(), 2u) << "1 Hz over 20 cycles";
+  EXPECT_EQ(at[1].first - at[0].first, 10);
+  ASSERT_TRUE(last.has_value());
+  const auto decoded = p::decode(*last);
+  ASSERT_TRUE(decoded.has_value());
+  const auto& r = std::get<p::AdcsResidualDipole>(*decoded);
+  EXPECT_FALSE(r.estimationEnabled);
+  EXPECT_FALSE(r.estimateActive);
+  EXPECT_NEAR(r.sigma_Am2, p::kResidualDipoleSigmaMax_Am2, 1e-12) << "no estimate: never reads as converged";
+  EXPECT_EQ(r.syncCounter, at[1].first);
+  const std::int16_t expected[3] = {2400, 2550, 2350};
+  for (std::uint8_t s = 1; s <= 3; ++s) {
+    EXPECT_EQ(static_cast<std::int16_t>(le(n.sdo({0x2486, s}).data)), expected[s - 1]) << int(s);
+  }
+  EXPECT_EQ(le(n.sdo({0x2486, 4}).data), 63 << 2);
+  EXPECT_EQ(le(n.sdo({0x2486, 5}).data), at[1].first);
 }
 }  // namespace
 

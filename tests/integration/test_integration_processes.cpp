@@ -5,7 +5,9 @@
 //    the plant by the flight software (SYNC lost), and a dead child fails the harness's run.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <csignal>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -100,6 +102,87 @@ TEST(IntegrationProcesses, BenchRunLeavesTheRunDirectory) {
     EXPECT_NE(metrics.find(key), std::string::npos) << key << "\n" << metrics;
   }
   EXPECT_NE(slurp(dir / "bench.log").find("UDP loopback fallback"), std::string::npos) << "the fallback is announced";
+}
+
+// The online residual-dipole estimate (issue 14 item 2) reaches fsw.json (merged into metrics.json),
+// the bus (0x3D0, TPDO7, 1 Hz) and metrics/telemetry.csv when a scenario enables it through
+// [flight.parameters]. The bus defaults to a free UDP block; ADCS_TEST_UDP_BUS (e.g. udp:53000) pins it.
+TEST(IntegrationProcesses, ResidualDipoleEstimateInFswJsonBusLogAndTelemetry) {
+  const fs::path dir = freshDir("resdipole");
+  std::string scenario = slurp(kScenarios + "/jnanam-nominal.toml");
+  for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
+           {"parameters_file = \"../flight/jnanam.toml\"", "parameters_file = \"" + kScenarios + "/../flight/jnanam.toml\""},
+           {"[flight.parameters]\n", "[flight.parameters]\n\"actuator.residualEstimation\" = 1\n"}}) {
+    const auto at = scenario.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    scenario.replace(at, from.size(), to);
+  }
+  std::ofstream(dir / "estimating.toml") << scenario;
+  const char* pinned = std::getenv("ADCS_TEST_UDP_BUS");
+  const int rc = runBench({"run", (dir / "estimating.toml").string(), "--bus", pinned != nullptr ? pinned : "udp",
+                           "--clock", "lockstep", "--duration", "60", "--out", (dir / "r").string(), "--quiet"},
+                          dir / "bench.log");
+  ASSERT_EQ(rc, 0) << slurp(dir / "bench.log") << slurp(dir / "r" / "fsw.log");
+
+  // fsw.json: enabled and active, an estimate near the prior m_hat = (0.048, 0.051, 0.047) A m^2 after
+  // 60 s (the filter starts from it with sigma 0.02), a sigma below that start and above zero.
+  const std::string fsw = slurp(dir / "r" / "fsw.json");
+  for (const char* key : {"\"residual_dipole\"", "\"enabled\": true", "\"active\": true", "\"dipole_B_Am2\"",
+                          "\"sigma_B_Am2\"", "\"rejected\""}) {
+    EXPECT_NE(fsw.find(key), std::string::npos) << key << "\n" << fsw;
+  }
+  const auto numbers = [&](const std::string& key) {
+    std::vector<double> v;
+    const auto at = fsw.find("\"" + key + "\"");
+    if (at == std::string::npos) return v;
+    std::size_t i = fsw.find('[', at) + 1;
+    for (int k = 0; k < 3; ++k) {
+      std::size_t used = 0;
+      v.push_back(std::stod(fsw.substr(i), &used));
+      i = fsw.find_first_of(",]", i + used) + 1;
+    }
+    return v;
+  };
+  const auto m = numbers("dipole_B_Am2");
+  const auto sigma = numbers("sigma_B_Am2");
+  ASSERT_EQ(m.size(), 3u);
+  ASSERT_EQ(sigma.size(), 3u);
+  const double mHat[3] = {0.048, 0.051, 0.047};
+  for (std::size_t k = 0; k < 3; ++k) {
+    EXPECT_NEAR(m[k], mHat[k], 0.03) << "axis " << k;
+    EXPECT_GT(sigma[k], 0.0) << "axis " << k;
+    EXPECT_LT(sigma[k], 0.02) << "axis " << k << ": the filter learnt nothing in 60 s";
+  }
+  EXPECT_NE(slurp(dir / "r" / "metrics.json").find("\"residual_dipole\""), std::string::npos) << "fsw.json merged";
+
+  // bus.log: 0x3D0 once per second with both flags set from the first estimating cycle; the last one
+  // carries fsw.json's estimate of up to 1 s later: in its first minute the filter still moves ~1e-3 A m^2/s
+  // away from m_hat (measured: 0.0411 -> 0.0424 on x over the last second), hence the 5e-3 tolerance.
+  std::ifstream log(dir / "r" / "bus.log");
+  std::string line, last;
+  int frames = 0;
+  while (std::getline(log, line)) {
+    if (line.find(" 3D0#") == std::string::npos) continue;
+    ++frames;
+    last = line.substr(line.find(" 3D0#") + 5);
+  }
+  EXPECT_GE(frames, 59);
+  EXPECT_LE(frames, 61);
+  ASSERT_EQ(last.size(), 16u) << last;
+  const auto byte = [&](int i) { return static_cast<unsigned>(std::stoul(last.substr(2 * static_cast<std::size_t>(i), 2), nullptr, 16)); };
+  EXPECT_EQ(byte(6) & 0x03u, 0x03u) << "enabled and active: " << last;
+  for (int k = 0; k < 3; ++k) {
+    const auto raw = static_cast<std::int16_t>(byte(2 * k) | (byte(2 * k + 1) << 8));
+    EXPECT_NEAR(raw * 2e-5, m[static_cast<std::size_t>(k)], 5e-3) << "axis " << k;
+  }
+  EXPECT_NEAR((byte(6) >> 2) * 1e-4, std::min(*std::max_element(sigma.begin(), sigma.end()), 0.0063), 5e-4);
+
+  // metrics/telemetry.csv (adcs-bench metrics): the residual-dipole columns, filled in the 0x3D0 cycles.
+  ASSERT_EQ(runBench({"metrics", (dir / "r").string(), "--quiet"}, dir / "metrics.log"), 0) << slurp(dir / "metrics.log");
+  const std::string csv = slurp(dir / "r" / "metrics" / "telemetry.csv");
+  EXPECT_NE(csv.find("res_dipole_x,res_dipole_y,res_dipole_z,res_dipole_sigma,res_estimation_enabled,res_estimate_active"),
+            std::string::npos) << csv.substr(0, 400);
+  EXPECT_NE(csv.find(",1,1\n"), std::string::npos) << "a row with both flags set";
 }
 
 TEST(IntegrationProcesses, TwoLockstepRunsGiveIdenticalPayloads) {

@@ -42,6 +42,7 @@ std::vector<CanFrame> validFrames() {
   v.push_back(encode(AdcsGyroBias{}));
   v.push_back(encode(AdcsAttitudeError{}));
   v.push_back(encode(AdcsFaultCounters{}));
+  v.push_back(encode(AdcsResidualDipole{}));
   v.push_back(encode(SdoRequest{}));
   v.push_back(encode(SdoResponse{}));
   return v;
@@ -60,7 +61,7 @@ TEST(ProtocolBadInput, EveryValidFrameDecodes) {
 TEST(ProtocolBadInput, UnknownIds) {
   std::set<std::uint32_t> known;
   for (const auto& f : validFrames()) known.insert(f.id);
-  EXPECT_EQ(known.size(), 34u);  // the COB-ID map of docs/icd.md
+  EXPECT_EQ(known.size(), 35u);  // the COB-ID map of docs/icd.md
   int unknown = 0;
   for (std::uint32_t id = 0; id <= CanFrame::kMaxStandardId; ++id) {
     if (known.count(id) != 0) continue;
@@ -70,7 +71,7 @@ TEST(ProtocolBadInput, UnknownIds) {
     EXPECT_EQ(errorOf(f), DecodeErrc::UnknownId) << id;
     ++unknown;
   }
-  EXPECT_EQ(unknown, 2048 - 34);
+  EXPECT_EQ(unknown, 2048 - 35);
   EXPECT_EQ(errorOf("123#0102"), DecodeErrc::UnknownId);
   EXPECT_EQ(errorOf("715#05"), DecodeErrc::UnknownId);  // heartbeat of a node not in the ICD
   EXPECT_EQ(errorOf("095#0000000000000000"), DecodeErrc::UnknownId);
@@ -171,6 +172,8 @@ TEST(ProtocolBadInput, ReservedAndOutOfRangeValues) {
       {"390#0000000000004001", DecodeErrc::ReservedValue, "sensorValidity"},
       {"490#0000000000000401", DecodeErrc::ReservedValue, "flags"},
       {"1D0#0000000000000000", DecodeErrc::ReservedValue, "syncCounter"},
+      {"3D0#0000008000000001", DecodeErrc::ReservedValue, "dipole_B"},
+      {"3D0#0000000000000000", DecodeErrc::ReservedValue, "syncCounter"},
   };
   for (const auto& c : cases) {
     auto m = decode(frameOf(c.frame));

@@ -2,6 +2,7 @@
 // cross-checks the same layouts independently with canmatrix).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <numbers>
 
 #include "adcs/protocol/codec.hpp"
@@ -150,6 +151,22 @@ TEST(ProtocolGolden, AdcsTelemetry) {
   EXPECT_TRUE(d.estimateValid);
   EXPECT_NEAR(d.omega_BI_B[1], -0.02, 1e-12);
   EXPECT_EQ(formatFrameText(encode(AdcsFaultCounters{1, 2, 3, 4, 5, 6, 7, 8})), "1D0#0102030405060708");
+}
+
+TEST(ProtocolGolden, AdcsResidualDipole) {
+  // 0.048 / 2e-5 = 2400 = 0x0960, -0.051 -> -2550 = 0xF60A; byte 6 = enabled | active << 1 | 12 << 2 = 0x33.
+  const AdcsResidualDipole r{{0.048, -0.051, 0.0}, true, true, 0.0012, 9};
+  EXPECT_EQ(formatFrameText(encode(r)), "3D0#60090AF600003309");
+  const auto d = decodeAs<AdcsResidualDipole>("3D0#60090AF600003309");
+  EXPECT_NEAR(d.dipole_B_Am2[0], 0.048, 1e-12);
+  EXPECT_NEAR(d.dipole_B_Am2[1], -0.051, 1e-12);
+  EXPECT_TRUE(d.estimationEnabled);
+  EXPECT_TRUE(d.estimateActive);
+  EXPECT_NEAR(d.sigma_Am2, 0.0012, 1e-12);
+  EXPECT_EQ(d.syncCounter, 9);
+  // Estimation off: m_hat, no estimate, sigma at its top code 63 (0xFC).
+  EXPECT_EQ(formatFrameText(encode(AdcsResidualDipole{{0.048, 0.051, 0.047}, false, false, std::nan(""), 10})),
+            "3D0#6009F6092E09FC0A");
 }
 
 }  // namespace

@@ -153,6 +153,47 @@ TEST_F(ProtocolRoundTrip, AdcsTelemetryAndQuaternionResolution) {
   }
 }
 
+TEST_F(ProtocolRoundTrip, AdcsResidualDipoleWithinHalfAnLsb) {
+  for (int i = 0; i < kN; ++i) {
+    const AdcsResidualDipole r{{uni(-0.5, 0.5), uni(-0.5, 0.5), uni(-1e-3, 1e-3)}, (rng() & 1) != 0, (rng() & 2) != 0,
+                               uni(0.0, kResidualDipoleSigmaMax_Am2), sync()};
+    const auto d = roundTrip(r);
+    ASSERT_EQ(d.estimationEnabled, r.estimationEnabled);
+    ASSERT_EQ(d.estimateActive, r.estimateActive);
+    ASSERT_EQ(d.syncCounter, r.syncCounter);
+    for (std::size_t k = 0; k < 3; ++k) {
+      ASSERT_LE(std::fabs(d.dipole_B_Am2[k] - r.dipole_B_Am2[k]), resolution::kResidualDipole_Am2 / 2 + 1e-15);
+    }
+    ASSERT_LE(std::fabs(d.sigma_Am2 - r.sigma_Am2), resolution::kResidualDipoleSigma_Am2 / 2 + 1e-15);
+  }
+  // The ICD's requirement: 1e-4 A m^2 resolved (5 LSB) and +-0.5 A m^2 (the default residualMaxDipole) covered.
+  EXPECT_LE(resolution::kResidualDipole_Am2, 1e-4 / 5 + 1e-18);
+  EXPECT_GE(32767 * resolution::kResidualDipole_Am2, 0.5);
+}
+
+TEST_F(ProtocolRoundTrip, AdcsResidualDipoleSaturatesAndNanIsClear) {
+  const double inf = std::numeric_limits<double>::infinity();
+  // Beyond the range: the largest code, never -32768 (reserved); sigma above 0.0063 -> the top code.
+  const auto big = roundTrip(AdcsResidualDipole{{1.0, -1.0, inf}, true, true, 0.02, 1});
+  EXPECT_NEAR(big.dipole_B_Am2[0], 32767 * 2e-5, 1e-12);
+  EXPECT_NEAR(big.dipole_B_Am2[1], -32767 * 2e-5, 1e-12);
+  EXPECT_NEAR(big.dipole_B_Am2[2], 32767 * 2e-5, 1e-12);
+  EXPECT_NEAR(big.sigma_Am2, kResidualDipoleSigmaMax_Am2, 1e-12);
+  // At the range ends exactly.
+  const auto ends = roundTrip(AdcsResidualDipole{{0.65534, -0.65534, 0.0}, true, true, 0.0063, 1});
+  EXPECT_NEAR(ends.dipole_B_Am2[0], 0.65534, 1e-12);
+  EXPECT_NEAR(ends.dipole_B_Am2[1], -0.65534, 1e-12);
+  EXPECT_NEAR(ends.sigma_Am2, 0.0063, 1e-12);
+  // NaN dipole: 0 (the flags say whether to use it); NaN sigma: the top code, never "converged" (0).
+  const auto nan = roundTrip(AdcsResidualDipole{{std::nan(""), 0.01, 0.0}, true, false, std::nan(""), 1});
+  EXPECT_EQ(nan.dipole_B_Am2[0], 0.0);
+  EXPECT_NEAR(nan.dipole_B_Am2[1], 0.01, 1e-12);
+  EXPECT_NEAR(nan.sigma_Am2, kResidualDipoleSigmaMax_Am2, 1e-12);
+  EXPECT_FALSE(nan.estimateActive);
+  EXPECT_EQ(roundTrip(AdcsResidualDipole{{}, false, false, -1.0, 1}).sigma_Am2, 0.0);  // negative: clamps to 0
+  EXPECT_EQ(roundTrip(AdcsResidualDipole{{}, false, false, 0.0, 0}).syncCounter, 1);   // counter clamped into 1..240
+}
+
 TEST_F(ProtocolRoundTrip, MtqBatteryTemperature) {
   for (int i = 0; i < kN; ++i) {
     MtqCommand c{{uni(-1, 1), uni(-1, 1), uni(-1, 1)}, {(rng() & 1) != 0, (rng() & 2) != 0, (rng() & 4) != 0}, sync()};

@@ -377,7 +377,7 @@ TEST(EdsSyntax, CheckerRejectsOneDefectEach) {
       {"SupportedObjects=3", "SupportedObjects=4"},      // list count
       {"DefaultValue=1000\nLowLimit=0\nHighLimit=65535", "DefaultValue=70000\nLowLimit=0\nHighLimit=65535"},  // 0x1017 default beyond its limit
       {"[1017]", "[1017]\n[1017]"},                      // a section twice
-      {"NrOfTXPDO=6", "NrOfTXPDO=5"},                    // six TPDO communication objects
+      {"NrOfTXPDO=7", "NrOfTXPDO=6"},                    // seven TPDO communication objects
       {"NrOfRXPDO=11", "NrOfRXPDO=0"},                   // eleven RPDO communication objects
       // PDO objects (CiA 301 7.5.2.35..38): TPDO1 maps QW (0x2480:1, INTEGER16, 16 bits) first.
       {"ParameterName=tpdo1Map1\nObjectType=0x7\nDataType=0x0007\nAccessType=const\nDefaultValue=612368656",

@@ -113,13 +113,13 @@ std::vector<std::string> mismatches(std::span<const p::OdEntry> od, const std::m
 TEST(PdoMap, EveryAdcsPdoOfTheIcdHasItsParameters) {
   // docs/icd.md COB-ID map: what the ADCS consumes and produces.
   const std::set<std::uint16_t> rx{0x191, 0x291, 0x391, 0x192, 0x292, 0x392, 0x492, 0x193, 0x194, 0x294, 0x394};
-  const std::set<std::uint16_t> tx{0x190, 0x290, 0x390, 0x490, 0x1D0, 0x213};
+  const std::set<std::uint16_t> tx{0x190, 0x290, 0x390, 0x490, 0x1D0, 0x3D0, 0x213};
   std::set<std::uint16_t> gotRx, gotTx;
   for (const auto& l : p::pdoLayouts(p::adcsObjectDictionary())) {
     (l.transmit ? gotTx : gotRx).insert(l.cobId);
-    // Transmission types (CiA 301 table 71/72): 10 Hz telemetry every SYNC (1), 0x1D0 every 10th (10),
+    // Transmission types (CiA 301 table 71/72): 10 Hz telemetry every SYNC (1), 0x1D0 and 0x3D0 every 10th (10),
     // the RPDOs event-driven (254: used on reception; the cycle closes when the SYNC's set is in).
-    const int expected = !l.transmit ? 254 : (l.cobId == 0x1D0 ? 10 : 1);
+    const int expected = !l.transmit ? 254 : (l.cobId == 0x1D0 || l.cobId == 0x3D0 ? 10 : 1);
     EXPECT_EQ(l.transmissionType, expected) << l.cobId;
   }
   EXPECT_EQ(gotRx, rx);
@@ -137,7 +137,8 @@ TEST(PdoMap, EveryMappingAgreesWithTheCodecsDlc) {
   // The codec's encoder writes each message with its ICD DLC: the mapping must fill exactly that.
   const std::map<std::uint16_t, std::uint8_t> dlc{
       {0x191, p::encode(p::MagnetometerSample{}).dlc}, {0x391, p::encode(p::ImuTemperature{}).dlc},
-      {0x213, p::encode(p::MtqCommand{}).dlc},   {0x1D0, p::encode(p::AdcsFaultCounters{}).dlc}};
+      {0x213, p::encode(p::MtqCommand{}).dlc},   {0x1D0, p::encode(p::AdcsFaultCounters{}).dlc},
+      {0x3D0, p::encode(p::AdcsResidualDipole{}).dlc}};
   for (const auto& l : p::pdoLayouts(p::adcsObjectDictionary())) {
     if (auto it = dlc.find(l.cobId); it != dlc.end()) {
       EXPECT_EQ(l.totalBits(), 8u * it->second) << l.cobId;
@@ -174,6 +175,14 @@ TEST(PdoMap, MappedFieldsReadTheEncodedValues) {
   k.sdoAborts = 250;
   k.syncCounter = 9;
   EXPECT_EQ(readAll(p::encode(k)), (std::vector<std::int64_t>{1, 2, 3, 4, 5, 6, 250, 9}));
+  // TPDO7: the DBC's 2e-5 A m^2 dipole, byte 6 = enabled | active << 1 | sigma (1e-4 A m^2) << 2.
+  p::AdcsResidualDipole r;
+  r.dipole_B_Am2 = {0.048, -0.051, 0.00002};
+  r.estimationEnabled = true;
+  r.estimateActive = true;
+  r.sigma_Am2 = 0.0012;
+  r.syncCounter = 11;
+  EXPECT_EQ(readAll(p::encode(r)), (std::vector<std::int64_t>{2400, -2550, 1, 0b11 | (12 << 2), 11}));
 }
 
 TEST(PdoMap, FieldExtractionSignExtendsNarrowFields) {

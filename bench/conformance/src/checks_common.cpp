@@ -15,7 +15,7 @@ namespace p = adcs::protocol;
 using namespace detail;
 
 namespace {
-constexpr std::array<std::uint32_t, 6> kFswPdos{0x190, 0x290, 0x390, 0x490, 0x1D0, 0x213};
+constexpr std::array<std::uint32_t, 7> kFswPdos{0x190, 0x290, 0x390, 0x490, 0x1D0, 0x3D0, 0x213};
 constexpr std::array<std::uint32_t, 3> kBmxPdos{0x191, 0x291, 0x391};
 
 template <std::size_t N>

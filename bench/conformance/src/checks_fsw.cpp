@@ -79,7 +79,7 @@ CheckResult telemetryCycle(const Trace& tr, const Rule&) {
   const auto ops = operationalCycles(tr, cs);
   if (ops.empty()) return fail("no operational cycle");
   for (const Cycle* c = ops.data(); c != ops.data() + ops.size(); ++c) {
-    for (std::uint32_t id : {0x290u, 0x390u, 0x490u, 0x1D0u}) {
+    for (std::uint32_t id : {0x290u, 0x390u, 0x490u, 0x1D0u, 0x3D0u}) {
       for (const auto* f : ofId(*c, id)) {
         if (f->frame.data[7] != c->counter) return fail(fmt::format("{} in cycle {} carries counter {}", hex3(id), c->counter, f->frame.data[7]));
       }
@@ -98,7 +98,7 @@ CheckResult telemetryCycle(const Trace& tr, const Rule&) {
       }
     }
   }
-  return pass(fmt::format("{} cycles: 0x290/0x390/0x490/0x1D0 carry the cycle's SYNC counter, 0x190 precedes 0x290", ops.size()));
+  return pass(fmt::format("{} cycles: 0x290/0x390/0x490/0x1D0/0x3D0 carry the cycle's SYNC counter, 0x190 precedes 0x290", ops.size()));
 }
 
 CheckResult responseDeadline(const Trace& tr, const Rule&) {
@@ -128,19 +128,23 @@ CheckResult telemetryPeriods(const Trace& tr, const Rule&) {
       if (n != 1) return fail(fmt::format("cycle {}: {} x {} (10 Hz: once per cycle)", c->counter, n, hex3(id)));
     }
   }
-  // 1 Hz fault counters: in the main operational span, every 10 cycles.
+  // 1 Hz fault counters and residual dipole: in the main operational span, every 10 cycles.
   const auto w = window(tr, "op.begin", "op.end");
   if (!w) return fail("operational phase not reached");
-  std::vector<std::int64_t> ts;
-  for (const auto* f : targetFrames(tr, 0x1D0)) {
-    if (w->contains(f->t_ns)) ts.push_back(f->t_ns);
+  std::size_t slow = 0;
+  for (std::uint32_t id : {0x1D0u, 0x3D0u}) {
+    std::vector<std::int64_t> ts;
+    for (const auto* f : targetFrames(tr, id)) {
+      if (w->contains(f->t_ns)) ts.push_back(f->t_ns);
+    }
+    if (ts.size() < 2) return fail(fmt::format("{} x {} in {} (1 Hz)", ts.size(), hex3(id), ms(w->end - w->begin)));
+    for (std::size_t i = 1; i < ts.size(); ++i) {
+      const std::int64_t d = ts[i] - ts[i - 1];
+      if (absNs(d - 1'000'000'000) > tr.options.heartbeatTolerance_ns) return fail(fmt::format("{} interval {} (1 Hz)", hex3(id), ms(d)));
+    }
+    slow = ts.size();
   }
-  if (ts.size() < 2) return fail(fmt::format("{} x 0x1D0 in {} (1 Hz)", ts.size(), ms(w->end - w->begin)));
-  for (std::size_t i = 1; i < ts.size(); ++i) {
-    const std::int64_t d = ts[i] - ts[i - 1];
-    if (absNs(d - 1'000'000'000) > tr.options.heartbeatTolerance_ns) return fail(fmt::format("0x1D0 interval {} (1 Hz)", ms(d)));
-  }
-  return pass(fmt::format("{} cycles with one each of 0x190/0x290/0x390/0x490; {} x 0x1D0 at 1 Hz", ops.size(), ts.size()));
+  return pass(fmt::format("{} cycles with one each of 0x190/0x290/0x390/0x490; {} x 0x1D0 and 0x3D0 at 1 Hz", ops.size(), slow));
 }
 
 CheckResult emcySyncLoss(const Trace& tr, const Rule&) {

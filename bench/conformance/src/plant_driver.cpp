@@ -122,6 +122,9 @@ void PlantDriver::answer(std::uint8_t k) {
     p::AdcsFaultCounters fc;
     fc.syncCounter = k;
     loop_.send(p::encode(fc));
+    p::AdcsResidualDipole rd;
+    rd.syncCounter = k;
+    loop_.send(p::encode(rd));
     loop_.send(p::encode(p::Heartbeat{p::NodeId::Adcs, state_}));
   }
   p::MtqCommand cmd;

@@ -104,7 +104,8 @@ std::string driftCsv(const std::array<std::vector<DriftValue>, 3>& d) {
 std::string telemetryCsv(const BusTelemetry& b) {
   std::string out =
       "t_s,sync,mode,eclipse,estimate_valid,control_active,q_est_w,q_est_x,q_est_y,q_est_z,omega_est_x,omega_est_y,"
-      "omega_est_z,gyro_bias_x,gyro_bias_y,gyro_bias_z,att_err_x,att_err_y,att_err_z,duty_x,duty_y,duty_z\n";
+      "omega_est_z,gyro_bias_x,gyro_bias_y,gyro_bias_z,att_err_x,att_err_y,att_err_z,duty_x,duty_y,duty_z,"
+      "res_dipole_x,res_dipole_y,res_dipole_z,res_dipole_sigma,res_estimation_enabled,res_estimate_active\n";
   const auto nan = std::nan("");
   for (const auto& r : b.cycles) {
     auto q = r.haveAttitude ? r.q_BI_est : std::array<double, 4>{nan, nan, nan, nan};
@@ -112,10 +113,17 @@ std::string telemetryCsv(const BusTelemetry& b) {
     auto bias = r.haveBias ? r.gyroBias_B_radps : std::array<double, 3>{nan, nan, nan};
     auto err = r.haveAttitudeError ? r.attitudeError_B_rad : std::array<double, 3>{nan, nan, nan};
     auto duty = r.haveDuty ? r.duty : std::array<double, 3>{nan, nan, nan};
-    out += fmt::format("{:.3f},{},{},{},{},{},{:.6f},{:.6f},{:.6f},{:.6f},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.4f},{:.4f},{:.4f}\n",
+    // The residual dipole comes at 1 Hz (0x3D0): nan in the other cycles, its flags too.
+    const bool rd = r.haveResidualDipole;
+    auto res = rd ? r.residualDipole_B_Am2 : std::array<double, 3>{nan, nan, nan};
+    const double resSigma = rd ? r.residualDipoleSigma_Am2 : nan;
+    const double resEnabled = rd ? (r.residualEstimationEnabled ? 1.0 : 0.0) : nan;
+    const double resActive = rd ? (r.residualEstimateActive ? 1.0 : 0.0) : nan;
+    out += fmt::format("{:.3f},{},{},{},{},{},{:.6f},{:.6f},{:.6f},{:.6f},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.4f},{:.4f},{:.4f},"
+                       "{:.5f},{:.5f},{:.5f},{:.4f},{},{}\n",
                        r.t_s, r.syncCounter, r.mode, r.eclipse ? 1 : 0, r.estimateValid ? 1 : 0, r.controlActive ? 1 : 0,
                        q[0], q[1], q[2], q[3], w[0], w[1], w[2], bias[0], bias[1], bias[2], err[0], err[1], err[2],
-                       duty[0], duty[1], duty[2]);
+                       duty[0], duty[1], duty[2], res[0], res[1], res[2], resSigma, resEnabled, resActive);
   }
   return out;
 }

@@ -148,6 +148,13 @@ tl::expected<BusTelemetry, std::string> readBusTelemetry(const std::string& path
       curUsed = true;
       cur.haveAttitudeError = err->referenceValid;
       cur.attitudeError_B_rad = err->attitudeError_B_rad;
+    } else if (const auto* rd = std::get_if<p::AdcsResidualDipole>(&*msg)) {
+      curUsed = true;
+      cur.haveResidualDipole = true;
+      cur.residualDipole_B_Am2 = rd->dipole_B_Am2;
+      cur.residualDipoleSigma_Am2 = rd->sigma_Am2;
+      cur.residualEstimationEnabled = rd->estimationEnabled;
+      cur.residualEstimateActive = rd->estimateActive;
     } else if (const auto* cmd = std::get_if<p::MtqCommand>(&*msg)) {
       curUsed = true;
       cur.haveDuty = true;

@@ -181,6 +181,16 @@ void encodeCycleOutputs(const f::CycleOutputs& out, std::uint8_t counter, bool c
     fc.sdoAborts = u8(c.sdoAborts);
     fc.syncCounter = counter;
     frames.push_back(p::encode(fc));
+
+    // TPDO7 (docs/icd.md "0x3D0 AdcsResidualDipole"): sent whether or not estimation is enabled.
+    p::AdcsResidualDipole rd;
+    const f::Vec3& m = out.residualDipoleEstimate_B_Am2;
+    rd.dipole_B_Am2 = {m.x(), m.y(), m.z()};
+    rd.estimationEnabled = out.residualEstimationEnabled;
+    rd.estimateActive = out.residualEstimateActive;
+    rd.sigma_Am2 = out.residualEstimateActive ? out.residualDipoleSigma_B_Am2.maxCoeff() : std::nan("");
+    rd.syncCounter = counter;
+    frames.push_back(p::encode(rd));
   }
 
   p::MtqCommand cmd;

@@ -94,6 +94,14 @@ void writeStats(const std::string& path, const w::Executive& e, const adcs::prot
   j["lqr_prediction_failures"] = fc.lqrPredictionFailures;
   const auto& o = e.core().outputs();
   j["aid_sources"] = {{"magnetometer", aidSourceJson(o.magAidSummary)}, {"sun", aidSourceJson(o.sunAidSummary)}};
+  // The residual dipole eq. 86 compensates at the end of the run (docs/flight.md "Residual dipole
+  // estimation"; on the bus: TPDO7 0x3D0): the online estimate when active, else m_hat; sigma 0 then.
+  const auto vec = [](const adcs::flight::Vec3& v) { return nlohmann::ordered_json::array({v.x(), v.y(), v.z()}); };
+  j["residual_dipole"] = {{"enabled", o.residualEstimationEnabled},
+                          {"active", o.residualEstimateActive},
+                          {"dipole_B_Am2", vec(o.residualDipoleEstimate_B_Am2)},
+                          {"sigma_B_Am2", vec(o.residualDipoleSigma_B_Am2)},
+                          {"rejected", o.residualRejected}};
   j["bus_sent"] = bc.sent;
   j["bus_received"] = bc.received;
   j["bus_dropped"] = bc.dropped;

@@ -45,6 +45,10 @@ ActuatorCommand ControlStage::update(const ControlInputs& in, const OnboardEphem
   }
   const ActuatorParameters& actuator = useEstimate ? withEstimate_ : p.actuator;
   out.residualDipoleEstimate_B_Am2 = actuator.residualDipole_Am2;
+  out.residualEstimationEnabled = p.actuator.residualEstimator.enabled;
+  out.residualEstimateActive = useEstimate;
+  if (useEstimate) out.residualDipoleSigma_B_Am2 = residual_.dipoleSigma_B();
+  out.residualRejected = static_cast<std::uint32_t>(residual_.rejected());
 
   // The LQR's gain tables are computed in the background whenever the orbit and the target are known
   // (not only in Nominal), so that a table is ready when the Nominal trigger fires.

@@ -86,6 +86,10 @@ void Telemetry::fillActuation(const CycleResults& r) noexcept {
   out_.dipoleCommand_B_Am2 = c.dipole_B_Am2;
   out_.torqueCommand_B_Nm = c.torque_B_Nm;
   out_.residualDipoleEstimate_B_Am2 = c.residualDipoleEstimate_B_Am2;
+  out_.residualEstimationEnabled = c.residualEstimationEnabled;
+  out_.residualEstimateActive = c.residualEstimateActive;
+  out_.residualDipoleSigma_B_Am2 = c.residualDipoleSigma_B_Am2;
+  out_.residualRejected = c.residualRejected;
   const CoilDrive& d = r.drive;
   out_.dutyFraction = d.pwm.dutyFraction;
   out_.dutyPermille = d.pwm.dutyPermille;

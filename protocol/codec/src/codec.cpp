@@ -74,6 +74,7 @@ constexpr IdInfo kIdTable[] = {
     {cob::kAdcsGyroBias, 8, "adcs_gyro_bias"},
     {cob::kAdcsAttitudeError, 8, "adcs_attitude_error"},
     {cob::kAdcsFaultCounters, 8, "adcs_fault_counters"},
+    {cob::kAdcsResidualDipole, 8, "adcs_residual_dipole"},
     {cob::kAdcsSdoRequest, 8, "adcs_sdo_request"},
     {cob::kAdcsSdoResponse, 8, "adcs_sdo_response"},
     {emcyCobId(NodeId::Obc), 8, "emcy_obc"},
@@ -334,6 +335,20 @@ Result decodeAdcsFaults(const CanFrame& f) {
   return AdcsFaultCounters{d[0], d[1], d[2], d[3], d[4], d[5], d[6], d[7]};
 }
 
+Result decodeAdcsResidualDipole(const CanFrame& f) {
+  auto v = decodeI16Triplet(f, resolution::kResidualDipole_Am2, "dipole_B");
+  if (!v) return tl::unexpected(v.error());
+  if (!validSync(f.data[7])) return fail(DecodeErrc::ReservedValue, f, "syncCounter");
+  const std::uint8_t b = f.data[6];
+  AdcsResidualDipole r;
+  r.dipole_B_Am2 = *v;
+  r.estimationEnabled = (b & 0x01) != 0;
+  r.estimateActive = (b & 0x02) != 0;
+  r.sigma_Am2 = (b >> 2) * resolution::kResidualDipoleSigma_Am2;
+  r.syncCounter = f.data[7];
+  return r;
+}
+
 // ---------------------------------------------------------------- encode helpers
 void putTriplet(Bytes8& b, const std::array<double, 3>& v, double lsb) {
   for (int i = 0; i < 3; ++i) wire::putI16(b, 2 * i, wire::quantizeI16(v[static_cast<std::size_t>(i)], lsb));
@@ -456,6 +471,7 @@ tl::expected<Message, DecodeError> decode(const CanFrame& f) {
     case cob::kAdcsGyroBias: return decodeAdcsBias(f);
     case cob::kAdcsAttitudeError: return decodeAdcsError(f);
     case cob::kAdcsFaultCounters: return decodeAdcsFaults(f);
+    case cob::kAdcsResidualDipole: return decodeAdcsResidualDipole(f);
     case cob::kAdcsSdoRequest: return SdoRequest{NodeId::Adcs, f.data};
     case cob::kAdcsSdoResponse: return SdoResponse{NodeId::Adcs, f.data};
     default: break;
@@ -621,6 +637,16 @@ CanFrame encode(const AdcsFaultCounters& m) {
   Bytes8 b{m.missedDeadlines, m.staleSensorFrames, m.syncErrors, m.invalidMeasurements,
            m.estimatorResets, m.canErrors,         m.sdoAborts,  clampSync(m.syncCounter)};
   return makeFrame(cob::kAdcsFaultCounters, 8, b);
+}
+
+CanFrame encode(const AdcsResidualDipole& m) {
+  Bytes8 b{};
+  putTriplet(b, m.dipole_B_Am2, resolution::kResidualDipole_Am2);
+  // An unknown sigma (NaN) must not read as "converged": it takes the top code, like a large one.
+  const std::int64_t sigma = std::isnan(m.sigma_Am2) ? 63 : wire::quantize(m.sigma_Am2, resolution::kResidualDipoleSigma_Am2, 0, 63);
+  b[6] = static_cast<std::uint8_t>((m.estimationEnabled ? 0x01 : 0) | (m.estimateActive ? 0x02 : 0) | (sigma << 2));
+  b[7] = clampSync(m.syncCounter);
+  return makeFrame(cob::kAdcsResidualDipole, 8, b);
 }
 
 CanFrame encode(const SdoRequest& m) { return makeFrame(cobId(fc::kSdoRx, m.server), 8, m.payload); }

@@ -30,6 +30,7 @@ constexpr ScheduledFrame kSchedule[] = {
     {cob::kBattery, "battery", 8, 1.0, false},
     {cob::kMtqStatus, "mtq_status", 8, 1.0, false},
     {cob::kAdcsFaultCounters, "adcs_fault_counters", 8, 1.0, false},
+    {cob::kAdcsResidualDipole, "adcs_residual_dipole", 8, 1.0, false},
     {heartbeatCobId(NodeId::Obc), "heartbeat_obc", 1, 1.0, false},
     {heartbeatCobId(NodeId::Adcs), "heartbeat_adcs", 1, 1.0, false},
     {heartbeatCobId(NodeId::Bmx160), "heartbeat_bmx160", 1, 1.0, false},

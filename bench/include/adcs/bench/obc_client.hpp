@@ -30,7 +30,8 @@ class ObcClient {
   tl::expected<std::vector<std::uint8_t>, ObcFailure> transfer(protocol::SdoAddress a, const std::vector<std::uint8_t>* download);
   tl::expected<void, ObcFailure> sendFrame(const protocol::CanFrame& f);
   // Listen for up to `wait_s`; the latest ADCS heartbeat and rate/mode frames.
-  void listen(double wait_s, std::optional<protocol::Heartbeat>& hb, std::optional<protocol::AdcsRateEstimate>& rate);
+  void listen(double wait_s, std::optional<protocol::Heartbeat>& hb, std::optional<protocol::AdcsRateEstimate>& rate,
+              std::optional<protocol::AdcsResidualDipole>* residual = nullptr);
 
   // Requests an ADCS mode (OD 0x2000): standby, detumbling, nominal, safe.
   tl::expected<void, ObcFailure> requestMode(const std::string& mode);

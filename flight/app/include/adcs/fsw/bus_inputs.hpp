@@ -72,8 +72,8 @@ struct TelemetryCounters {
 };
 
 // The ADCS frames answering SYNC `counter`, in send order: attitude, rate, gyro bias, attitude error,
-// [fault counters when slow], then the magnetorquer command LAST, so that in lock-step the plant has
-// every frame of the cycle once it sees the command (docs/running.md).
+// [fault counters and residual dipole 0x3D0 when slow], then the magnetorquer command LAST, so that in
+// lock-step the plant has every frame of the cycle once it sees the command (docs/running.md).
 void encodeCycleOutputs(const flight::CycleOutputs& out, std::uint8_t counter, bool coilsAllowed, bool slow,
                         const TelemetryCounters& counters, std::vector<protocol::CanFrame>& frames);
 

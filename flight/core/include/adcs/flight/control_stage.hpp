@@ -36,6 +36,10 @@ struct ActuatorCommand {
   Vec3 torque_B_Nm{Vec3::Zero()};   // the controller's torque (zero for the dipole laws' Detumbling)
   bool saturated{false};
   Vec3 residualDipoleEstimate_B_Am2{Vec3::Zero()};  // what eq. 86 subtracts: the online estimate or m_hat
+  bool residualEstimationEnabled{false};  // actuator.residualEstimation
+  bool residualEstimateActive{false};     // the online estimate is what eq. 86 subtracts this cycle
+  Vec3 residualDipoleSigma_B_Am2{Vec3::Zero()};  // its 1-sigma per axis; zero when not active
+  std::uint32_t residualRejected{0};      // gyro outliers the estimator skipped since power-on
   bool lqrFallback{false};     // Nominal on rate damping: no LQR gain table yet
   bool lqrRateLimited{false};  // Nominal on rate damping: |omega_BT| above control.lqrRateLimit
   LqrCounters lqr{};

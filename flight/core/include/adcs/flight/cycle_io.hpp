@@ -188,6 +188,10 @@ struct CycleOutputs {
   // Actuation (body frame).
   Vec3 dipoleCommand_B_Am2{Vec3::Zero()};  // after allocation, compensation and saturation
   Vec3 residualDipoleEstimate_B_Am2{Vec3::Zero()};  // what eq. 86 subtracted: online estimate or m_hat
+  bool residualEstimationEnabled{false};  // actuator.residualEstimation (residual_dipole.hpp)
+  bool residualEstimateActive{false};     // residualDipoleEstimate_B_Am2 is the online estimate, not m_hat
+  Vec3 residualDipoleSigma_B_Am2{Vec3::Zero()};  // 1-sigma of the online estimate per axis; zero when not active
+  std::uint32_t residualRejected{0};      // gyro outliers the estimator skipped (monotonic since power-on)
   /// Signed duty per axis, fraction of the control period in [-actuationWindow, +actuationWindow];
   /// the average dipole over the period is dutyFraction * maxDipole (docs/flight.md "PWM").
   std::array<double, 3> dutyFraction{0.0, 0.0, 0.0};

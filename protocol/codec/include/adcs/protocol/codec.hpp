@@ -41,7 +41,8 @@ using Message = std::variant<NmtCommand, Sync, TimeOfDay, Emergency, Heartbeat, 
                              SunSensorGroup, BatteryState, GnssAxisState,                     //
                              MtqCommand, MtqStatus,                                           //
                              AdcsAttitudeEstimate, AdcsRateEstimate, AdcsGyroBias,            //
-                             AdcsAttitudeError, AdcsFaultCounters, SdoRequest, SdoResponse>;
+                             AdcsAttitudeError, AdcsFaultCounters, AdcsResidualDipole,        //
+                             SdoRequest, SdoResponse>;
 
 tl::expected<Message, DecodeError> decode(const CanFrame& frame);
 
@@ -63,6 +64,7 @@ CanFrame encode(const AdcsRateEstimate& m);
 CanFrame encode(const AdcsGyroBias& m);
 CanFrame encode(const AdcsAttitudeError& m);
 CanFrame encode(const AdcsFaultCounters& m);
+CanFrame encode(const AdcsResidualDipole& m);  // sigma: NaN or above the range -> top code 63
 CanFrame encode(const SdoRequest& m);
 CanFrame encode(const SdoResponse& m);
 CanFrame encode(const Message& m);
@@ -113,6 +115,8 @@ inline constexpr double kQuaternion = 1.0 / 32767.0;
 inline constexpr double kRate_radps = 1e-4;
 inline constexpr double kGyroBias_radps = 2e-6;
 inline constexpr double kAttitudeError_rad = 1e-4;
+inline constexpr double kResidualDipole_Am2 = 2e-5;
+inline constexpr double kResidualDipoleSigma_Am2 = 1e-4;
 }  // namespace resolution
 // Gyro LSB depends on the range: (pi/180) / gyroSensitivity_LsbPerDps(range) rad/s.
 

@@ -73,13 +73,17 @@ inline constexpr std::uint32_t kMtqStatus = cobId(fc::kTpdo1, NodeId::Mtq);     
 inline constexpr std::uint32_t kGnssX = cobId(fc::kTpdo1, NodeId::Gnss);              // 0x194
 inline constexpr std::uint32_t kGnssY = cobId(fc::kTpdo2, NodeId::Gnss);              // 0x294
 inline constexpr std::uint32_t kGnssZ = cobId(fc::kTpdo3, NodeId::Gnss);              // 0x394
-// ADCS (0x10) telemetry: 10 Hz synchronous, fault counters at 1 Hz on TPDO5.
+// ADCS (0x10) telemetry: 10 Hz synchronous, fault counters at 1 Hz on TPDO5, residual dipole at 1 Hz on TPDO7.
 inline constexpr std::uint32_t kAdcsAttitude = cobId(fc::kTpdo1, NodeId::Adcs);       // 0x190
 inline constexpr std::uint32_t kAdcsRate = cobId(fc::kTpdo2, NodeId::Adcs);           // 0x290
 inline constexpr std::uint32_t kAdcsGyroBias = cobId(fc::kTpdo3, NodeId::Adcs);       // 0x390
 inline constexpr std::uint32_t kAdcsAttitudeError = cobId(fc::kTpdo4, NodeId::Adcs);  // 0x490
 inline constexpr std::uint32_t kAdcsFaultCounters =
     cobId(fc::kTpdo1 + fc::kExtraPdoOffset, NodeId::Adcs);                            // 0x1D0
+// The residual magnetic dipole eq. 86 compensates (online estimate and its status), 1 Hz on TPDO7
+// (TPDO3 base + 0x40 + node ID; TPDO6 is the magnetorquer command 0x213).
+inline constexpr std::uint32_t kAdcsResidualDipole =
+    cobId(fc::kTpdo3 + fc::kExtraPdoOffset, NodeId::Adcs);                            // 0x3D0
 // SDO of the ADCS object dictionary (the only SDO server in this ICD).
 inline constexpr std::uint32_t kAdcsSdoRequest = cobId(fc::kSdoRx, NodeId::Adcs);     // 0x610
 inline constexpr std::uint32_t kAdcsSdoResponse = cobId(fc::kSdoTx, NodeId::Adcs);    // 0x590

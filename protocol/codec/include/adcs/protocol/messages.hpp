@@ -287,6 +287,22 @@ struct AdcsFaultCounters {  // COB 0x1D0 (TPDO5), DLC 8, 1 Hz
   friend bool operator==(const AdcsFaultCounters&, const AdcsFaultCounters&) = default;
 };
 
+// The residual magnetic dipole m_res that the ADCS's eq. 86 compensation subtracts (JNANAM "Residual
+// Magnetic Torque"), body frame: the online estimate (flight/core residual_dipole.hpp) when
+// estimateActive, else the configured m_hat (flight parameter actuator.residualDipole). Sent every
+// 10th SYNC (1 Hz) whether or not estimation is enabled; the flags say which it is.
+inline constexpr double kResidualDipoleSigmaMax_Am2 = 63 * 1e-4;  // the 6-bit sigma field's top code
+struct AdcsResidualDipole {  // COB 0x3D0 (TPDO7), DLC 8, 1 Hz
+  std::array<double, 3> dipole_B_Am2{};  // int16, 2e-5 A m^2/LSB (+-0.65534 A m^2; -32768 reserved)
+  bool estimationEnabled = false;        // byte 6 bit 0: flight parameter actuator.residualEstimation = 1
+  bool estimateActive = false;           // byte 6 bit 1: the estimator runs and eq. 86 uses its estimate
+  // byte 6 bits 2..7: the largest per-axis 1-sigma of the estimate, uint6 at 1e-4 A m^2/LSB, 0..0.0063;
+  // the top code 63 (kResidualDipoleSigmaMax_Am2) means ">= 0.0063 A m^2 or no estimate" (NaN encodes as 63).
+  double sigma_Am2 = kResidualDipoleSigmaMax_Am2;
+  std::uint8_t syncCounter = 1;
+  friend bool operator==(const AdcsResidualDipole&, const AdcsResidualDipole&) = default;
+};
+
 // ---------------------------------------------------------------- SDO (payload decoded by sdo.hpp)
 struct SdoRequest {  // COB 0x600 + server node, DLC 8 (client -> server)
   NodeId server = NodeId::Adcs;

@@ -49,6 +49,12 @@ struct TelemetryRow {
   std::array<double, 3> attitudeError_B_rad{};
   bool haveDuty = false;
   std::array<double, 3> duty{};
+  // 0x3D0 (1 Hz, the TIME cycles only): the residual dipole eq. 86 compensates and its status.
+  bool haveResidualDipole = false;
+  std::array<double, 3> residualDipole_B_Am2{};
+  double residualDipoleSigma_Am2 = 0.0;  // the largest per-axis 1-sigma; 0.0063 = ">= 0.0063 or none"
+  bool residualEstimationEnabled = false;
+  bool residualEstimateActive = false;
 };
 
 struct BusTelemetry {
