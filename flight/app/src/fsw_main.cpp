@@ -99,6 +99,13 @@ void writeStats(const std::string& path, const w::Executive& e, const adcs::prot
                        {"coefficient_rad_s_K", vec(th.coefficient_B_radpsPerK)},
                        {"coefficient_sigma_rad_s_K", vec(th.coefficientSigma_B_radpsPerK)},
                        {"bias_sigma_max_rad_s", th.biasSigmaMax_radps}};
+  // The residual dipole eq. 86 compensates at the end of the run (docs/flight.md "Residual dipole
+  // estimation"; on the bus: TPDO7 0x3D0): the online estimate when active, else m_hat; sigma 0 then.
+  j["residual_dipole"] = {{"enabled", o.residualEstimationEnabled},
+                          {"active", o.residualEstimateActive},
+                          {"dipole_B_Am2", vec(o.residualDipoleEstimate_B_Am2)},
+                          {"sigma_B_Am2", vec(o.residualDipoleSigma_B_Am2)},
+                          {"rejected", o.residualRejected}};
   j["bus_sent"] = bc.sent;
   j["bus_received"] = bc.received;
   j["bus_dropped"] = bc.dropped;

@@ -64,9 +64,9 @@ class BusInputs {
 
 
 // The ADCS frames answering SYNC `counter`, in send order: attitude, rate, gyro bias, attitude error,
-// [fault counters when slow], then the magnetorquer command LAST, so that in lock-step the plant has
-// every frame of the cycle once it sees the command (docs/running.md). The fault-counter frame is packed
-// from the OD table (protocol/fault_counter_frame.hpp).
+// [fault counters and residual dipole 0x3D0 when slow], then the magnetorquer command LAST, so that in
+// lock-step the plant has every frame of the cycle once it sees the command (docs/running.md). The
+// fault-counter frame is packed from the OD table (protocol/fault_counter_frame.hpp).
 void encodeCycleOutputs(const flight::CycleOutputs& out, std::uint8_t counter, bool coilsAllowed, bool slow,
                         const protocol::AdcsFaultCounts& counters, std::vector<protocol::CanFrame>& frames);
 
