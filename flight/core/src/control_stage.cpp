@@ -126,7 +126,8 @@ void ControlStage::pointLqr(const ControlInputs& in, const Quat& dq, const Actua
     // error from 20 to 116 deg before the first table came.
     out.lqrFallback = !lqr_.ready(t);
     const double b2 = s.magField_B_T.squaredNorm();
-    if (b2 > 0.0) mRaw = p.control.lqrFallbackDamping_Nms * omega_BT.cross(s.magField_B_T) / b2;
+    const double k_Nms = out.lqrFallback ? p.control.lqrFallbackDamping_Nms : p.control.lqrRateLimitDamping_Nms;
+    if (b2 > 0.0) mRaw = k_Nms * omega_BT.cross(s.magField_B_T) / b2;
   }
   // Both: eq. 86 compensation, then eq. 83 scaling (the plan's direction matters more than any one
   // axis; per-axis clipping turned it and lost the 20 deg capture in the prototype).

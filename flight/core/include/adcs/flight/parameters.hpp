@@ -194,6 +194,10 @@ struct ControlParameters {
   // Above this |omega_BT| the rate damping takes over from the LQR: saturated, the LQR spun the
   // spacecraft up to 0.06 rad/s capturing from 20 deg + 0.01 rad/s (docs/flight.md "Magnetic LQR").
   double lqrRateLimit_radps{0.015};
+  // Rate damping while |omega_BT| is above the limit (after the first table). Strong damping locks a
+  // spin onto the field line (the B-dot trap: the part along b is undamped and b drags it along), which
+  // held 0.02 rad/s for 7500 s in jnanam-commissioning campaigns; docs/flight.md "Magnetic LQR".
+  double lqrRateLimitDamping_Nms{1.0e-4};
   // The LQR's model with the gravity gradient and the orbit-rate (Euler) coupling of the rotating
   // target frame; off: the double integrator. Off for JNANAM (a near-cube: measured no better, docs/
   // flight.md "Magnetic LQR"), on for Pegasus (J = diag(2.7, 8.3, 8.3) e-3: its pitch is unstable).
