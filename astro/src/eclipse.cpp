@@ -44,11 +44,11 @@ const char* shadowStateName(ShadowState state) noexcept {
   return "unknown";
 }
 
-Result<Shadow> shadowConical(const Eigen::Vector3d& r_I, const Eigen::Vector3d& rSun_I) {
-  if (!r_I.allFinite()) return makeError(ErrorCode::NotFinite, "r_I", "position has NaN or infinite components");
-  if (!rSun_I.allFinite()) return makeError(ErrorCode::NotFinite, "rSun_I", "Sun vector has NaN or infinite components");
-  const double r = r_I.norm();
-  const double rs = rSun_I.norm();
+Result<Shadow> shadowConical(const Eigen::Vector3d& r_I_m, const Eigen::Vector3d& rSun_I_m) {
+  if (!r_I_m.allFinite()) return makeError(ErrorCode::NotFinite, "r_I", "position has NaN or infinite components");
+  if (!rSun_I_m.allFinite()) return makeError(ErrorCode::NotFinite, "rSun_I", "Sun vector has NaN or infinite components");
+  const double r = r_I_m.norm();
+  const double rs = rSun_I_m.norm();
   if (r == 0.0) return makeError(ErrorCode::ZeroVector, "r_I", "position of zero length");
   if (rs == 0.0) return makeError(ErrorCode::ZeroVector, "rSun_I", "Sun vector of zero length");
   const double re = kEarthRadiusShadow;
@@ -62,7 +62,7 @@ Result<Shadow> shadowConical(const Eigen::Vector3d& r_I, const Eigen::Vector3d& 
   const double alpha1 = kPi - std::acos(re / x1) - std::acos(re / r);
   const double x2 = re * rs / (kSunRadius - re);
   const double alpha2 = std::acos(re / x2) - std::acos(re / r);
-  const double alpha = kPi - angleBetween(rSun_I, r_I);
+  const double alpha = kPi - angleBetween(rSun_I_m, r_I_m);
 
   Shadow out;
   if (alpha < alpha2) {
@@ -72,10 +72,10 @@ Result<Shadow> shadowConical(const Eigen::Vector3d& r_I, const Eigen::Vector3d& 
   }
   if (alpha < alpha1) {
     out.state = ShadowState::Penumbra;
-    const Eigen::Vector3d toSun = rSun_I - r_I;
+    const Eigen::Vector3d toSun = rSun_I_m - r_I_m;
     const double a = std::asin(std::min(1.0, kSunRadius / toSun.norm()));  // Sun angular radius
     const double b = std::asin(re / r);                                     // Earth angular radius
-    const double c = angleBetween(toSun, -r_I);                             // centre separation
+    const double c = angleBetween(toSun, -r_I_m);                             // centre separation
     out.sunFraction = visibleFraction(a, b, c);
     return out;
   }
@@ -84,19 +84,19 @@ Result<Shadow> shadowConical(const Eigen::Vector3d& r_I, const Eigen::Vector3d& 
   return out;
 }
 
-Result<Shadow> shadowCylindrical(const Eigen::Vector3d& r_I, const Eigen::Vector3d& sunDirection_I) {
-  if (!r_I.allFinite()) return makeError(ErrorCode::NotFinite, "r_I", "position has NaN or infinite components");
+Result<Shadow> shadowCylindrical(const Eigen::Vector3d& r_I_m, const Eigen::Vector3d& sunDirection_I) {
+  if (!r_I_m.allFinite()) return makeError(ErrorCode::NotFinite, "r_I", "position has NaN or infinite components");
   if (!sunDirection_I.allFinite()) {
     return makeError(ErrorCode::NotFinite, "sunDirection_I", "Sun direction has NaN or infinite components");
   }
   const double sn = sunDirection_I.norm();
-  if (r_I.norm() == 0.0) return makeError(ErrorCode::ZeroVector, "r_I", "position of zero length");
+  if (r_I_m.norm() == 0.0) return makeError(ErrorCode::ZeroVector, "r_I", "position of zero length");
   if (sn == 0.0) return makeError(ErrorCode::ZeroVector, "sunDirection_I", "Sun direction of zero length");
-  if (r_I.norm() <= kEarthRadiusShadow) return makeError(ErrorCode::OutOfRange, "r_I", "position inside the Earth");
+  if (r_I_m.norm() <= kEarthRadiusShadow) return makeError(ErrorCode::OutOfRange, "r_I", "position inside the Earth");
   const Eigen::Vector3d s = sunDirection_I / sn;
-  const double along = r_I.dot(s);
+  const double along = r_I_m.dot(s);
   Shadow out;
-  if (along < 0.0 && (r_I - along * s).norm() < kEarthRadiusShadow) {
+  if (along < 0.0 && (r_I_m - along * s).norm() < kEarthRadiusShadow) {
     out.state = ShadowState::Umbra;
     out.sunFraction = 0.0;
   }

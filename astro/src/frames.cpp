@@ -33,75 +33,75 @@ Eigen::Matrix3d rotationZ(double a) noexcept {
 // JNANAM "ECI to ECEF": R = [cos th, sin th, 0; -sin th, cos th, 0; 0 0 1], th = GMST.
 Eigen::Matrix3d dcmEcefFromTeme(double gmst_rad) noexcept { return rotationZ(gmst_rad); }
 
-Eigen::Vector3d ecefFromTemePosition(const Eigen::Vector3d& r_I, double gmst_rad) noexcept {
-  return dcmEcefFromTeme(gmst_rad) * r_I;
+Eigen::Vector3d ecefFromTemePosition(const Eigen::Vector3d& r_I_m, double gmst_rad) noexcept {
+  return dcmEcefFromTeme(gmst_rad) * r_I_m;
 }
 
-Eigen::Vector3d ecefFromTemeVelocity(const Eigen::Vector3d& r_I, const Eigen::Vector3d& v_I,
+Eigen::Vector3d ecefFromTemeVelocity(const Eigen::Vector3d& r_I_m, const Eigen::Vector3d& v_I_mps,
                                      double gmst_rad) noexcept {
   const Eigen::Matrix3d dcm = dcmEcefFromTeme(gmst_rad);
-  const Eigen::Vector3d r_E = dcm * r_I;
+  const Eigen::Vector3d r_E_m = dcm * r_I_m;
   const Eigen::Vector3d omega_E(0.0, 0.0, kEarthRotationRate);
-  return dcm * v_I - omega_E.cross(r_E);
+  return dcm * v_I_mps - omega_E.cross(r_E_m);
 }
 
-Eigen::Vector3d temeFromEcefPosition(const Eigen::Vector3d& r_E, double gmst_rad) noexcept {
-  return dcmEcefFromTeme(gmst_rad).transpose() * r_E;
+Eigen::Vector3d temeFromEcefPosition(const Eigen::Vector3d& r_E_m, double gmst_rad) noexcept {
+  return dcmEcefFromTeme(gmst_rad).transpose() * r_E_m;
 }
 
-Eigen::Vector3d temeFromEcefVelocity(const Eigen::Vector3d& r_E, const Eigen::Vector3d& v_E,
+Eigen::Vector3d temeFromEcefVelocity(const Eigen::Vector3d& r_E_m, const Eigen::Vector3d& v_E_mps,
                                      double gmst_rad) noexcept {
   const Eigen::Vector3d omega_E(0.0, 0.0, kEarthRotationRate);
-  return dcmEcefFromTeme(gmst_rad).transpose() * (v_E + omega_E.cross(r_E));
+  return dcmEcefFromTeme(gmst_rad).transpose() * (v_E_mps + omega_E.cross(r_E_m));
 }
 
-Result<Geodetic> geodeticFromEcef(const Eigen::Vector3d& r_E) {
-  if (!finite3(r_E)) return makeError(ErrorCode::NotFinite, "r_E", "position has NaN or infinite components");
-  if (r_E.norm() < 1.0) return makeError(ErrorCode::ZeroVector, "r_E", "position within 1 m of the Earth's centre");
+Result<Geodetic> geodeticFromEcef(const Eigen::Vector3d& r_E_m) {
+  if (!finite3(r_E_m)) return makeError(ErrorCode::NotFinite, "r_E", "position has NaN or infinite components");
+  if (r_E_m.norm() < 1.0) return makeError(ErrorCode::ZeroVector, "r_E", "position within 1 m of the Earth's centre");
   const double a = kWgs84EquatorialRadius;
-  const double p = std::hypot(r_E.x(), r_E.y());
+  const double p = std::hypot(r_E_m.x(), r_E_m.y());
   Geodetic g;
-  g.longitude = std::atan2(r_E.y(), r_E.x());
+  g.longitude_rad = std::atan2(r_E_m.y(), r_E_m.x());
   // Fixed-point iteration on latitude; the error shrinks by ~e^2 per pass (< 1e-15 rad after 6).
-  double lat = std::atan2(r_E.z(), p * (1.0 - kE2));
+  double lat = std::atan2(r_E_m.z(), p * (1.0 - kE2));
   for (int i = 0; i < 6; ++i) {
     const double s = std::sin(lat);
     const double n = a / std::sqrt(1.0 - kE2 * s * s);
-    lat = std::atan2(r_E.z() + kE2 * n * s, p);
+    lat = std::atan2(r_E_m.z() + kE2 * n * s, p);
   }
   const double s = std::sin(lat);
   const double c = std::cos(lat);
-  g.latitude = lat;
+  g.latitude_rad = lat;
   // Height valid at any latitude (no division by cos lat).
-  g.height = p * c + r_E.z() * s - a * std::sqrt(1.0 - kE2 * s * s);
+  g.height_m = p * c + r_E_m.z() * s - a * std::sqrt(1.0 - kE2 * s * s);
   return g;
 }
 
 Result<Eigen::Vector3d> ecefFromGeodetic(const Geodetic& g) {
-  if (!std::isfinite(g.latitude) || !std::isfinite(g.longitude) || !std::isfinite(g.height)) {
+  if (!std::isfinite(g.latitude_rad) || !std::isfinite(g.longitude_rad) || !std::isfinite(g.height_m)) {
     return makeError(ErrorCode::NotFinite, "geodetic", "latitude, longitude or height is NaN or infinite");
   }
-  if (std::fabs(g.latitude) > kPi / 2.0 + 1e-12) {
+  if (std::fabs(g.latitude_rad) > kPi / 2.0 + 1e-12) {
     return makeError(ErrorCode::OutOfRange, "latitude", "geodetic latitude outside [-pi/2, pi/2]");
   }
-  const double s = std::sin(g.latitude);
-  const double c = std::cos(g.latitude);
+  const double s = std::sin(g.latitude_rad);
+  const double c = std::cos(g.latitude_rad);
   const double n = kWgs84EquatorialRadius / std::sqrt(1.0 - kE2 * s * s);
-  return Eigen::Vector3d((n + g.height) * c * std::cos(g.longitude), (n + g.height) * c * std::sin(g.longitude),
-                         (n * (1.0 - kE2) + g.height) * s);
+  return Eigen::Vector3d((n + g.height_m) * c * std::cos(g.longitude_rad), (n + g.height_m) * c * std::sin(g.longitude_rad),
+                         (n * (1.0 - kE2) + g.height_m) * s);
 }
 
-Result<Geocentric> geocentricFromEcef(const Eigen::Vector3d& r_E) {
-  if (!finite3(r_E)) return makeError(ErrorCode::NotFinite, "r_E", "position has NaN or infinite components");
-  const double r = r_E.norm();
+Result<Geocentric> geocentricFromEcef(const Eigen::Vector3d& r_E_m) {
+  if (!finite3(r_E_m)) return makeError(ErrorCode::NotFinite, "r_E", "position has NaN or infinite components");
+  const double r = r_E_m.norm();
   if (r < 1.0) return makeError(ErrorCode::ZeroVector, "r_E", "position within 1 m of the Earth's centre");
-  return Geocentric{r, std::atan2(r_E.z(), std::hypot(r_E.x(), r_E.y())), std::atan2(r_E.y(), r_E.x())};
+  return Geocentric{r, std::atan2(r_E_m.z(), std::hypot(r_E_m.x(), r_E_m.y())), std::atan2(r_E_m.y(), r_E_m.x())};
 }
 
 Eigen::Vector3d ecefFromGeocentric(const Geocentric& g) noexcept {
-  const double c = std::cos(g.latitude);
-  return Eigen::Vector3d(g.radius * c * std::cos(g.longitude), g.radius * c * std::sin(g.longitude),
-                         g.radius * std::sin(g.latitude));
+  const double c = std::cos(g.latitude_rad);
+  return Eigen::Vector3d(g.radius_m * c * std::cos(g.longitude_rad), g.radius_m * c * std::sin(g.longitude_rad),
+                         g.radius_m * std::sin(g.latitude_rad));
 }
 
 // Rows: north, east, down unit vectors in ECEF. The JNANAM "NED to ECEF" matrix R_NE has these as

@@ -280,32 +280,32 @@ Result<Eigen::Vector3d> IgrfCoefficients::fieldGeocentricNed(double radius_m, do
   return Eigen::Vector3d(-bt, bp, -br) * 1e-9;
 }
 
-Result<Eigen::Vector3d> IgrfCoefficients::fieldEcef(const Eigen::Vector3d& r_E) const {
-  if (!r_E.allFinite()) return makeError(ErrorCode::NotFinite, "r_E", "position has NaN or infinite components");
-  const double r = r_E.norm();
+Result<Eigen::Vector3d> IgrfCoefficients::fieldEcef(const Eigen::Vector3d& r_E_m) const {
+  if (!r_E_m.allFinite()) return makeError(ErrorCode::NotFinite, "r_E", "position has NaN or infinite components");
+  const double r = r_E_m.norm();
   if (r < 1.0) return makeError(ErrorCode::ZeroVector, "r_E", "position within 1 m of the Earth's centre");
-  const double lat = std::atan2(r_E.z(), std::hypot(r_E.x(), r_E.y()));
-  const double lon = std::atan2(r_E.y(), r_E.x());
+  const double lat = std::atan2(r_E_m.z(), std::hypot(r_E_m.x(), r_E_m.y()));
+  const double lon = std::atan2(r_E_m.y(), r_E_m.x());
   auto ned = fieldGeocentricNed(r, kPi / 2.0 - lat, lon);
   if (!ned) return ned;
   return Eigen::Vector3d(dcmEcefFromNed(lat, lon) * *ned);
 }
 
-Result<Eigen::Vector3d> IgrfCoefficients::fieldTeme(const Eigen::Vector3d& r_I, double gmst_rad) const {
+Result<Eigen::Vector3d> IgrfCoefficients::fieldTeme(const Eigen::Vector3d& r_I_m, double gmst_rad) const {
   if (!std::isfinite(gmst_rad)) return makeError(ErrorCode::NotFinite, "gmst_rad", "GMST is NaN or infinite");
-  if (!r_I.allFinite()) return makeError(ErrorCode::NotFinite, "r_I", "position has NaN or infinite components");
+  if (!r_I_m.allFinite()) return makeError(ErrorCode::NotFinite, "r_I", "position has NaN or infinite components");
   const Eigen::Matrix3d dcm_EI = dcmEcefFromTeme(gmst_rad);
-  auto b_E = fieldEcef(dcm_EI * r_I);
+  auto b_E = fieldEcef(dcm_EI * r_I_m);
   if (!b_E) return b_E;
   return Eigen::Vector3d(dcm_EI.transpose() * *b_E);
 }
 
 Result<Eigen::Vector3d> IgrfCoefficients::fieldGeodeticNed(const Geodetic& point) const {
-  auto r_E = ecefFromGeodetic(point);
-  if (!r_E) return tl::unexpected(r_E.error());
-  auto b_E = fieldEcef(*r_E);
+  auto r_E_m = ecefFromGeodetic(point);
+  if (!r_E_m) return tl::unexpected(r_E_m.error());
+  auto b_E = fieldEcef(*r_E_m);
   if (!b_E) return b_E;
-  return Eigen::Vector3d(dcmNedFromEcef(point.latitude, point.longitude) * *b_E);
+  return Eigen::Vector3d(dcmNedFromEcef(point.latitude_rad, point.longitude_rad) * *b_E);
 }
 
 }  // namespace adcs::astro

@@ -6,18 +6,18 @@
 
 namespace adcs::astro {
 
-Result<OrbitFrame> orbitFrame(const Eigen::Vector3d& r_I, const Eigen::Vector3d& v_I, OrbitConvention convention) {
-  if (!r_I.allFinite()) return makeError(ErrorCode::NotFinite, "r_I", "position has NaN or infinite components");
-  if (!v_I.allFinite()) return makeError(ErrorCode::NotFinite, "v_I", "velocity has NaN or infinite components");
-  const double r = r_I.norm();
+Result<OrbitFrame> orbitFrame(const Eigen::Vector3d& r_I_m, const Eigen::Vector3d& v_I_mps, OrbitConvention convention) {
+  if (!r_I_m.allFinite()) return makeError(ErrorCode::NotFinite, "r_I", "position has NaN or infinite components");
+  if (!v_I_mps.allFinite()) return makeError(ErrorCode::NotFinite, "v_I", "velocity has NaN or infinite components");
+  const double r = r_I_m.norm();
   if (r < 1.0) return makeError(ErrorCode::ZeroVector, "r_I", "position of zero length");
-  if (v_I.norm() < 1e-6) return makeError(ErrorCode::ZeroVector, "v_I", "velocity of zero length");
-  const Eigen::Vector3d h = r_I.cross(v_I);
+  if (v_I_mps.norm() < 1e-6) return makeError(ErrorCode::ZeroVector, "v_I", "velocity of zero length");
+  const Eigen::Vector3d h = r_I_m.cross(v_I_mps);
   const double hn = h.norm();
-  if (hn < 1e-9 * r * v_I.norm()) {
+  if (hn < 1e-9 * r * v_I_mps.norm()) {
     return makeError(ErrorCode::OutOfRange, "v_I", "velocity parallel to position: no orbit plane");
   }
-  const Eigen::Vector3d rHat = r_I / r;
+  const Eigen::Vector3d rHat = r_I_m / r;
   const Eigen::Vector3d hHat = h / hn;
   const Eigen::Vector3d tHat = hHat.cross(rHat);  // in-plane, perpendicular to r, along the motion
   const double rate = hn / (r * r);               // two-body orbit angular rate [rad/s]
@@ -28,13 +28,13 @@ Result<OrbitFrame> orbitFrame(const Eigen::Vector3d& r_I, const Eigen::Vector3d&
     f.dcm_OI.row(0) = -rHat.transpose();
     f.dcm_OI.row(1) = hHat.transpose();
     f.dcm_OI.row(2) = tHat.transpose();
-    f.omega_OI_O = Eigen::Vector3d(0.0, rate, 0.0);
+    f.omega_OI_O_radps = Eigen::Vector3d(0.0, rate, 0.0);
   } else {
     // Pegasus (2.17b): x along flight, y = -orbit normal, z nadir.
     f.dcm_OI.row(0) = tHat.transpose();
     f.dcm_OI.row(1) = -hHat.transpose();
     f.dcm_OI.row(2) = -rHat.transpose();
-    f.omega_OI_O = Eigen::Vector3d(0.0, -rate, 0.0);
+    f.omega_OI_O_radps = Eigen::Vector3d(0.0, -rate, 0.0);
   }
   f.q_OI = Eigen::Quaterniond(f.dcm_OI);
   f.q_OI.normalize();

@@ -949,14 +949,14 @@ Result<TemeStateKm> Sgp4::propagateKm(double tsince_min) const {
   }
   TemeStateKm out;
   out.r_km = Eigen::Vector3d(r[0], r[1], r[2]);
-  out.v_km_s = Eigen::Vector3d(v[0], v[1], v[2]);
+  out.v_kmps = Eigen::Vector3d(v[0], v[1], v[2]);
   return out;
 }
 
 Result<TemeState> Sgp4::propagate(double tsince_min) const {
   auto km = propagateKm(tsince_min);
   if (!km) return tl::unexpected(km.error());
-  return TemeState{km->r_km * 1000.0, km->v_km_s * 1000.0};
+  return TemeState{km->r_km * 1000.0, km->v_kmps * 1000.0};
 }
 
 Result<TemeState> Sgp4::propagateTo(const JulianDate& jdUtc) const {

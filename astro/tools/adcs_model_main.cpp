@@ -22,11 +22,11 @@ int main(int argc, char** argv) {
   IgrfArgs igrf;
   auto* cIgrf = app.add_subcommand("igrf", "IGRF-14 field in nT (geocentric NED, or geodetic NED with --geodetic)");
   cIgrf->add_option("--year", igrf.year, "decimal year")->required();
-  cIgrf->add_option("--lat-deg", igrf.latDeg, "latitude [deg] (geocentric, or geodetic with --geodetic)")->required();
-  cIgrf->add_option("--lon-deg", igrf.lonDeg, "east longitude [deg]")->required();
-  auto* radius = cIgrf->add_option("--radius-km", igrf.radiusKm, "geocentric radius [km]");
+  cIgrf->add_option("--lat-deg", igrf.lat_deg, "latitude [deg] (geocentric, or geodetic with --geodetic)")->required();
+  cIgrf->add_option("--lon-deg", igrf.lon_deg, "east longitude [deg]")->required();
+  auto* radius = cIgrf->add_option("--radius-km", igrf.radius_km, "geocentric radius [km]");
   auto* geod = cIgrf->add_flag("--geodetic", igrf.geodetic, "geodetic input/output (WGS-84)");
-  cIgrf->add_option("--alt-km", igrf.altKm, "height above the WGS-84 ellipsoid [km] (with --geodetic)")->needs(geod);
+  cIgrf->add_option("--alt-km", igrf.alt_km, "height above the WGS-84 ellipsoid [km] (with --geodetic)")->needs(geod);
   radius->excludes(geod);
   cIgrf->add_option("--degree", igrf.degree, "truncation degree 1..13");
   cIgrf->add_flag("--extrapolate", igrf.extrapolate, "allow dates outside 1900..2030");
@@ -38,7 +38,7 @@ int main(int argc, char** argv) {
   EclipseArgs ecl;
   auto* cEcl = app.add_subcommand("eclipse", "Earth shadow at a position (same frame as the Sun vector)");
   cEcl->add_option("--utc", ecl.utc, "UTC instant, YYYY-MM-DDTHH:MM:SSZ")->required();
-  cEcl->add_option("--r-km", ecl.rKm, "position x,y,z [km]")->delimiter(',')->required();
+  cEcl->add_option("--r-km", ecl.r_km, "position x,y,z [km]")->delimiter(',')->required();
 
   OrbitFrameArgs of;
   auto* cOf = app.add_subcommand("orbit-frame", "orbit frame attitude q_OI and rate from a TLE");

@@ -82,7 +82,7 @@ std::string sgp4Row(const Sgp4& sat, double t, const std::string& satnum, bool& 
     return row + "\"error\":" + std::to_string(st.error().sgp4Code) + ",\"message\":" + jsonString(st.error().message) + "}";
   }
   ok = true;
-  return row + "\"r_teme_km\":" + vec3(st->r_km, 8) + ",\"v_teme_km_s\":" + vec3(st->v_km_s, 9) + ",\"error\":0}";
+  return row + "\"r_teme_km\":" + vec3(st->r_km, 8) + ",\"v_teme_km_s\":" + vec3(st->v_kmps, 9) + ",\"error\":0}";
 }
 
 std::string initErrorRow(const Error& e, const std::string& satnum) {
@@ -151,15 +151,15 @@ int runIgrf(const IgrfArgs& a, std::ostream& out, std::ostream& err) {
   const YearPolicy policy = a.extrapolate ? YearPolicy::Extrapolate : YearPolicy::Strict;
   auto coeffs = IgrfModel::builtin().coefficientsAt(a.year, a.degree, policy);
   if (!coeffs) return fail(err, coeffs.error());
-  if (!std::isfinite(a.latDeg) || !std::isfinite(a.lonDeg)) {
+  if (!std::isfinite(a.lat_deg) || !std::isfinite(a.lon_deg)) {
     return fail(err, Error{ErrorCode::NotFinite, "lat-deg/lon-deg", "latitude or longitude is NaN", 0});
   }
-  if (std::fabs(a.latDeg) > 90.0) return fail(err, Error{ErrorCode::OutOfRange, "lat-deg", "latitude outside [-90, 90]", 0});
+  if (std::fabs(a.lat_deg) > 90.0) return fail(err, Error{ErrorCode::OutOfRange, "lat-deg", "latitude outside [-90, 90]", 0});
   Result<Eigen::Vector3d> b;
   if (a.geodetic) {
-    b = coeffs->fieldGeodeticNed(Geodetic{a.latDeg * kDegToRad, a.lonDeg * kDegToRad, a.altKm * 1e3});
+    b = coeffs->fieldGeodeticNed(Geodetic{a.lat_deg * kDegToRad, a.lon_deg * kDegToRad, a.alt_km * 1e3});
   } else {
-    b = coeffs->fieldGeocentricNed(a.radiusKm * 1e3, (90.0 - a.latDeg) * kDegToRad, a.lonDeg * kDegToRad);
+    b = coeffs->fieldGeocentricNed(a.radius_km * 1e3, (90.0 - a.lat_deg) * kDegToRad, a.lon_deg * kDegToRad);
   }
   if (!b) return fail(err, b.error());
   const Eigen::Vector3d nT = *b * 1e9;
@@ -193,13 +193,13 @@ int runSun(const SunArgs& a, std::ostream& out, std::ostream& err) {
 int runEclipse(const EclipseArgs& a, std::ostream& out, std::ostream& err) {
   auto jd = utcDate(a.utc);
   if (!jd) return fail(err, jd.error());
-  if (a.rKm.size() != 3) return fail(err, Error{ErrorCode::ParseError, "r-km", "expected three components x,y,z", 0});
+  if (a.r_km.size() != 3) return fail(err, Error{ErrorCode::ParseError, "r-km", "expected three components x,y,z", 0});
   auto sun = sunPositionMod(ut1FromUtc(*jd));
   if (!sun) return fail(err, sun.error());
-  const Eigen::Vector3d r_I = Eigen::Vector3d(a.rKm[0], a.rKm[1], a.rKm[2]) * 1e3;
-  auto con = shadowConical(r_I, sun->position_MOD());
+  const Eigen::Vector3d r_I_m = Eigen::Vector3d(a.r_km[0], a.r_km[1], a.r_km[2]) * 1e3;
+  auto con = shadowConical(r_I_m, sun->position_MOD());
   if (!con) return fail(err, con.error());
-  auto cyl = shadowCylindrical(r_I, sun->unit_MOD);
+  auto cyl = shadowCylindrical(r_I_m, sun->unit_MOD);
   if (!cyl) return fail(err, cyl.error());
   out << "{\"state\":\"" << shadowStateName(con->state) << "\",\"sun_fraction\":" << num(con->sunFraction, 9)
       << ",\"cylindrical_state\":\"" << shadowStateName(cyl->state) << "\"}\n";
@@ -219,11 +219,11 @@ int runOrbitFrame(const OrbitFrameArgs& a, std::ostream& out, std::ostream& err)
   if (!sat) return fail(err, sat.error());
   auto st = sat->propagate(a.minutes);
   if (!st) return fail(err, st.error());
-  auto f = orbitFrame(st->r_I, st->v_I, conv);
+  auto f = orbitFrame(st->r_I_m, st->v_I_mps, conv);
   if (!f) return fail(err, f.error());
   const Eigen::Quaterniond& q = f->q_OI;
   out << "{\"q_OI\":[" << num(q.w(), 12) << "," << num(q.x(), 12) << "," << num(q.y(), 12) << ","
-      << num(q.z(), 12) << "],\"omega_OI_O_rad_s\":" << "[" << sci(f->omega_OI_O.x()) << "," << sci(f->omega_OI_O.y()) << "," << sci(f->omega_OI_O.z()) << "]" << ",\"convention\":\""
+      << num(q.z(), 12) << "],\"omega_OI_O_rad_s\":" << "[" << sci(f->omega_OI_O_radps.x()) << "," << sci(f->omega_OI_O_radps.y()) << "," << sci(f->omega_OI_O_radps.z()) << "]" << ",\"convention\":\""
       << a.convention << "\",\"frame_I\":\"TEME\"}\n";
   return 0;
 }

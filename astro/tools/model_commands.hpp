@@ -16,11 +16,11 @@ struct Sgp4Args {
 };
 struct IgrfArgs {
   double year{0.0};
-  double latDeg{0.0};
-  double lonDeg{0.0};
-  double radiusKm{0.0};
+  double lat_deg{0.0};
+  double lon_deg{0.0};
+  double radius_km{0.0};
   bool geodetic{false};
-  double altKm{0.0};
+  double alt_km{0.0};
   int degree{13};
   bool extrapolate{false};
 };
@@ -29,7 +29,7 @@ struct SunArgs {
 };
 struct EclipseArgs {
   std::string utc;
-  std::vector<double> rKm;
+  std::vector<double> r_km;
 };
 struct OrbitFrameArgs {
   std::string line1;

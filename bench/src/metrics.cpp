@@ -105,7 +105,7 @@ struct SideAccumulators {
 
 // Performance error of a truth sample against the profile.
 Vec3 performanceError(const MetricsInput& in, const TruthSample& s) {
-  const Quat qRef = referenceAttitude(in.frame, s.r_I_km, s.v_I_km_s);
+  const Quat qRef = referenceAttitude(in.frame, s.r_I_km, s.v_I_kmps);
   return rotationVector(quatMultiply(s.q_BI, quatConjugate(qRef)));
 }
 
@@ -182,7 +182,7 @@ Metrics computeMetrics(const MetricsInput& in) {
   if (!in.truth.empty()) {
     std::optional<std::size_t> lastViolation;
     for (std::size_t i = in.truth.size(); i-- > 0;) {
-      const auto& w = in.truth[i].omega_BI_B;
+      const auto& w = in.truth[i].omega_BI_B_radps;
       if (std::abs(w[0]) >= in.detumbleThreshold_radps || std::abs(w[1]) >= in.detumbleThreshold_radps ||
           std::abs(w[2]) >= in.detumbleThreshold_radps) {
         lastViolation = i;
@@ -230,7 +230,7 @@ Metrics computeMetrics(const MetricsInput& in) {
   // Whole-run window (issue 14 item 5): the first Nominal entry + one orbit to the last truth sample.
   m.orbitPeriod_s = in.orbitPeriod_s > 0.0 ? in.orbitPeriod_s
                     : in.truth.empty()     ? 0.0
-                                           : orbitPeriod_s(in.truth.front().r_I_km, in.truth.front().v_I_km_s);
+                                           : orbitPeriod_s(in.truth.front().r_I_km, in.truth.front().v_I_kmps);
   if (m.nominalEntry_s && m.orbitPeriod_s > 0.0 && !in.truth.empty() && *m.nominalEntry_s + m.orbitPeriod_s < in.truth.back().t_s) {
     PointingWindow& w = m.afterNominalOrbit;
     w.defined = true;

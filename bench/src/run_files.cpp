@@ -53,9 +53,9 @@ tl::expected<std::vector<TruthSample>, std::string> readTruthCsv(const std::stri
     TruthSample s;
     s.t_s = v[0];
     s.q_BI = {v[1], v[2], v[3], v[4]};
-    s.omega_BI_B = {v[5], v[6], v[7]};
+    s.omega_BI_B_radps = {v[5], v[6], v[7]};
     s.r_I_km = {v[8], v[9], v[10]};
-    s.v_I_km_s = {v[11], v[12], v[13]};
+    s.v_I_kmps = {v[11], v[12], v[13]};
     s.sunFraction = v[14];
     rows.push_back(s);
   }

@@ -94,8 +94,8 @@ std::uint8_t EmulatedNodes::openCycle(std::uint64_t k, std::int64_t t_ns, const 
   if (on(p::NodeId::Gnss) && wholeSecond) {
     p::GnssFix fix;
     for (int i = 0; i < 3; ++i) {
-      fix.r_E[static_cast<std::size_t>(i)] = s.gnss.r_E[i];
-      fix.v_E[static_cast<std::size_t>(i)] = s.gnss.v_E[i];
+      fix.r_E_m[static_cast<std::size_t>(i)] = s.gnss.r_E_m[i];
+      fix.v_E_mps[static_cast<std::size_t>(i)] = s.gnss.v_E_mps[i];
     }
     fix.fixValid = s.gnss.valid;
     fix.fixSequence = gnssSequence_;

@@ -15,7 +15,7 @@ PlantSession::PlantSession(plant::Plant plant, const ScenarioTables& tables, Tru
       lockstep_(lockstep),
       period_ns_(plant_.config().integration.controlPeriod_ns),
       computeLatency_ns_(static_cast<std::int64_t>(std::llround(tables.bus.computeLatency_s * 1e9))),
-      truthEvery_(static_cast<std::uint64_t>(std::llround(1e9 / (tables.run.truthRate_hz * static_cast<double>(period_ns_))))),
+      truthEvery_(static_cast<std::uint64_t>(std::llround(1e9 / (tables.run.truthRate_Hz * static_cast<double>(period_ns_))))),
       totalCycles_(static_cast<std::uint64_t>(std::llround(tables.run.duration_s * 1e9 / static_cast<double>(period_ns_)))),
       heartbeatTimeout_ns_(static_cast<std::int64_t>(std::llround(tables.bus.heartbeatTimeout_s * 1e9))),
       nodes_(unixNsFromEpoch(plant_.config().epoch), period_ns_),
@@ -34,15 +34,15 @@ void PlantSession::writeTruth() {
   r.q_BI = {t.q_BI[0], t.q_BI[1], t.q_BI[2], t.q_BI[3]};
   for (int i = 0; i < 3; ++i) {
     const auto u = static_cast<std::size_t>(i);
-    r.omega_BI_B[u] = t.omega_BI_B[i];
-    r.r_I_km[u] = t.r_I[i] * 1e-3;
-    r.v_I_km_s[u] = t.v_I[i] * 1e-3;
-    r.dipole_B[u] = t.dipole_B[i];
-    r.torqueGravityGradient_B[u] = t.torques.gravityGradient_B[i];
-    r.torqueAero_B[u] = t.torques.aerodynamic_B[i];
-    r.torqueSrp_B[u] = t.torques.solarPressure_B[i];
-    r.torqueResidual_B[u] = t.torques.residualDipole_B[i];
-    r.torqueMagnetorquer_B[u] = t.torques.magnetorquer_B[i];
+    r.omega_BI_B_radps[u] = t.omega_BI_B_radps[i];
+    r.r_I_km[u] = t.r_I_m[i] * 1e-3;
+    r.v_I_kmps[u] = t.v_I_mps[i] * 1e-3;
+    r.dipole_B_Am2[u] = t.dipole_B_Am2[i];
+    r.torqueGravityGradient_B_Nm[u] = t.torques.gravityGradient_B_Nm[i];
+    r.torqueAero_B_Nm[u] = t.torques.aerodynamic_B_Nm[i];
+    r.torqueSrp_B_Nm[u] = t.torques.solarPressure_B_Nm[i];
+    r.torqueResidual_B_Nm[u] = t.torques.residualDipole_B_Nm[i];
+    r.torqueMagnetorquer_B_Nm[u] = t.torques.magnetorquer_B_Nm[i];
   }
   r.sunFraction = t.sunFraction;
   r.coilPower_W = t.totalCoilPower_W;

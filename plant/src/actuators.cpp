@@ -19,11 +19,11 @@ CoilOutput coilOutput(const CoilConfig& coil, double duty, double pwmPeriod_s) {
   const double d = std::clamp(duty, -1.0, 1.0);
   const double a = std::abs(d);
   if (a == 0.0) return out;
-  const double iOn = coil.supplyVoltage_V / coil.resistance_ohm;  // eq. 89, steady on-current
+  const double iOn = coil.supplyVoltage_V / coil.resistance_Ohm;  // eq. 89, steady on-current
   double avgFraction = a;
   double peakFraction = 1.0;
   if (coil.inductance_H > 0.0) {
-    const double tau = coil.inductance_H / coil.resistance_ohm;
+    const double tau = coil.inductance_H / coil.resistance_Ohm;
     const double x = a * pwmPeriod_s / tau;
     avgFraction = a - (tau / pwmPeriod_s) * (-std::expm1(-x));
     peakFraction = -std::expm1(-x);

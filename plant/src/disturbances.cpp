@@ -6,7 +6,7 @@
 namespace adcs::plant {
 
 BoxSurfaces boxSurfaces(const Geometry& g) {
-  const Eigen::Vector3d c = g.geometricCentreFromCom_B();
+  const Eigen::Vector3d c = g.geometricCentreFromCom_B_m();
   const Eigen::Vector3d& s = g.size_m;
   BoxSurfaces faces;
   for (int axis = 0; axis < 3; ++axis) {
@@ -16,7 +16,7 @@ BoxSurfaces boxSurfaces(const Geometry& g) {
       Surface& f = faces[static_cast<std::size_t>(2 * axis + k)];
       f.normal_B = Eigen::Vector3d::Zero();
       f.normal_B[axis] = sign;
-      f.centreFromCom_B = c + 0.5 * s[axis] * f.normal_B;
+      f.centreFromCom_B_m = c + 0.5 * s[axis] * f.normal_B;
       f.area_m2 = s[u] * s[v];
     }
   }
@@ -24,9 +24,9 @@ BoxSurfaces boxSurfaces(const Geometry& g) {
 }
 
 Eigen::Vector3d gravityGradientTorque(double mu, const Eigen::Vector3d& nadir_B, double radius_m,
-                                      const Eigen::Matrix3d& inertia_B) {
+                                      const Eigen::Matrix3d& inertia_B_kgm2) {
   const double omega0Sq = mu / (radius_m * radius_m * radius_m);  // eq. 57 squared
-  return 3.0 * omega0Sq * nadir_B.cross(inertia_B * nadir_B);
+  return 3.0 * omega0Sq * nadir_B.cross(inertia_B_kgm2 * nadir_B);
 }
 
 Eigen::Vector3d aerodynamicTorque(const BoxSurfaces& faces, double density, double cd, const Eigen::Vector3d& v_B) {
@@ -38,7 +38,7 @@ Eigen::Vector3d aerodynamicTorque(const BoxSurfaces& faces, double density, doub
     const double cosTheta = f.normal_B.dot(vHat);  // face looks into the flow
     if (cosTheta <= 0.0) continue;
     const Eigen::Vector3d force = -0.5 * density * cd * speed * v_B * f.area_m2 * cosTheta;  // eq. 2.24
-    tau += f.centreFromCom_B.cross(force);                                                   // eq. 2.25
+    tau += f.centreFromCom_B_m.cross(force);                                                   // eq. 2.25
   }
   return tau;
 }
@@ -50,14 +50,14 @@ Eigen::Vector3d solarPressureTorque(const BoxSurfaces& faces, double pressure, d
   for (const Surface& f : faces) {
     const double cosI = f.normal_B.dot(sunDir_B);
     if (cosI <= 0.0) continue;
-    tau += pressure * f.area_m2 * (1.0 + q) * cosI * sunDir_B.cross(f.centreFromCom_B);  // eq. 60
+    tau += pressure * f.area_m2 * (1.0 + q) * cosI * sunDir_B.cross(f.centreFromCom_B_m);  // eq. 60
   }
   return sunFraction * tau;
 }
 
 ResidualDipole::ResidualDipole(const DisturbanceParams& p, std::uint64_t seed)
-    : mConst_(p.residualDipoleConst_B),
-      bound_(p.residualDipoleConst_B.cwiseAbs() / 9.0 * p.residualDipoleVarFraction),
+    : mConst_(p.residualDipoleConst_B_Am2),
+      bound_(p.residualDipoleConst_B_Am2.cwiseAbs() / 9.0 * p.residualDipoleVarFraction),
       tau_s_(p.residualDipoleVarTimeConstant_s),
       rng_(seed, RngStream::ResidualDipole) {
   for (int i = 0; i < 3; ++i) mVar_[i] = std::clamp(bound_[i] / 3.0 * rng_.normal(), -bound_[i], bound_[i]);

@@ -20,10 +20,10 @@ double atmosphereDensity(const EnvironmentConstants& env, double altitude_m) {
          std::exp(-(altitude_m - env.atmosphereReferenceAltitude_m) / env.atmosphereScaleHeight_m);
 }
 
-double albedoFraction(const EnvironmentConstants& env, const Eigen::Vector3d& r_I,
+double albedoFraction(const EnvironmentConstants& env, const Eigen::Vector3d& r_I_m,
                       const Eigen::Vector3d& sunDirFromEarth_I) {
-  const double r = r_I.norm();
-  const double cosZenith = r_I.dot(sunDirFromEarth_I) / (r * sunDirFromEarth_I.norm());
+  const double r = r_I_m.norm();
+  const double cosZenith = r_I_m.dot(sunDirFromEarth_I) / (r * sunDirFromEarth_I.norm());
   if (!(cosZenith > 0.0)) return 0.0;
   const double ratio = env.earthRadius_m / r;
   return env.albedoReflectivity * cosZenith * ratio * ratio;
@@ -49,9 +49,9 @@ CircularOrbitState circularOrbitAt(const CircularOrbit& orbit, double mu, double
   const Eigen::Vector3d p(cO, sO, 0.0);
   const Eigen::Vector3d q(-sO * ci, cO * ci, si);
   CircularOrbitState s;
-  s.r_I = rO * (cn * p + sn * q);
+  s.r_I_m = rO * (cn * p + sn * q);
   const Eigen::Vector3d vPlane = rO * nuDot * (-sn * p + cn * q);
-  s.v_I = vPlane + Eigen::Vector3d(0.0, 0.0, raanDot).cross(s.r_I);  // node precession term
+  s.v_I_mps = vPlane + Eigen::Vector3d(0.0, 0.0, raanDot).cross(s.r_I_m);  // node precession term
   return s;
 }
 
@@ -87,33 +87,33 @@ class AstroEphemeris final : public Ephemeris {
         s.ok = false;
         return s;
       }
-      s.r_I = st->r_I;
-      s.v_I = st->v_I;
+      s.r_I_m = st->r_I_m;
+      s.v_I_mps = st->v_I_mps;
     } else {
       const auto& env = config_.spacecraft.environment;
       const auto st = circularOrbitAt(config_.orbit.circular, env.mu(), env.earthRadius_m, t_s);
-      s.r_I = st.r_I;
-      s.v_I = st.v_I;
+      s.r_I_m = st.r_I_m;
+      s.v_I_mps = st.v_I_mps;
     }
     const double gmst = astro::gmstRad(astro::ut1FromUtc(jd).total());
     s.dcm_EI = astro::dcmEcefFromTeme(gmst);
     // IGRF coefficients are linear in time inside an epoch interval; the coefficient set of the scenario
     // epoch is used for the whole run (secular variation < 0.5 nT/day, docs/plant.md).
-    const auto bE = igrf_.fieldEcef(s.dcm_EI * s.r_I);
+    const auto bE = igrf_.fieldEcef(s.dcm_EI * s.r_I_m);
     if (!bE) {
       s.ok = false;
       return s;
     }
-    s.magField_I = s.dcm_EI.transpose() * *bE;
+    s.magField_I_T = s.dcm_EI.transpose() * *bE;
     const auto sun = astro::sunPositionMod(astro::ut1FromUtc(jd));
     if (!sun) {
       s.ok = false;
       return s;
     }
-    const Eigen::Vector3d rSun_I = sun->position_MOD();
-    s.sunDir_I = (rSun_I - s.r_I).normalized();
+    const Eigen::Vector3d rSun_I_m = sun->position_MOD();
+    s.sunDir_I = (rSun_I_m - s.r_I_m).normalized();
     if (config_.models.eclipse) {
-      const auto sh = astro::shadowConical(s.r_I, rSun_I);
+      const auto sh = astro::shadowConical(s.r_I_m, rSun_I_m);
       if (!sh) {
         s.ok = false;
         return s;

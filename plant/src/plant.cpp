@@ -19,9 +19,9 @@ bool active(double t_s, double start_s, double end_s) { return t_s >= start_s &&
 
 EnvironmentSample lerp(const EnvironmentSample& a, const EnvironmentSample& b, double f) {
   EnvironmentSample s;
-  s.r_I = a.r_I + f * (b.r_I - a.r_I);
-  s.v_I = a.v_I + f * (b.v_I - a.v_I);
-  s.magField_I = a.magField_I + f * (b.magField_I - a.magField_I);
+  s.r_I_m = a.r_I_m + f * (b.r_I_m - a.r_I_m);
+  s.v_I_mps = a.v_I_mps + f * (b.v_I_mps - a.v_I_mps);
+  s.magField_I_T = a.magField_I_T + f * (b.magField_I_T - a.magField_I_T);
   s.sunDir_I = (a.sunDir_I + f * (b.sunDir_I - a.sunDir_I)).normalized();
   s.sunFraction = a.sunFraction + f * (b.sunFraction - a.sunFraction);
   s.dcm_EI = f < 0.5 ? a.dcm_EI : b.dcm_EI;  // not used inside the integration
@@ -32,7 +32,7 @@ EnvironmentSample lerp(const EnvironmentSample& a, const EnvironmentSample& b, d
 class PlantImpl {
  public:
   PlantImpl(const PlantConfig& c, std::shared_ptr<const Ephemeris> eph)
-      : cfg(c), ephemeris(std::move(eph)), body(c.spacecraft.mass.inertia_B),
+      : cfg(c), ephemeris(std::move(eph)), body(c.spacecraft.mass.inertia_B_kgm2),
         faces(boxSurfaces(c.spacecraft.geometry)), residual(c.spacecraft.disturbances, c.seed),
         torqueNoise(c.spacecraft.disturbances, c.seed),
         mag(c.spacecraft.sensors.magnetometer, c.seed, c.models.sensorNoise),
@@ -43,10 +43,10 @@ class PlantImpl {
         gnss(c.spacecraft.sensors.gnss, c.seed, c.models.sensorNoise), faultRng(c.seed, RngStream::Faults),
         stuckDuty(c.actuatorFaults.size()), lastDuty(c.spacecraft.actuators.coils.size(), 0.0) {
     state.q_BI = quatNormalized(c.initial.q_BI);
-    state.omega_BI_B = c.initial.omega_BI_B;
+    state.omega_BI_B_radps = c.initial.omega_BI_B_radps;
     env = ephemeris->at(0);
     jd0 = epochJulianDate(c.epoch).value_or(0.0);
-    pressure = c.spacecraft.environment.solarFlux_W_m2 / c.spacecraft.environment.speedOfLight_m_s;
+    pressure = c.spacecraft.environment.solarFlux_W_m2 / c.spacecraft.environment.speedOfLight_mps;
     truth.coilCurrent_A.assign(c.spacecraft.actuators.coils.size(), 0.0);
     truth.coilPower_W.assign(c.spacecraft.actuators.coils.size(), 0.0);
     computeActuators(MtqCommand{}, 0.0);
@@ -58,7 +58,7 @@ class PlantImpl {
   void computeActuators(const MtqCommand& cmd, double t_s) {
     const auto& coils = cfg.spacecraft.actuators.coils;
     const double pwmPeriod = 1.0 / cfg.spacecraft.actuators.pwmFrequency_Hz;
-    dipole_B.setZero();
+    dipole_B_Am2.setZero();
     truth.totalCoilPower_W = 0.0;
     bool anySat = false, anyOver = false;
     for (std::size_t k = 0; k < coils.size(); ++k) {
@@ -85,7 +85,7 @@ class PlantImpl {
       duty = std::clamp(duty, -1.0, 1.0);
       lastDuty[k] = duty;
       const CoilOutput out = coilOutput(coil, duty, pwmPeriod);
-      dipole_B[coil.axis] += out.dipole_Am2;
+      dipole_B_Am2[coil.axis] += out.dipole_Am2;
       truth.coilCurrent_A[k] = out.current_A;
       truth.coilPower_W[k] = out.power_W;
       truth.totalCoilPower_W += out.power_W;
@@ -101,24 +101,24 @@ class PlantImpl {
                              const Eigen::Vector3d& noise) const {
     DisturbanceTorques t;
     const Eigen::Matrix3d dcm_BI = dcmFromQuat(q);
-    const Eigen::Vector3d b_B = dcm_BI * e.magField_I;
+    const Eigen::Vector3d b_B_T = dcm_BI * e.magField_I_T;
     const auto& sc = cfg.spacecraft;
-    const double radius = e.r_I.norm();
+    const double radius = e.r_I_m.norm();
     if (cfg.models.gravityGradient) {
-      const Eigen::Vector3d nadir_B = -(dcm_BI * e.r_I) / radius;
-      t.gravityGradient_B = gravityGradientTorque(sc.environment.mu(), nadir_B, radius, sc.mass.inertia_B);
+      const Eigen::Vector3d nadir_B = -(dcm_BI * e.r_I_m) / radius;
+      t.gravityGradient_B_Nm = gravityGradientTorque(sc.environment.mu(), nadir_B, radius, sc.mass.inertia_B_kgm2);
     }
     if (cfg.models.aerodynamic) {
       const double rho = atmosphereDensity(sc.environment, radius - sc.environment.earthRadius_m);
-      t.aerodynamic_B = aerodynamicTorque(faces, rho, sc.disturbances.dragCoefficient, dcm_BI * e.v_I);
+      t.aerodynamic_B_Nm = aerodynamicTorque(faces, rho, sc.disturbances.dragCoefficient, dcm_BI * e.v_I_mps);
     }
     if (cfg.models.solarPressure) {
-      t.solarPressure_B = solarPressureTorque(faces, pressure, sc.disturbances.srpReflectionCoefficient,
+      t.solarPressure_B_Nm = solarPressureTorque(faces, pressure, sc.disturbances.srpReflectionCoefficient,
                                               dcm_BI * e.sunDir_I, e.sunFraction);
     }
-    if (cfg.models.residualDipole) t.residualDipole_B = residualDipole.cross(b_B);  // eq. 61
-    if (cfg.models.torqueNoise) t.noise_B = noise;
-    t.magnetorquer_B = dipole_B.cross(b_B);  // Pegasus eq. 2.26
+    if (cfg.models.residualDipole) t.residualDipole_B_Nm = residualDipole.cross(b_B_T);  // eq. 61
+    if (cfg.models.torqueNoise) t.noise_B_Nm = noise;
+    t.magnetorquer_B_Nm = dipole_B_Am2.cross(b_B_T);  // Pegasus eq. 2.26
     return t;
   }
 
@@ -154,7 +154,7 @@ class PlantImpl {
       const double h = static_cast<double>(h_ns) * kNsToS;
       const double tStart_s = static_cast<double>(t_ns) * kNsToS;
       computeActuators(cmd, tStart_s);
-      const Eigen::Vector3d mRes = residual.dipole_B();
+      const Eigen::Vector3d mRes = residual.dipole_B_Am2();
       const Eigen::Vector3d noise = torqueNoise.at(t_ns);
       bool first = true;
       const double chunkLen = static_cast<double>(chunk_ns);
@@ -166,7 +166,7 @@ class PlantImpl {
           truth.torques = tq;
           first = false;
         }
-        return tq.disturbanceSum() + tq.magnetorquer_B;
+        return tq.disturbanceSum() + tq.magnetorquer_B_Nm;
       };
       state = body.rk4Step(state, tStart_s, h, torqueFn);
       residual.advance(h);
@@ -182,27 +182,27 @@ class PlantImpl {
     truth.t_ns = t_ns;
     truth.julianDateUtc = jd0 + static_cast<double>(t_ns) * kNsToS / 86400.0;
     truth.q_BI = state.q_BI;
-    truth.omega_BI_B = state.omega_BI_B;
-    truth.r_I = env.r_I;
-    truth.v_I = env.v_I;
-    truth.r_E = env.dcm_EI * env.r_I;
-    // v_E = dcm_EI (v_I - omega_E x r_I), Earth rate about z (astro kEarthRotationRate).
-    truth.v_E = env.dcm_EI * (env.v_I - Eigen::Vector3d(0.0, 0.0, 7.292115146706979e-5).cross(env.r_I));
-    truth.altitude_m = env.r_I.norm() - scEnv.earthRadius_m;
+    truth.omega_BI_B_radps = state.omega_BI_B_radps;
+    truth.r_I_m = env.r_I_m;
+    truth.v_I_mps = env.v_I_mps;
+    truth.r_E_m = env.dcm_EI * env.r_I_m;
+    // v_E_mps = dcm_EI (v_I_mps - omega_E x r_I_m), Earth rate about z (astro kEarthRotationRate).
+    truth.v_E_mps = env.dcm_EI * (env.v_I_mps - Eigen::Vector3d(0.0, 0.0, 7.292115146706979e-5).cross(env.r_I_m));
+    truth.altitude_m = env.r_I_m.norm() - scEnv.earthRadius_m;
     truth.atmosphereDensity_kg_m3 = atmosphereDensity(scEnv, truth.altitude_m);
     const Eigen::Matrix3d dcm_BI = dcmFromQuat(state.q_BI);
-    truth.magField_I = env.magField_I;
-    truth.magField_B = dcm_BI * env.magField_I;
+    truth.magField_I_T = env.magField_I_T;
+    truth.magField_B_T = dcm_BI * env.magField_I_T;
     truth.sunDir_I = env.sunDir_I;
     truth.sunDir_B = dcm_BI * env.sunDir_I;
     truth.sunFraction = env.sunFraction;
-    truth.albedoFraction = cfg.models.albedo ? albedoFraction(scEnv, env.r_I, env.sunDir_I) : 0.0;
-    truth.dipole_B = dipole_B;
-    truth.residualDipole_B = cfg.models.residualDipole ? residual.dipole_B() : Eigen::Vector3d::Zero();
+    truth.albedoFraction = cfg.models.albedo ? albedoFraction(scEnv, env.r_I_m, env.sunDir_I) : 0.0;
+    truth.dipole_B_Am2 = dipole_B_Am2;
+    truth.residualDipole_B_Am2 = cfg.models.residualDipole ? residual.dipole_B_Am2() : Eigen::Vector3d::Zero();
     truth.temperature_K = thermal.temperature_K();
     truth.batteryStateOfCharge = batteryStateOfCharge(cfg.spacecraft.sensors.battery, static_cast<double>(t_ns) * kNsToS);
-    truth.kineticEnergy_J = body.kineticEnergy(state.omega_BI_B);
-    truth.angularMomentum_I = body.angularMomentum_I(state);
+    truth.kineticEnergy_J = body.kineticEnergy(state.omega_BI_B_radps);
+    truth.angularMomentum_I_Nms = body.angularMomentum_I_Nms(state);
   }
 
   FaultEffect faultEffect(SensorId id, int panel, double t_s) {
@@ -241,12 +241,12 @@ class PlantImpl {
     const double temp = thermal.temperature_K();
     {
       const FaultEffect e = faultEffect(SensorId::Magnetometer, -1, t_s);
-      next.magnetometer = mag.sample(truth.magField_B, dipole_B, temp, e);
+      next.magnetometer = mag.sample(truth.magField_B_T, dipole_B_Am2, temp, e);
       applyValidity(next.magnetometer, readings.magnetometer, e);
     }
     {
       const FaultEffect e = faultEffect(SensorId::Gyroscope, -1, t_s);
-      next.gyroscope = gyro.sample(state.omega_BI_B, temp, dt_s, e);
+      next.gyroscope = gyro.sample(state.omega_BI_B_radps, temp, dt_s, e);
       applyValidity(next.gyroscope, readings.gyroscope, e);
     }
     {
@@ -257,7 +257,7 @@ class PlantImpl {
     {
       std::array<FaultEffect, kSunPanels> effects;
       for (int p = 0; p < kSunPanels; ++p) effects[static_cast<std::size_t>(p)] = faultEffect(SensorId::SunSensor, p, t_s);
-      const Eigen::Vector3d nadir_B = -(dcmFromQuat(state.q_BI) * env.r_I).normalized();
+      const Eigen::Vector3d nadir_B = -(dcmFromQuat(state.q_BI) * env.r_I_m).normalized();
       next.sunSensor = sun.sample(truth.sunDir_B, truth.sunFraction, nadir_B, truth.albedoFraction, effects);
       for (std::size_t p = 0; p < static_cast<std::size_t>(kSunPanels); ++p) {
         const FaultEffect& e = effects[p];
@@ -270,7 +270,7 @@ class PlantImpl {
     }
     {
       const FaultEffect e = faultEffect(SensorId::Gnss, -1, t_s);
-      next.gnss = gnss.sample(truth.r_E, truth.v_E, e);
+      next.gnss = gnss.sample(truth.r_E_m, truth.v_E_mps, e);
       applyValidity(next.gnss, readings.gnss, e);
     }
     {
@@ -299,7 +299,7 @@ class PlantImpl {
   std::vector<double> lastDuty;  // per coil, the duty applied in the previous substep
   RigidState state;
   EnvironmentSample env;
-  Eigen::Vector3d dipole_B = Eigen::Vector3d::Zero();
+  Eigen::Vector3d dipole_B_Am2 = Eigen::Vector3d::Zero();
   double jd0 = 0.0;
   double pressure = 0.0;
   std::int64_t t_ns = 0;

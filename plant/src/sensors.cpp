@@ -46,10 +46,10 @@ MagnetometerModel::MagnetometerModel(const MagnetometerConfig& c, std::uint64_t 
   iPlusA_.diagonal() += scale;
 }
 
-MagnetometerReading MagnetometerModel::sample(const Eigen::Vector3d& field_B, const Eigen::Vector3d& mtqDipole_B,
+MagnetometerReading MagnetometerModel::sample(const Eigen::Vector3d& field_B_T, const Eigen::Vector3d& mtqDipole_B_Am2,
                                               double temperature_K, const FaultEffect& fault) {
   MagnetometerReading r;
-  const Eigen::Vector3d atSensor = field_B + cfg_.mtqCoupling_T_per_Am2 * mtqDipole_B;
+  const Eigen::Vector3d atSensor = field_B_T + cfg_.mtqCoupling_T_per_Am2 * mtqDipole_B_Am2;
   Eigen::Matrix3d m = iPlusA_;
   m.diagonal() += tempDrift_ * (temperature_K - kSpecTemperature_K);
   Eigen::Vector3d b = m * atSensor + offset_ + fault.offset + fault.spike;  // eq. 71 + offsets
@@ -77,22 +77,22 @@ GyroscopeModel::GyroscopeModel(const GyroscopeConfig& c, std::uint64_t seed, boo
   }
   for (int i = 0; i < 3; ++i) iPlusA_(i, i) += unit.uniformSymmetric(c.scaleErrorBound);
   for (int i = 0; i < 3; ++i) offset_[i] = unit.uniformSymmetric(c.zeroRateOffsetBound_radps);
-  for (int i = 0; i < 3; ++i) offsetDrift_[i] = unit.uniformSymmetric(c.offsetTempDriftBound_rad_s_K);
+  for (int i = 0; i < 3; ++i) offsetDrift_[i] = unit.uniformSymmetric(c.offsetTempDriftBound_radpsPerK);
   for (int i = 0; i < 3; ++i) sensDrift_[i] = unit.uniform() < 0.5 ? -c.sensitivityTempDrift_per_K : c.sensitivityTempDrift_per_K;
 }
 
-GyroscopeReading GyroscopeModel::sample(const Eigen::Vector3d& omega_B, double temperature_K, double dt_s,
+GyroscopeReading GyroscopeModel::sample(const Eigen::Vector3d& omega_B_radps, double temperature_K, double dt_s,
                                         const FaultEffect& fault) {
   GyroscopeReading r;
   const double dT = temperature_K - kSpecTemperature_K;
   Eigen::Matrix3d m = iPlusA_;
   m.diagonal() += sensDrift_ * dT;
-  Eigen::Vector3d w = m * omega_B + offset_ + offsetDrift_ * dT + fault.offset + fault.spike;
+  Eigen::Vector3d w = m * omega_B_radps + offset_ + offsetDrift_ * dT + fault.offset + fault.spike;
   if (random_ && dt_s > 0.0) {
     // White noise is band-limited by the sensor: the sample interval in eq. 74 is at least the 1 ms of the
     // BMX160's 1 kHz-class output filter, so very short advance() calls do not blow the noise up.
     dt_s = std::max(dt_s, 1e-3);
-    const double su = cfg_.biasRandomWalk_rad_s2_sqrtHz, sv = cfg_.arwDensity_rad_s_sqrtHz;
+    const double su = cfg_.biasRandomWalk_radps2PerRtHz, sv = cfg_.arwDensity_radpsPerRtHz;
     const Eigen::Vector3d betaOld = beta_;
     beta_ += su * std::sqrt(dt_s) * normal3(rng_);                                   // eq. 75
     const double sigma = std::sqrt(sv * sv / dt_s + su * su * dt_s / 12.0);          // eq. 74
@@ -177,13 +177,13 @@ SunSensorReading SunSensorModel::sample(const Eigen::Vector3d& sunDir_B, double 
 GnssModel::GnssModel(const GnssConfig& c, std::uint64_t seed, bool randomErrors)
     : cfg_(c), random_(randomErrors), rng_(seed, RngStream::Gnss) {}
 
-GnssReading GnssModel::sample(const Eigen::Vector3d& r_E, const Eigen::Vector3d& v_E, const FaultEffect& fault) {
+GnssReading GnssModel::sample(const Eigen::Vector3d& r_E_m, const Eigen::Vector3d& v_E_mps, const FaultEffect& fault) {
   GnssReading g;
-  g.r_E = r_E + fault.offset + fault.spike;
-  g.v_E = v_E;
+  g.r_E_m = r_E_m + fault.offset + fault.spike;
+  g.v_E_mps = v_E_mps;
   if (random_) {
-    g.r_E += cfg_.positionSigma_m * fault.noiseScale * normal3(rng_);
-    g.v_E += cfg_.velocitySigma_m_s * fault.noiseScale * normal3(rng_);
+    g.r_E_m += cfg_.positionSigma_m * fault.noiseScale * normal3(rng_);
+    g.v_E_mps += cfg_.velocitySigma_mps * fault.noiseScale * normal3(rng_);
   }
   g.valid = true;
   return g;

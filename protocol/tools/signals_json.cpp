@@ -244,7 +244,7 @@ std::string messageJson(const Message& msg) {
           o.num("QZ", m.q_BI[3]);
         } else if constexpr (std::is_same_v<T, AdcsRateEstimate>) {
           name = "AdcsRate";
-          triple(o, "Omega", m.omega_BI_B);
+          triple(o, "Omega", m.omega_BI_B_radps);
           o.integer("AdcsMode", static_cast<int>(m.mode));
           o.flag("Eclipse", m.eclipse);
           o.flag("EstimateValid", m.estimateValid);

@@ -23,13 +23,13 @@ TEST(Frames, TemeToEcefRotatesByGmst) {
   EXPECT_LT((dcm * dcm.transpose() - Eigen::Matrix3d::Identity()).norm(), 1e-15);
   // The vernal equinox direction lies at east longitude -GMST.
   EXPECT_LT((dcm * Eigen::Vector3d::UnitX() - Eigen::Vector3d(0, -1, 0)).norm(), 1e-15);
-  const Eigen::Vector3d r_I(7000e3, 1000e3, 2000e3);
-  const Eigen::Vector3d v_I(-1000.0, 7000.0, 500.0);
+  const Eigen::Vector3d r_I_m(7000e3, 1000e3, 2000e3);
+  const Eigen::Vector3d v_I_mps(-1000.0, 7000.0, 500.0);
   const double g = 1.234;
-  const Eigen::Vector3d r_E = ecefFromTemePosition(r_I, g);
-  const Eigen::Vector3d v_E = ecefFromTemeVelocity(r_I, v_I, g);
-  EXPECT_LT((temeFromEcefPosition(r_E, g) - r_I).norm(), 1e-8);
-  EXPECT_LT((temeFromEcefVelocity(r_E, v_E, g) - v_I).norm(), 1e-10);
+  const Eigen::Vector3d r_E_m = ecefFromTemePosition(r_I_m, g);
+  const Eigen::Vector3d v_E_mps = ecefFromTemeVelocity(r_I_m, v_I_mps, g);
+  EXPECT_LT((temeFromEcefPosition(r_E_m, g) - r_I_m).norm(), 1e-8);
+  EXPECT_LT((temeFromEcefVelocity(r_E_m, v_E_mps, g) - v_I_mps).norm(), 1e-10);
   // A point at rest on the Earth moves eastward at omega x r in TEME.
   const Eigen::Vector3d site_E(6378137.0, 0.0, 0.0);
   const Eigen::Vector3d vSite_I = temeFromEcefVelocity(site_E, Eigen::Vector3d::Zero(), 0.0);
@@ -41,21 +41,21 @@ TEST(Frames, GeodeticValladoExample3_3) {
   // r_ECEF = (6524.834, 6862.875, 6448.296) km -> 34.352496 deg, 46.4464 deg, 5085.22 km
   auto g = geodeticFromEcef(Eigen::Vector3d(6524.834e3, 6862.875e3, 6448.296e3));
   ASSERT_TRUE(g);
-  EXPECT_NEAR(g->latitude * kRadToDeg, 34.352496, 1e-6);
-  EXPECT_NEAR(g->longitude * kRadToDeg, 46.4464, 1e-4);
-  EXPECT_NEAR(g->height, 5085.22e3, 10.0);
+  EXPECT_NEAR(g->latitude_rad * kRadToDeg, 34.352496, 1e-6);
+  EXPECT_NEAR(g->longitude_rad * kRadToDeg, 46.4464, 1e-4);
+  EXPECT_NEAR(g->height_m, 5085.22e3, 10.0);
 }
 
 TEST(Frames, GeodeticRoundTripAndLimits) {
-  for (double latDeg : {-90.0, -60.0, 0.0, 0.1, 45.0, 89.999, 90.0}) {
+  for (double lat_deg : {-90.0, -60.0, 0.0, 0.1, 45.0, 89.999, 90.0}) {
     for (double h : {-100.0, 0.0, 500e3, 36000e3}) {
-      const Geodetic in{latDeg * kDegToRad, 1.0, h};
+      const Geodetic in{lat_deg * kDegToRad, 1.0, h};
       auto r = ecefFromGeodetic(in);
       ASSERT_TRUE(r);
       auto out = geodeticFromEcef(*r);
       ASSERT_TRUE(out);
-      EXPECT_NEAR(out->latitude, in.latitude, 1e-12) << latDeg << " " << h;
-      EXPECT_NEAR(out->height, h, 1e-6) << latDeg << " " << h;
+      EXPECT_NEAR(out->latitude_rad, in.latitude_rad, 1e-12) << lat_deg << " " << h;
+      EXPECT_NEAR(out->height_m, h, 1e-6) << lat_deg << " " << h;
     }
   }
   // WGS-84 polar radius b = a (1 - f) = 6356752.314245 m
@@ -96,14 +96,14 @@ TEST(OrbitFrame, EquatorialCircularAxes) {
   EXPECT_LT((j->dcm_OI.row(0) - Eigen::RowVector3d(-1, 0, 0)).norm(), 1e-15);
   EXPECT_LT((j->dcm_OI.row(1) - Eigen::RowVector3d(0, 0, 1)).norm(), 1e-15);
   EXPECT_LT((j->dcm_OI.row(2) - Eigen::RowVector3d(0, 1, 0)).norm(), 1e-15);
-  EXPECT_NEAR(j->omega_OI_O.y(), v / 7000e3, 1e-15);
+  EXPECT_NEAR(j->omega_OI_O_radps.y(), v / 7000e3, 1e-15);
   auto p = orbitFrame(r, vel, OrbitConvention::Pegasus);
   ASSERT_TRUE(p);
   // Pegasus: x flight (+y), z nadir (-x), y = -orbit normal (-z)
   EXPECT_LT((p->dcm_OI.row(0) - Eigen::RowVector3d(0, 1, 0)).norm(), 1e-15);
   EXPECT_LT((p->dcm_OI.row(1) - Eigen::RowVector3d(0, 0, -1)).norm(), 1e-15);
   EXPECT_LT((p->dcm_OI.row(2) - Eigen::RowVector3d(-1, 0, 0)).norm(), 1e-15);
-  EXPECT_NEAR(p->omega_OI_O.y(), -v / 7000e3, 1e-15);
+  EXPECT_NEAR(p->omega_OI_O_radps.y(), -v / 7000e3, 1e-15);
   for (const auto* f : {&*j, &*p}) {
     EXPECT_NEAR(f->dcm_OI.determinant(), 1.0, 1e-14);
     const Eigen::Vector3d any(0.3, -0.4, 0.8);
@@ -148,16 +148,16 @@ TEST(OrbitFrame, RateMatchesFiniteDifferenceOfRotation) {
   auto sm = sat->propagate(30.0 - dt / 60.0);
   ASSERT_TRUE(s0 && s1 && sm);
   for (auto conv : {OrbitConvention::Jnanam, OrbitConvention::Pegasus}) {
-    auto f0 = orbitFrame(s0->r_I, s0->v_I, conv);
-    auto f1 = orbitFrame(s1->r_I, s1->v_I, conv);
-    auto fm = orbitFrame(sm->r_I, sm->v_I, conv);
+    auto f0 = orbitFrame(s0->r_I_m, s0->v_I_mps, conv);
+    auto f1 = orbitFrame(s1->r_I_m, s1->v_I_mps, conv);
+    auto fm = orbitFrame(sm->r_I_m, sm->v_I_mps, conv);
     ASSERT_TRUE(f0 && f1 && fm);
     const Eigen::Matrix3d rdot = (f1->dcm_OI - fm->dcm_OI) / (2.0 * dt);
     const Eigen::Matrix3d skew = -rdot * f0->dcm_OI.transpose();
     const Eigen::Vector3d omega(skew(2, 1), skew(0, 2), skew(1, 0));
     // Two-body rate vs the full SGP4 motion: agree to 0.1 % of the orbit rate (~1.1e-3 rad/s)
-    EXPECT_LT((omega - f0->omega_OI_O).norm(), 1.2e-6) << omega.transpose() << " vs " << f0->omega_OI_O.transpose();
-    EXPECT_NEAR(f0->omega_OI_O.norm(), 2.0 * kPi * 15.2426 / 86400.0, 2e-5);
+    EXPECT_LT((omega - f0->omega_OI_O_radps).norm(), 1.2e-6) << omega.transpose() << " vs " << f0->omega_OI_O_radps.transpose();
+    EXPECT_NEAR(f0->omega_OI_O_radps.norm(), 2.0 * kPi * 15.2426 / 86400.0, 2e-5);
   }
 }
 

@@ -146,20 +146,20 @@ TEST(Igrf, EcefAndGeodeticOutputsAreConsistentRotations) {
   auto c = IgrfModel::builtin().coefficientsAt(2026.5);
   ASSERT_TRUE(c);
   const Geodetic g{45.0 * kDegToRad, -75.0 * kDegToRad, 500e3};
-  auto r_E = ecefFromGeodetic(g);
-  ASSERT_TRUE(r_E);
-  auto b_E = c->fieldEcef(*r_E);
+  auto r_E_m = ecefFromGeodetic(g);
+  ASSERT_TRUE(r_E_m);
+  auto b_E = c->fieldEcef(*r_E_m);
   auto b_geodNed = c->fieldGeodeticNed(g);
   ASSERT_TRUE(b_E && b_geodNed);
   EXPECT_NEAR(b_E->norm(), b_geodNed->norm(), 1e-15);
-  EXPECT_LT((dcmEcefFromNed(g.latitude, g.longitude) * *b_geodNed - *b_E).norm(), 1e-15);
+  EXPECT_LT((dcmEcefFromNed(g.latitude_rad, g.longitude_rad) * *b_geodNed - *b_E).norm(), 1e-15);
   // geocentric NED at the same point: same vector, rotated by the latitude difference about east
-  auto gc = geocentricFromEcef(*r_E);
+  auto gc = geocentricFromEcef(*r_E_m);
   ASSERT_TRUE(gc);
-  auto b_gcNed = c->fieldGeocentricNed(gc->radius, kPi / 2 - gc->latitude, gc->longitude);
+  auto b_gcNed = c->fieldGeocentricNed(gc->radius_m, kPi / 2 - gc->latitude_rad, gc->longitude_rad);
   ASSERT_TRUE(b_gcNed);
   EXPECT_NEAR(b_gcNed->y(), b_geodNed->y(), 1e-15);  // east is shared
-  const double dlat = g.latitude - gc->latitude;    // ~0.19 deg at 45 deg latitude
+  const double dlat = g.latitude_rad - gc->latitude_rad;    // ~0.19 deg at 45 deg latitude
   EXPECT_GT(dlat, 0.0);
   EXPECT_NEAR(b_geodNed->x(), std::cos(dlat) * b_gcNed->x() + std::sin(dlat) * b_gcNed->z(), 1e-14);
   EXPECT_NEAR(b_geodNed->z(), -std::sin(dlat) * b_gcNed->x() + std::cos(dlat) * b_gcNed->z(), 1e-14);
@@ -168,19 +168,19 @@ TEST(Igrf, EcefAndGeodeticOutputsAreConsistentRotations) {
 TEST(Igrf, TemeFieldIsTheEcefFieldRotatedByGmst) {
   auto c = IgrfModel::builtin().coefficientsAt(2026.5);
   ASSERT_TRUE(c);
-  const Eigen::Vector3d r_I(-2000e3, 6000e3, 2500e3);
+  const Eigen::Vector3d r_I_m(-2000e3, 6000e3, 2500e3);
   const double g = 2.2;
-  auto b_I = c->fieldTeme(r_I, g);
+  auto b_I = c->fieldTeme(r_I_m, g);
   ASSERT_TRUE(b_I);
   // rotating position and field together by GMST: |B| is invariant and B_E = R3(g) B_I
-  auto b_E = c->fieldEcef(dcmEcefFromTeme(g) * r_I);
+  auto b_E = c->fieldEcef(dcmEcefFromTeme(g) * r_I_m);
   ASSERT_TRUE(b_E);
   EXPECT_LT((dcmEcefFromTeme(g) * *b_I - *b_E).norm(), 1e-15);
   // Earth rotation matters: the same TEME position an hour of GMST later sees a different field
-  auto later = c->fieldTeme(r_I, g + 0.2625);
+  auto later = c->fieldTeme(r_I_m, g + 0.2625);
   ASSERT_TRUE(later);
   EXPECT_GT((*later - *b_I).norm(), 1e-7);
-  EXPECT_EQ(c->fieldTeme(r_I, std::nan("")).error().field, "gmst_rad");
+  EXPECT_EQ(c->fieldTeme(r_I_m, std::nan("")).error().field, "gmst_rad");
 }
 
 TEST(Igrf, BadPositionsAreTypedErrors) {

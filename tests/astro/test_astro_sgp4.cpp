@@ -138,9 +138,9 @@ TEST(Sgp4Verification, EveryRowOfTcppverMatches) {
       for (int k = 0; k < 3; ++k) {
         const auto kk = static_cast<Eigen::Index>(k);
         EXPECT_NEAR(st->r_km[kk], row.r[k], kTolKm) << "t = " << t << " r[" << k << "]";
-        EXPECT_NEAR(st->v_km_s[kk], row.v[k], kTolKmS) << "t = " << t << " v[" << k << "]";
+        EXPECT_NEAR(st->v_kmps[kk], row.v[k], kTolKmS) << "t = " << t << " v[" << k << "]";
         worstR = std::max(worstR, std::fabs(st->r_km[kk] - row.r[k]));
-        worstV = std::max(worstV, std::fabs(st->v_km_s[kk] - row.v[k]));
+        worstV = std::max(worstV, std::fabs(st->v_kmps[kk] - row.v[k]));
       }
       ++rowsCompared;
     }
@@ -206,9 +206,9 @@ TEST(Sgp4, SiUnitsAndDatesAgreeWithKm) {
   auto si = sat->propagate(360.0);
   auto byDate = sat->propagateTo(adcs::astro::addSeconds(sat->epochUtc(), 360.0 * 60.0));
   ASSERT_TRUE(km && si && byDate);
-  EXPECT_LT((si->r_I - km->r_km * 1000.0).norm(), 1e-9);
-  EXPECT_LT((si->v_I - km->v_km_s * 1000.0).norm(), 1e-12);
-  EXPECT_LT((byDate->r_I - si->r_I).norm(), 1e-3);  // split-date minutes: < 1 mm
+  EXPECT_LT((si->r_I_m - km->r_km * 1000.0).norm(), 1e-9);
+  EXPECT_LT((si->v_I_mps - km->v_kmps * 1000.0).norm(), 1e-12);
+  EXPECT_LT((byDate->r_I_m - si->r_I_m).norm(), 1e-3);  // split-date minutes: < 1 mm
   // Vallado's row of tcppver.out at 360 min
   EXPECT_NEAR(km->r_km.x(), -7154.03120202, 2e-7);
   // Deterministic and thread-safe: repeated calls give identical states

@@ -79,7 +79,7 @@ inline void write(const std::filesystem::path& dir, const Spec& s) {
     p::AdcsAttitudeEstimate att;
     att.q_BI = qe;
     p::AdcsRateEstimate rate;
-    rate.omega_BI_B = {0.001, -0.0011, 0.0007};
+    rate.omega_BI_B_radps = {0.001, -0.0011, 0.0007};
     rate.mode = t < 100.0 ? p::AdcsMode::Detumbling : p::AdcsMode::Nominal;
     rate.eclipse = !sunlit;
     rate.estimateValid = true;

@@ -194,7 +194,7 @@ TEST(BenchMetricsTool, AxisMeansAgreeWithTheHarnessMetrics) {
     s.t_s = r[0];
     s.q_BI = {r[1], r[2], r[3], r[4]};
     s.r_I_km = {r[8], r[9], r[10]};
-    s.v_I_km_s = {r[11], r[12], r[13]};
+    s.v_I_kmps = {r[11], r[12], r[13]};
     s.sunFraction = r[14];
     in.truth.push_back(s);
   }

@@ -26,7 +26,7 @@ namespace {
 // derived from the field (a B-dot-like sign law), and a heartbeat every 10th cycle.
 std::vector<p::CanFrame> answers(std::size_t cycle, const p::MagnetometerSample& m, double dutyOffset) {
   p::AdcsRateEstimate rate;
-  rate.omega_BI_B = {m.magField_S_T[0] * 100.0, 0.0, 0.0};
+  rate.omega_BI_B_radps = {m.magField_S_T[0] * 100.0, 0.0, 0.0};
   rate.mode = p::AdcsMode::Detumbling;
   rate.syncCounter = m.syncCounter;
   p::MtqCommand cmd;

@@ -387,7 +387,7 @@ class FakePlant final : public Peer {
     }
     if (whole && op(0x14)) {
       p::GnssFix fix;
-      fix.r_E = {6'878'000.0, 0.0, 0.0};
+      fix.r_E_m = {6'878'000.0, 0.0, 0.0};
       fix.fixValid = true;
       fix.fixSequence = static_cast<std::uint8_t>(cycle_ / 10 & 0x0F);
       for (const auto& f : p::encodeGnssFix(fix)) send(f);

@@ -60,8 +60,8 @@ Log conformLog(int cycles, bool realtime, const std::function<std::uint8_t(int)>
     if (whole) {
       pl(p::encode(p::timeOfDayFromUnix_ns(t0 + i * 100 * kMs)));
       p::GnssFix fix;
-      fix.r_E = {7.0e6, 0.0, 0.0};
-      fix.v_E = {0.0, 7.5e3, 0.0};
+      fix.r_E_m = {7.0e6, 0.0, 0.0};
+      fix.v_E_mps = {0.0, 7.5e3, 0.0};
       fix.fixValid = true;
       fix.fixSequence = static_cast<std::uint8_t>((i / 10) % 16);
       for (const auto& a : p::splitGnssFix(fix)) pl(p::encode(a));

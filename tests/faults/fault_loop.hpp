@@ -71,7 +71,7 @@ struct Step {  // what one control cycle produced, as the bus and the processes 
   bool stepped = false;
   double ape_deg = std::numeric_limits<double>::quiet_NaN();               // truth vs commanded attitude (flight's q_TI) at the cycle start
   double sunFraction = 1.0;
-  double rate_radps = 0.0;            // truth |omega_BI_B| at the cycle start
+  double rate_radps = 0.0;            // truth |omega_BI_B_radps| at the cycle start
   double ake_deg = std::numeric_limits<double>::quiet_NaN();  // truth vs estimated q_BI (estimator running)
   double dipole_Am2 = 0.0;            // |commanded dipole| of the cycle
   flight::EstimatorState estimator = flight::EstimatorState::Off;
@@ -184,7 +184,7 @@ class FaultLoop {
       st.dipole_Am2 = o.dipoleCommand_B_Am2.norm();
     }
     st.sunFraction = truth.sunFraction;
-    st.rate_radps = truth.omega_BI_B.norm();
+    st.rate_radps = truth.omega_BI_B_radps.norm();
     return st;
   }
 

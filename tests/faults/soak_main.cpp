@@ -94,7 +94,7 @@ int main(int argc, char** argv) {
         static_cast<unsigned long long>(cc.deadlineClosed), static_cast<unsigned long long>(cc.overrun),
         static_cast<unsigned long long>(cc.stalePdos), static_cast<unsigned long long>(ec.emcySent),
         static_cast<unsigned long long>(loop.plantBus().faultCounters().matched),
-        loop.session().plant().truth().omega_BI_B.norm());
+        loop.session().plant().truth().omega_BI_B_radps.norm());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "faults_soak: %s\n", e.what());
     return 1;

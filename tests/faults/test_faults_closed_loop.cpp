@@ -39,10 +39,10 @@ TEST(FaultsClosedLoop, TenPercentLossKeepsModeAndControlAndCountsEveryLoss) {
   const double duration = 900.0;
   LoopSetup clean = makeSetup(kScenarios + "/jnanam-detumble.toml", duration);
   FaultLoop a(clean);
-  const double rate0 = a.session().plant().truth().omega_BI_B.norm();
+  const double rate0 = a.session().plant().truth().omega_BI_B_radps.norm();
   std::vector<Step> ref;
   while (!a.session().finished()) ref.push_back(a.cycle());
-  const double rateRef = a.session().plant().truth().omega_BI_B.norm();
+  const double rateRef = a.session().plant().truth().omega_BI_B_radps.norm();
 
   LoopSetup lossy = clean;
   lossy.plantFaults = planOf({std::string("drop:direction=send,probability=0.1,ids=") + kCyclicIds}, 11);
@@ -50,7 +50,7 @@ TEST(FaultsClosedLoop, TenPercentLossKeepsModeAndControlAndCountsEveryLoss) {
   FaultLoop b(lossy);
   std::vector<Step> got;
   while (!b.session().finished()) got.push_back(b.cycle());
-  const double rateLossy = b.session().plant().truth().omega_BI_B.norm();
+  const double rateLossy = b.session().plant().truth().omega_BI_B_radps.norm();
 
   // The mode of every cycle the flight software stepped is the fault-free mode of that cycle.
   ASSERT_EQ(ref.size(), got.size());

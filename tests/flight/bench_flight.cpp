@@ -30,7 +30,7 @@ const Recording& recording() {
     SimOptions o;
     o.raan_deg = 101.0;
     o.startNadir = true;
-    o.omega0_B = Vec3(0.001, -0.001, 0.0005);
+    o.omega0_B_radps = Vec3(0.001, -0.001, 0.0005);
     TruthSim sim(o);
     r.line1 = sim.line1;
     r.line2 = sim.line2;

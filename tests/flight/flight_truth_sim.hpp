@@ -48,7 +48,7 @@ inline std::pair<std::string, std::string> jnanamTle(double raan_deg = 191.5890)
 
 struct SimOptions {
   double raan_deg{191.5890};
-  Vec3 omega0_B{Vec3::Zero()};
+  Vec3 omega0_B_radps{Vec3::Zero()};
   Quat q0_BI{};
   bool startNadir{false};        // start aligned with the JNANAM orbit frame, rotating with it
   Vec3 gyroBias{0.01, -0.008, 0.012};
@@ -74,11 +74,11 @@ class TruthSim {
     epoch_ = tle->epochUtc;
     coeffs_ = *astro::IgrfModel::builtin().coefficientsAt(2023.5, 13);
     q_ = o.q0_BI;
-    w_ = o.omega0_B;
+    w_ = o.omega0_B_radps;
     environment(0.0);
     if (o.startNadir) {
       q_ = nadirTarget();
-      w_ = rotate(q_, Vec3(r_.cross(v_) / r_.squaredNorm())) + o.omega0_B;
+      w_ = rotate(q_, Vec3(r_.cross(v_) / r_.squaredNorm())) + o.omega0_B_radps;
     }
   }
 
@@ -87,8 +87,8 @@ class TruthSim {
   /// Environment at t [s]: r, v, field, sun, shadow (TEME).
   void environment(double t) {
     const auto st = sgp4_->propagate(t / 60.0);
-    r_ = st->r_I;
-    v_ = st->v_I;
+    r_ = st->r_I_m;
+    v_ = st->v_I_mps;
     const astro::JulianDate jd = astro::addSeconds(epoch_, t);
     gmst_ = astro::gmstRad(jd.total());
     const auto bE = coeffs_.fieldEcef(astro::ecefFromTemePosition(r_, gmst_));
@@ -114,10 +114,10 @@ class TruthSim {
     in.time.epochJdUtcDay = epoch_.day;
     in.time.epochJdUtcFraction = epoch_.fraction;
     (void)t;
-    const Vec3 b_B = rotate(q_, b_I_);
+    const Vec3 b_B_T = rotate(q_, b_I_);
     in.magnetometer.status = {true, false};
     in.magnetometer.sampleCount = 1;
-    in.magnetometer.magField_S_T[0] = b_B + o_.magNoise_T * Vec3(n(rng_), n(rng_), n(rng_));
+    in.magnetometer.magField_S_T[0] = b_B_T + o_.magNoise_T * Vec3(n(rng_), n(rng_), n(rng_));
     in.gyro.status = {true, false};
     in.gyro.sampleCount = 1;
     in.gyro.omega_S_radps[0] = w_ + o_.gyroBias + o_.gyroNoise * Vec3(n(rng_), n(rng_), n(rng_));
@@ -143,17 +143,17 @@ class TruthSim {
     return in;
   }
 
-  /// Advance the truth over dt with the average dipole m_B held constant (RK4).
-  void advance(double t, double dt, const Vec3& m_B, const Vec3& extraTorque_B = Vec3::Zero()) {
+  /// Advance the truth over dt with the average dipole m_B_Am2 held constant (RK4).
+  void advance(double t, double dt, const Vec3& m_B_Am2, const Vec3& extraTorque_B_Nm = Vec3::Zero()) {
     const Mat3 J = o_.inertia, Jinv = J.inverse();
     const double mu = 3.986004418e14;
     auto deriv = [&](const Quat& q, const Vec3& w, Vec3& wdot) {
-      const Vec3 b_B = rotate(q, b_I_);
+      const Vec3 b_B_T = rotate(q, b_I_);
       const Vec3 r_B = rotate(q, r_.normalized());
       const double rn = r_.norm();
       const Vec3 tgg = 3.0 * mu / (rn * rn * rn) * r_B.cross(J * r_B);
-      const Vec3 tm = (m_B + o_.residualDipole).cross(b_B);
-      wdot = Jinv * (tm + tgg + extraTorque_B - w.cross(J * w));
+      const Vec3 tm = (m_B_Am2 + o_.residualDipole).cross(b_B_T);
+      wdot = Jinv * (tm + tgg + extraTorque_B_Nm - w.cross(J * w));
     };
     // Integrate omega with RK4; attitude with the exact exponential over sub-steps.
     const int sub = 4;
@@ -172,10 +172,10 @@ class TruthSim {
   }
 
   const Quat& q_BI() const { return q_; }
-  const Vec3& omega_B() const { return w_; }
+  const Vec3& omega_B_radps() const { return w_; }
   double sunFraction() const { return sunFraction_; }
-  const Vec3& r_I() const { return r_; }
-  const Vec3& v_I() const { return v_; }
+  const Vec3& r_I_m() const { return r_; }
+  const Vec3& v_I_mps() const { return v_; }
   const Vec3& gyroBias() const { return o_.gyroBias; }
 
  private:

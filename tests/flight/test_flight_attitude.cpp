@@ -1,5 +1,5 @@
 // Convention test (ARCHITECTURE.md "Shared code"): the flight attitude helpers against Eigen.
-// Hamilton product, scalar first, v_B = q_BI * v_I.
+// Hamilton product, scalar first, x_B = q_BI * x_I.
 #include <random>
 
 #include <Eigen/Geometry>

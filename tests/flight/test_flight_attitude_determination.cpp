@@ -14,7 +14,7 @@ namespace {
 
 struct Scene {
   Quat q_BI = fromRotationVector(Vec3(0.3, -0.5, 0.8));
-  Vec3 bias_B = Vec3(2e-3, -1e-3, 5e-4);
+  Vec3 bias_B_radps = Vec3(2e-3, -1e-3, 5e-4);
   Vec3 field_I_T = Vec3(20e-6, -15e-6, 30e-6);
   Vec3 sun_I = Vec3(0.3, 0.9, -0.2).normalized();
 
@@ -23,7 +23,7 @@ struct Scene {
     s.sensors.magUsable = true;
     s.sensors.magField_B_T = rotate(q_BI, field_I_T);
     s.sensors.gyroUsable = gyro;
-    s.sensors.omega_B_radps = gyro ? bias_B : Vec3::Zero();  // at rest: the gyro reads its bias
+    s.sensors.omega_B_radps = gyro ? bias_B_radps : Vec3::Zero();  // at rest: the gyro reads its bias
     s.sensors.sunUsable = true;
     s.sensors.sun.lit = true;
     s.sensors.sun.sun_B = rotate(q_BI, sun_I);
@@ -83,7 +83,7 @@ TEST(FlightAttitudeDetermination, WahbaCollectionStartsTheFilterAtTheTruth) {
   ASSERT_LT(k, 100);
   const EstimatorPrior prior = a.prior();
   ASSERT_TRUE(prior.ready);
-  EXPECT_LT((prior.gyroBias_B_radps - s.bias_B).norm(), 1e-6) << "eq. 20-23 on a still body: the gyro mean";
+  EXPECT_LT((prior.gyroBias_B_radps - s.bias_B_radps).norm(), 1e-6) << "eq. 20-23 on a still body: the gyro mean";
   const AttitudeEstimate e = a.update(true, s.sensed(), s.env(), cycle(k + 1), p);
   EXPECT_LT(rotationAngle(multiply(e.q_BI, conjugate(s.q_BI))), 1e-6);
   EXPECT_LT(e.omega_BI_B_radps.norm(), 1e-6);
@@ -122,15 +122,15 @@ TEST(FlightAttitudeDetermination, EachUpdatePublishesItsAidSourceStatus) {
   for (int i = 0; i < 3; ++i) EXPECT_GE(e.magnetometer.innovationVariance_B[i], sigmaMag2) << "S = H P H' + R >= R";
   // A magnetometer reading 30 deg off: the innovation is z - h at the estimate, far beyond the gate.
   SensedState bad = s.sensed();
-  const Vec3 b_B = rotate(multiply(fromRotationVector(Vec3(0.0, 0.0, 0.5236)), s.q_BI), s.field_I_T);
-  bad.sensors.magField_B_T = b_B;
+  const Vec3 b_B_T = rotate(multiply(fromRotationVector(Vec3(0.0, 0.0, 0.5236)), s.q_BI), s.field_I_T);
+  bad.sensors.magField_B_T = b_B_T;
   const Quat before = e.q_BI;
   const AttitudeEstimate r = a.update(true, bad, s.env(), cycle(++k), p);
   EXPECT_TRUE(r.magnetometer.tested);
   EXPECT_TRUE(r.magnetometer.rejected);
   EXPECT_FALSE(r.magnetometer.fused);
   EXPECT_GT(r.magnetometer.testRatio, 1.0);
-  const Vec3 expected = b_B.normalized() - rotate(before, s.field_I_T.normalized());
+  const Vec3 expected = b_B_T.normalized() - rotate(before, s.field_I_T.normalized());
   EXPECT_LT((r.magnetometer.innovation_B - expected).norm(), 1e-5);
   // The test ratio is the NIS over the gate: with S ~ diagonal here, sum y_i^2 / S_ii.
   double nis = 0.0;
@@ -172,7 +172,7 @@ TEST(FlightAttitudeDetermination, OffWhenTheModeDoesNotEstimateAndTheRateIsHeldW
   int k = cyclesToRun(a, s, p, 200);
   ASSERT_GE(k, 0);
   SensedState spinning = s.sensed();
-  spinning.sensors.omega_B_radps = s.bias_B + Vec3(0.01, 0.0, 0.0);
+  spinning.sensors.omega_B_radps = s.bias_B_radps + Vec3(0.01, 0.0, 0.0);
   const AttitudeEstimate withGyro = a.update(true, spinning, s.env(), cycle(++k), p);
   const AttitudeEstimate noGyro = a.update(true, s.sensed(false), s.env(), cycle(++k), p);
   EXPECT_EQ(noGyro.omega_BI_B_radps, withGyro.omega_BI_B_radps) << "the last rate is held";

@@ -30,7 +30,7 @@ struct PointingStats {
 
 TEST(FlightClosedLoop, DetumblingReachesNominalTriggerWithinFourOrbits) {
   SimOptions o;
-  o.omega0_B = Vec3(M_PI / 6, -M_PI / 6, M_PI / 6);
+  o.omega0_B_radps = Vec3(M_PI / 6, -M_PI / 6, M_PI / 6);
   o.q0_BI = fromRotationVector(Vec3(0.3, 1.0, -0.5));
   TruthSim sim(o);
   auto core = FlightCore::create(FlightParameters{});
@@ -59,10 +59,10 @@ TEST(FlightClosedLoop, DetumblingReachesNominalTriggerWithinFourOrbits) {
     sim.advance(t, kDt, m);
   }
   std::printf("detumbling: Nominal trigger at t = %.0f s (%.2f orbits), |omega| = %.4f rad/s\n", tNominal,
-              tNominal / kOrbit_s, sim.omega_B().norm());
+              tNominal / kOrbit_s, sim.omega_B_radps().norm());
   ASSERT_GT(tNominal, 0.0);
   EXPECT_LT(tNominal, 4.0 * kOrbit_s);
-  EXPECT_LT(sim.omega_B().cwiseAbs().maxCoeff(), 0.05);
+  EXPECT_LT(sim.omega_B_radps().cwiseAbs().maxCoeff(), 0.05);
 }
 
 namespace {
@@ -70,7 +70,7 @@ PointingStats runNominal(double raan_deg, double orbits, const FlightParameters&
   SimOptions o;
   o.raan_deg = raan_deg;
   o.startNadir = true;
-  o.omega0_B = Vec3(0.002, -0.001, 0.001);
+  o.omega0_B_radps = Vec3(0.002, -0.001, 0.001);
   TruthSim sim(o);
   FlightParameters p = params;
   p.mode.startInDetumbling = true;

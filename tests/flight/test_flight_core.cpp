@@ -29,7 +29,7 @@ TEST(FlightCore, TleUploadKeepsOldOnError) {
   const CycleOutputs& out = core->step(in);
   EXPECT_TRUE(out.sensorValidity & kSensorOrbit);
   EXPECT_GT(out.r_I_m.norm(), 6.5e6);
-  EXPECT_LT((out.r_I_m - sim.r_I()).norm(), 1.0);  // same SGP4 as the truth
+  EXPECT_LT((out.r_I_m - sim.r_I_m()).norm(), 1.0);  // same SGP4 as the truth
 }
 
 TEST(FlightCore, StandbySensesButDoesNotActuate) {
@@ -46,7 +46,7 @@ TEST(FlightCore, StandbySensesButDoesNotActuate) {
 TEST(FlightCore, LowBatteryGoesSafeAndStopsEverything) {
   auto core = FlightCore::create(FlightParameters{});
   SimOptions o;
-  o.omega0_B = Vec3(0.3, 0.2, 0.1);
+  o.omega0_B_radps = Vec3(0.3, 0.2, 0.1);
   TruthSim sim(o);
   CycleInputs in = sim.sense(0.0, 0);
   in.commands.modeRequest = ModeRequest::Detumbling;
@@ -66,7 +66,7 @@ TEST(FlightCore, LowBatteryGoesSafeAndStopsEverything) {
 TEST(FlightCore, DetumblingCommandsOpposeBdotAndPwmMatchesDipole) {
   auto core = FlightCore::create(FlightParameters{});
   SimOptions o;
-  o.omega0_B = Vec3(0.3, -0.3, 0.3);
+  o.omega0_B_radps = Vec3(0.3, -0.3, 0.3);
   TruthSim sim(o);
   for (int k = 0; k < 20; ++k) {
     CycleInputs in = sim.sense(k * 0.1, k * 100'000'000LL);
@@ -118,7 +118,7 @@ TEST(FlightCore, TimeJumpIsCountedAndRestartsDifferences) {
 TEST(FlightCore, EstimatorConvergesInStandbyAndResetWorks) {
   auto core = FlightCore::create(FlightParameters{});
   SimOptions o;
-  o.omega0_B = Vec3(0.01, -0.01, 0.005);
+  o.omega0_B_radps = Vec3(0.01, -0.01, 0.005);
   o.q0_BI = fromRotationVector(Vec3(1.0, -0.5, 2.0));
   TruthSim sim(o);
   ASSERT_TRUE(core->uploadTle(sim.line1, sim.line2).has_value());

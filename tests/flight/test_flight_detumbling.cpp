@@ -22,8 +22,8 @@ TEST(FlightDetumbling, Eq32FiniteDifferenceAndFilter) {
   BdotEstimator e;
   EXPECT_FALSE(e.update(Vec3(1e-5, 0, 0), 0.1, 0.0, 0.0));
   EXPECT_TRUE(e.update(Vec3(1.1e-5, 0, 0), 0.1, 0.0, 0.0));
-  EXPECT_NEAR(e.bdotRaw_B().x(), 1e-5, 1e-18);  // (b2 - b1) / 0.1
-  EXPECT_NEAR(e.bdot_B().x(), 1e-5, 1e-18);
+  EXPECT_NEAR(e.bdotRaw_B_Tps().x(), 1e-5, 1e-18);  // (b2 - b1) / 0.1
+  EXPECT_NEAR(e.bdot_B_Tps().x(), 1e-5, 1e-18);
   // A gap > 1 s restarts the difference.
   EXPECT_FALSE(e.update(Vec3(5e-5, 0, 0), 3.0, 0.0, 0.0));
   // First-order filter: a step in bdot reaches 1 - exp(-1) after one time constant.
@@ -35,7 +35,7 @@ TEST(FlightDetumbling, Eq32FiniteDifferenceAndFilter) {
     b.x() += 1e-7;  // bdot = 1e-6 T/s
     f.update(b, 0.1, 1.0, 1.0);
   }
-  EXPECT_NEAR(f.bdot_B().x() / 1e-6, 1.0 - std::exp(-1.0), 0.03);
+  EXPECT_NEAR(f.bdot_B_Tps().x() / 1e-6, 1.0 - std::exp(-1.0), 0.03);
 }
 
 TEST(FlightDetumbling, BdotDipoleIsDissipative) {

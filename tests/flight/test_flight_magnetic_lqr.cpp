@@ -47,7 +47,7 @@ struct Rig {
 // orbit frame `of`, the sweep's background work, and the saturated LQR dipole (zero until a table).
 struct LqrCycle {
   Quat q_TB;
-  Vec3 m_B;
+  Vec3 m_B_Am2;
 };
 LqrCycle lqrCycle(MagneticLqr& lqr, const Rig& rig, double t, const OrbitFrameState& of, const Quat& q_TO,
                   const Quat& q_BI, const Vec3& w_B, const ControlParameters& p, const ActuatorParameters& a,
@@ -55,7 +55,7 @@ LqrCycle lqrCycle(MagneticLqr& lqr, const Rig& rig, double t, const OrbitFrameSt
   LqrCycle c{errorQuaternion(q_BI, multiply(q_TO, of.q_OI)), Vec3::Zero()};
   const Vec3 w_BT_B = w_B - rotate(q_BI, of.omega_OI_I_radps);
   lqr.advance(rig.day, rig.frac0 + t / 86400.0, kPeriod_s, rig.eph, q_TO, p, limits_Am2);
-  if (lqr.ready(rig.timeline(t))) c.m_B = saturateDipole(lqr.dipole_B(rig.timeline(t), c.q_TB, w_BT_B), a).dipole_B_Am2;
+  if (lqr.ready(rig.timeline(t))) c.m_B_Am2 = saturateDipole(lqr.dipole_B_Am2(rig.timeline(t), c.q_TB, w_BT_B), a).dipole_B_Am2;
   return c;
 }
 
@@ -120,7 +120,7 @@ TEST(FlightMagneticLqr, NoPropagatorMeansNoTableAndCountedFailures) {
 
 // The law restores: over a table, a small attitude error with no rate gets a torque whose mean
 // component along the error is negative (the field turns, so single instants may not), and the
-// rate part damps the same way. Sign conventions as eq. 35 (q_TB, omega_BT_B).
+// rate part damps the same way. Sign conventions as eq. 35 (q_TB, omega_BT_B_radps).
 TEST(FlightMagneticLqr, TorqueOpposesErrorAndRateOnAverage) {
   Rig rig;
   ControlParameters p;
@@ -138,11 +138,11 @@ TEST(FlightMagneticLqr, TorqueOpposesErrorAndRateOnAverage) {
     const Quat q_TB = fromRotationVector(0.02 * e);
     const EphemerisState& s = rig.at(t);
     const OrbitFrameState of = jnanamOrbitFrame(s.r_I_m, s.v_I_mps);
-    const Vec3 b_B = rotate(conjugate(q_TB), rotate(of.q_OI, s.magField_I_T));
-    const Vec3 mTheta = lqr.dipole_B(rig.timeline(t), q_TB, Vec3::Zero());
-    alongError += mTheta.cross(b_B).dot(rotate(conjugate(q_TB), e));
-    const Vec3 mRate = lqr.dipole_B(rig.timeline(t), Quat::identity(), 1e-3 * e);
-    alongRate += mRate.cross(b_B).dot(e);
+    const Vec3 b_B_T = rotate(conjugate(q_TB), rotate(of.q_OI, s.magField_I_T));
+    const Vec3 mTheta = lqr.dipole_B_Am2(rig.timeline(t), q_TB, Vec3::Zero());
+    alongError += mTheta.cross(b_B_T).dot(rotate(conjugate(q_TB), e));
+    const Vec3 mRate = lqr.dipole_B_Am2(rig.timeline(t), Quat::identity(), 1e-3 * e);
+    alongRate += mRate.cross(b_B_T).dot(e);
   }
   EXPECT_LT(alongError, 0.0);
   EXPECT_LT(alongRate, 0.0);
@@ -183,8 +183,8 @@ TEST(FlightMagneticLqr, ClosedLoopConvergesFrom20DegAgainstTheResidualDipole) {
       mVar[i] = mVar[i] * decay + bound[i] / 3.0 * std::sqrt(1.0 - decay * decay) * n01(rng);
       mVar[i] = std::clamp(mVar[i], -bound[i], bound[i]);
     }
-    const Vec3 b_B = rotate(q_BI, s.magField_I_T);
-    const Vec3 torque = (m + mVar).cross(b_B) - w_B.cross(Vec3(J.cwiseProduct(w_B)));
+    const Vec3 b_B_T = rotate(q_BI, s.magField_I_T);
+    const Vec3 torque = (m + mVar).cross(b_B_T) - w_B.cross(Vec3(J.cwiseProduct(w_B)));
     w_B += kPeriod_s * torque.cwiseQuotient(J);
     q_BI = propagate(q_BI, w_B, kPeriod_s);
     if (t >= orbit_s) {
@@ -279,11 +279,11 @@ PegasusLoopResult pegasusLoop(bool orbitDynamics) {
     const EphemerisState& s = rig.at(t);
     const OrbitFrameState of = jnanamOrbitFrame(s.r_I_m, s.v_I_mps);
     const auto [q_TB, m] = lqrCycle(lqr, rig, t, of, q_TO, q_BI, w_B, p, a, a.maxDipole_Am2);
-    const Vec3 b_B = rotate(q_BI, s.magField_I_T);
+    const Vec3 b_B_T = rotate(q_BI, s.magField_I_T);
     const double rn = s.r_I_m.norm();
     const Vec3 rHat_B = rotate(q_BI, Vec3(s.r_I_m / rn));
     const Vec3 gg = 3.0 * mu / (rn * rn * rn) * rHat_B.cross(Vec3(J.cwiseProduct(rHat_B)));
-    const Vec3 torque = m.cross(b_B) + gg - w_B.cross(Vec3(J.cwiseProduct(w_B)));
+    const Vec3 torque = m.cross(b_B_T) + gg - w_B.cross(Vec3(J.cwiseProduct(w_B)));
     w_B += kPeriod_s * torque.cwiseQuotient(J);
     q_BI = propagate(q_BI, w_B, kPeriod_s);
     if (t >= 2.0 * orbit_s) {
@@ -326,7 +326,7 @@ TEST(FlightMagneticLqr, DipoleWeightsFollowTheCoilLimits) {
       rig.at(t);
       lqr.advance(rig.day, rig.frac0 + t / 86400.0, kPeriod_s, rig.eph, Quat::identity(), p, limits);
       if (!lqr.ready(rig.timeline(t))) continue;
-      const Vec3 m = lqr.dipole_B(rig.timeline(t), q_TB, Vec3(1e-3, 1e-3, -1e-3));
+      const Vec3 m = lqr.dipole_B_Am2(rig.timeline(t), q_TB, Vec3(1e-3, 1e-3, -1e-3));
       EXPECT_TRUE(m.allFinite());
       peak = peak.cwiseMax(m.cwiseAbs());
     }

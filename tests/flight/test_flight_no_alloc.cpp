@@ -52,7 +52,7 @@ TEST(FlightNoAlloc, CounterWorks) {
 TEST(FlightNoAlloc, StepNeverAllocates) {
   SimOptions o;
   o.raan_deg = 101.0;  // eclipses
-  o.omega0_B = Vec3(0.05, -0.04, 0.03);
+  o.omega0_B_radps = Vec3(0.05, -0.04, 0.03);
   TruthSim sim(o);
   auto core = FlightCore::create(FlightParameters{});
   ASSERT_TRUE(core.has_value());

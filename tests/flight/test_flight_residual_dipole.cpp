@@ -49,15 +49,15 @@ TEST(FlightResidualDipole, ConvergesToTheTrueDipoleFromMHat) {
     const Vec3 gyro = body.w + Vec3(n(rng), n(rng), n(rng));
     ASSERT_TRUE(est.update(gyro, b, mCmd, mHat, body.J, dt, p));
     // The controller's command: cancel the current estimate plus a small PD-like dither.
-    mCmd = -est.dipole_B() + 0.01 * Vec3(std::sin(0.01 * t), std::cos(0.013 * t), std::sin(0.007 * t));
+    mCmd = -est.dipole_B_Am2() + 0.01 * Vec3(std::sin(0.01 * t), std::cos(0.013 * t), std::sin(0.007 * t));
     body.advance(mCmd, b, dt);
   }
-  const Vec3 err = est.dipole_B() - body.mRes;
+  const Vec3 err = est.dipole_B_Am2() - body.mRes;
   // Without the filter (m_hat of eq. 86 alone) the error would be (mHat - mRes), 6 mA m^2 on y.
   ASSERT_GT((mHat - body.mRes).cwiseAbs().maxCoeff(), 5e-3);
-  EXPECT_LT(err.cwiseAbs().maxCoeff(), 1.0e-3) << "estimate " << est.dipole_B().transpose();
+  EXPECT_LT(err.cwiseAbs().maxCoeff(), 1.0e-3) << "estimate " << est.dipole_B_Am2().transpose();
   // The reported sigma is honest: the error lies within 4 sigma on every axis.
-  const Vec3 sigma = est.dipoleSigma_B();
+  const Vec3 sigma = est.dipoleSigma_B_Am2();
   for (int i = 0; i < 3; ++i) EXPECT_LT(std::abs(err[i]), 4.0 * sigma[i] + 1e-4) << "axis " << i;
 }
 
@@ -66,10 +66,10 @@ TEST(FlightResidualDipole, RejectsNonFiniteInputsAndKeepsItsState) {
   ResidualDipoleParameters p;
   const Vec3 J(2e-3, 2e-3, 2e-3);
   ASSERT_TRUE(est.update(Vec3::Zero(), Vec3(3e-5, 0, 0), Vec3::Zero(), Vec3(0.01, 0.02, 0.03), J, 0.1, p));
-  const Vec3 before = est.dipole_B();
+  const Vec3 before = est.dipole_B_Am2();
   EXPECT_FALSE(est.update(Vec3(NAN, 0, 0), Vec3(3e-5, 0, 0), Vec3::Zero(), Vec3::Zero(), J, 0.1, p));
   EXPECT_FALSE(est.update(Vec3::Zero(), Vec3(3e-5, 0, 0), Vec3::Zero(), Vec3::Zero(), J, 0.0, p));
-  EXPECT_EQ(est.dipole_B(), before);
+  EXPECT_EQ(est.dipole_B_Am2(), before);
   EXPECT_EQ(before, Vec3(0.01, 0.02, 0.03));  // initialised from the prior
 }
 
@@ -79,8 +79,8 @@ TEST(FlightResidualDipole, AGyroOutlierIsCountedAndDoesNotMoveTheDipole) {
   const Vec3 J(2e-3, 2e-3, 2e-3);
   const Vec3 b(3e-5, 1e-5, -2e-5);
   for (int k = 0; k < 50; ++k) ASSERT_TRUE(est.update(Vec3::Zero(), b, Vec3::Zero(), Vec3::Zero(), J, 0.1, p));
-  const Vec3 before = est.dipole_B();
+  const Vec3 before = est.dipole_B_Am2();
   ASSERT_TRUE(est.update(Vec3(0.5, 0, 0), b, Vec3::Zero(), Vec3::Zero(), J, 0.1, p));
   EXPECT_EQ(est.rejected(), 1);
-  EXPECT_EQ(est.dipole_B(), before);
+  EXPECT_EQ(est.dipole_B_Am2(), before);
 }

@@ -63,7 +63,7 @@ TEST(BenchMetrics, ApeFollowsTheDocumentDefinitionAndSplitsSunlitEclipse) {
     TruthSample s;
     s.t_s = i;
     s.r_I_km = r;
-    s.v_I_km_s = v;
+    s.v_I_kmps = v;
     s.sunFraction = i < 5 ? 1.0 : 0.0;
     const Quat err = i < 5 ? axisAngle({1, 0, 0}, 3 * kDeg) : axisAngle({0, 0, 1}, 6 * kDeg);
     s.q_BI = quatMultiply(err, q_OI);
@@ -91,8 +91,8 @@ TEST(BenchMetrics, DetumbleEndIsWhenTheRateStaysBelowTheThreshold) {
     TruthSample s;
     s.t_s = 10.0 * i;
     s.r_I_km = {7000, 0, 0};
-    s.v_I_km_s = {0, 7.5, 0};
-    s.omega_BI_B = {0.001, -rates[i], 0.0};
+    s.v_I_kmps = {0, 7.5, 0};
+    s.omega_BI_B_radps = {0.001, -rates[i], 0.0};
     in.truth.push_back(s);
   }
   in.modes = {{5.0, 1}, {35.0, 2}, {40.0, 2}};
@@ -108,8 +108,8 @@ TEST(BenchMetrics, NoDetumbleEndWhenTheLastSampleIsStillFast) {
   MetricsInput in;
   TruthSample s;
   s.r_I_km = {7000, 0, 0};
-  s.v_I_km_s = {0, 7.5, 0};
-  s.omega_BI_B = {0.1, 0, 0};
+  s.v_I_kmps = {0, 7.5, 0};
+  s.omega_BI_B_radps = {0.1, 0, 0};
   in.truth.push_back(s);
   EXPECT_FALSE(computeMetrics(in).detumbleEnd_s.has_value());
 }
@@ -136,7 +136,7 @@ TEST(BenchMetrics, WholeRunWindowStartsOneOrbitAfterNominalEntry) {
     TruthSample s;
     s.t_s = i;
     s.r_I_km = r;
-    s.v_I_km_s = v;
+    s.v_I_kmps = v;
     s.sunFraction = i < 250 ? 1.0 : 0.0;
     const Quat err = i < 130 ? axisAngle({1, 0, 0}, 20 * kDeg) : (i < 250 ? axisAngle({0, 1, 0}, 2 * kDeg) : axisAngle({0, 0, 1}, 4 * kDeg));
     s.q_BI = quatMultiply(err, q_OI);

@@ -53,7 +53,7 @@ TEST(DaemonSession, LockstepCommandTakesEffectAfterTheComputeLatency) {
   reference.advance(90'000'000, cmd);
   EXPECT_EQ(s.plant().truth().t_ns, 100'000'000);
   for (int i = 0; i < 4; ++i) EXPECT_EQ(s.plant().truth().q_BI[i], reference.truth().q_BI[i]);
-  for (int i = 0; i < 3; ++i) EXPECT_EQ(s.plant().truth().omega_BI_B[i], reference.truth().omega_BI_B[i]);
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(s.plant().truth().omega_BI_B_radps[i], reference.truth().omega_BI_B_radps[i]);
 }
 
 TEST(DaemonSession, StaleCommandIsIgnoredAndAMissingOneForcesTheCoilsOff) {
@@ -86,7 +86,7 @@ TEST(DaemonSession, StaleCommandIsIgnoredAndAMissingOneForcesTheCoilsOff) {
   EXPECT_EQ(s.nodeCounters().commandTimeouts, 2u);
   EXPECT_TRUE(out.empty());
   // The coils are off: the plant's magnetorquer dipole is zero.
-  EXPECT_EQ(s.plant().truth().dipole_B.norm(), 0.0);
+  EXPECT_EQ(s.plant().truth().dipole_B_Am2.norm(), 0.0);
 }
 
 TEST(DaemonSession, WholeSecondCyclesCarryTimeGnssBatteryAndHeartbeats) {

@@ -43,7 +43,7 @@ struct LoopResult {
   std::uint64_t cycles = 0;
   std::uint64_t timeouts = 0;
   std::uint64_t commandsApplied = 0;
-  double rate0 = 0.0, rate1 = 0.0;    // |omega_BI_B| true at start and end
+  double rate0 = 0.0, rate1 = 0.0;    // |omega_BI_B_radps| true at start and end
   std::optional<p::AdcsMode> lastMode;
   std::uint64_t fswDeadlineMisses = 0;
 };
@@ -57,7 +57,7 @@ LoopResult runLockstep(const std::string& scenario, double duration_s) {
   EXPECT_TRUE(cfg.has_value()) << (cfg ? "" : cfg.error().message());
   auto plant = adcs::plant::Plant::create(*cfg);
   EXPECT_TRUE(plant.has_value());
-  res.rate0 = plant->truth().omega_BI_B.norm();
+  res.rate0 = plant->truth().omega_BI_B_radps.norm();
 
   adcs::flight::FlightParameters fp;
   if (!tables->flight.parametersFile.empty()) {
@@ -133,7 +133,7 @@ LoopResult runLockstep(const std::string& scenario, double duration_s) {
   fsw.join();
   res.cycles = session.nodeCounters().cycles;
   res.commandsApplied = session.nodeCounters().commandsApplied;
-  res.rate1 = session.plant().truth().omega_BI_B.norm();
+  res.rate1 = session.plant().truth().omega_BI_B_radps.norm();
   res.lastMode = session.adcs().mode;
   res.fswDeadlineMisses = exec.cycleCounters().deadlineClosed;
   return res;

@@ -32,9 +32,9 @@ Loaded load(const std::string& name) {
 TEST(Scenarios, JnanamDetumbleIsTheDocumentCase) {
   const Loaded s = load("jnanam-detumble.toml");
   EXPECT_DOUBLE_EQ(s.tables.run.duration_s, 22180.0);  // the document's 4 orbits
-  EXPECT_NEAR(s.plant.initial.omega_BI_B.x(), kPi / 6, 1e-15);
-  EXPECT_NEAR(s.plant.initial.omega_BI_B.y(), -kPi / 6, 1e-15);
-  EXPECT_NEAR(s.plant.initial.omega_BI_B.z(), kPi / 6, 1e-15);
+  EXPECT_NEAR(s.plant.initial.omega_BI_B_radps.x(), kPi / 6, 1e-15);
+  EXPECT_NEAR(s.plant.initial.omega_BI_B_radps.y(), -kPi / 6, 1e-15);
+  EXPECT_NEAR(s.plant.initial.omega_BI_B_radps.z(), kPi / 6, 1e-15);
   EXPECT_EQ(s.plant.orbit.kind, adcs::plant::OrbitConfig::Kind::Tle);
   EXPECT_EQ(s.tables.flight.parameters.at("mode.startInDetumbling"), 1.0);
 }
@@ -48,7 +48,7 @@ TEST(Scenarios, JnanamCommissioningStartsInStandbyAndTheObcCommandsDetumbling) {
   EXPECT_EQ(s.tables.obc.commands[1].action, d::ObcAction::Mode);
   EXPECT_EQ(s.tables.obc.commands[1].value, "detumbling");
   // Below the automatic 2.72 rad/s trigger: the OBC's command is what starts detumbling.
-  EXPECT_LT(s.plant.initial.omega_BI_B.norm(), 2.72);
+  EXPECT_LT(s.plant.initial.omega_BI_B_radps.norm(), 2.72);
 }
 
 TEST(Scenarios, JnanamNominalStartsTwentyDegreesFromTheOrbitFrame) {
@@ -56,20 +56,20 @@ TEST(Scenarios, JnanamNominalStartsTwentyDegreesFromTheOrbitFrame) {
   auto plant = adcs::plant::Plant::create(s.plant);
   ASSERT_TRUE(plant.has_value());
   const auto& t = plant->truth();
-  const b::Quat q_OI = b::referenceAttitude(b::OrbitFrame::Jnanam, {t.r_I.x(), t.r_I.y(), t.r_I.z()},
-                                            {t.v_I.x(), t.v_I.y(), t.v_I.z()});
+  const b::Quat q_OI = b::referenceAttitude(b::OrbitFrame::Jnanam, {t.r_I_m.x(), t.r_I_m.y(), t.r_I_m.z()},
+                                            {t.v_I_mps.x(), t.v_I_mps.y(), t.v_I_mps.z()});
   const b::Quat q_BI{t.q_BI[0], t.q_BI[1], t.q_BI[2], t.q_BI[3]};
   const b::Vec3 e = b::rotationVector(b::quatMultiply(q_BI, b::quatConjugate(q_OI)));
   const double angle = std::sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
   EXPECT_NEAR(angle * 180.0 / kPi, 20.0, 1e-6);
-  EXPECT_NEAR(s.plant.initial.omega_BI_B.norm(), 0.01, 1e-12);
+  EXPECT_NEAR(s.plant.initial.omega_BI_B_radps.norm(), 0.01, 1e-12);
   EXPECT_DOUBLE_EQ(s.tables.run.duration_s, 2 * 5668.0);
   EXPECT_DOUBLE_EQ(s.tables.run.metricsStart_s, 5668.0);  // metrics over the second orbit
 }
 
 TEST(Scenarios, PegasusTipoffIsOneHundredDegreesPerSecondOnTheQb50Orbit) {
   const Loaded s = load("pegasus-tipoff.toml");
-  EXPECT_NEAR(s.plant.initial.omega_BI_B.norm() * 180.0 / kPi, 100.0, 1e-9);
+  EXPECT_NEAR(s.plant.initial.omega_BI_B_radps.norm() * 180.0 / kPi, 100.0, 1e-9);
   EXPECT_EQ(s.plant.orbit.kind, adcs::plant::OrbitConfig::Kind::Circular);
   EXPECT_NEAR(s.plant.orbit.circular.altitude_m, 450e3, 1e-6);
   // 20 orbits of the 450 km circular orbit (Pegasus eq. 2.16, mu of the JNANAM/Pegasus constants).

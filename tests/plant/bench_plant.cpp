@@ -52,7 +52,7 @@ void BM_PlantEphemerisSample(benchmark::State& state) {
   }
   std::int64_t t = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize((*eph)->at(t).magField_I);
+    benchmark::DoNotOptimize((*eph)->at(t).magField_I_T);
     t += 100'000'000;
   }
 }

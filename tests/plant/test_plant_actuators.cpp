@@ -80,7 +80,7 @@ TEST(PlantActuators, RlRiseWithinPwmPeriod) {
   c.kind = CoilKind::AirCoil;
   c.turns = 100;
   c.area_m2 = 0.01;
-  c.resistance_ohm = 10.0;
+  c.resistance_Ohm = 10.0;
   c.inductance_H = 1e-3;  // tau = 100 us
   c.supplyVoltage_V = 5.0;
   const double T = 1e-3, d = 0.3, tau = 1e-4;

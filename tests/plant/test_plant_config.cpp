@@ -23,26 +23,26 @@ TEST(PlantConfigLoader, JnanamFile) {
   ASSERT_TRUE(s) << s.error().message();
   EXPECT_EQ(s->name, "jnanam");
   EXPECT_DOUBLE_EQ(s->mass.mass_kg, 1.3);
-  EXPECT_NEAR(s->mass.inertia_B(0, 0), 1.3 * 0.01 / 6.0, 1e-15);  // homogeneous 1U cube
-  EXPECT_TRUE(s->geometry.geometricCentreFromCom_B().isZero());
+  EXPECT_NEAR(s->mass.inertia_B_kgm2(0, 0), 1.3 * 0.01 / 6.0, 1e-15);  // homogeneous 1U cube
+  EXPECT_TRUE(s->geometry.geometricCentreFromCom_B_m().isZero());
   ASSERT_EQ(s->actuators.coils.size(), 3U);
   EXPECT_EQ(s->actuators.coils[0].kind, CoilKind::Rod);
   EXPECT_EQ(s->actuators.coils[2].kind, CoilKind::AirCoil);
   EXPECT_EQ(s->actuators.coils[2].axis, 2);
   EXPECT_EQ(s->actuators.coils[2].turns, 325);
   EXPECT_EQ(s->sensors.sunSensor.photodiodesPerPanel, 2);
-  EXPECT_NEAR(s->sensors.gyroscope.arwDensity_rad_s_sqrtHz, 0.007 * 3.141592653589793 / 180.0, 1e-15);
-  EXPECT_TRUE(s->disturbances.residualDipoleConst_B.isApprox(Eigen::Vector3d(0.048, 0.051, 0.047)));
+  EXPECT_NEAR(s->sensors.gyroscope.arwDensity_radpsPerRtHz, 0.007 * 3.141592653589793 / 180.0, 1e-15);
+  EXPECT_TRUE(s->disturbances.residualDipoleConst_B_Am2.isApprox(Eigen::Vector3d(0.048, 0.051, 0.047)));
 }
 
 TEST(PlantConfigLoader, PegasusFile) {
   auto s = loadSpacecraftFile(kDir / "pegasus.toml");
   ASSERT_TRUE(s) << s.error().message();
   EXPECT_DOUBLE_EQ(s->mass.mass_kg, 1.622);
-  EXPECT_DOUBLE_EQ(s->mass.inertia_B(1, 2), -40.55e-6);
-  EXPECT_DOUBLE_EQ(s->mass.inertia_B(2, 1), -40.55e-6);
-  EXPECT_DOUBLE_EQ(s->mass.inertia_B(0, 1), -2.43e-6);
-  EXPECT_TRUE(s->geometry.geometricCentreFromCom_B().isApprox(Eigen::Vector3d(-0.003, -0.0005, -0.0005)));
+  EXPECT_DOUBLE_EQ(s->mass.inertia_B_kgm2(1, 2), -40.55e-6);
+  EXPECT_DOUBLE_EQ(s->mass.inertia_B_kgm2(2, 1), -40.55e-6);
+  EXPECT_DOUBLE_EQ(s->mass.inertia_B_kgm2(0, 1), -2.43e-6);
+  EXPECT_TRUE(s->geometry.geometricCentreFromCom_B_m().isApprox(Eigen::Vector3d(-0.003, -0.0005, -0.0005)));
   EXPECT_EQ(s->actuators.coils.size(), 5U);
   EXPECT_DOUBLE_EQ(s->environment.earthMass_kg, 5.974e24);
 }
@@ -116,7 +116,7 @@ plant = 42
   EXPECT_EQ(c->epoch.year, 2024);
   EXPECT_EQ(c->epoch.minute, 6);
   EXPECT_TRUE(c->initial.q_BI.isApprox(Quat(0, 1, 0, 0)));
-  EXPECT_NEAR(c->initial.omega_BI_B.x(), 30.0 * 3.141592653589793 / 180.0, 1e-15);
+  EXPECT_NEAR(c->initial.omega_BI_B_radps.x(), 30.0 * 3.141592653589793 / 180.0, 1e-15);
   EXPECT_EQ(c->integration.step_ns, 5'000'000);
   EXPECT_FALSE(c->models.aerodynamic);
   EXPECT_TRUE(c->models.gravityGradient);
@@ -186,11 +186,11 @@ TEST(PlantConfigLoader, ValidateRejectsNonPhysicalInertia) {
   ASSERT_TRUE(s);
   PlantConfig c;
   c.spacecraft = *s;
-  c.spacecraft.mass.inertia_B = Eigen::Vector3d(1e-3, 1e-3, 3e-3).asDiagonal();  // 1 + 1 < 3
+  c.spacecraft.mass.inertia_B_kgm2 = Eigen::Vector3d(1e-3, 1e-3, 3e-3).asDiagonal();  // 1 + 1 < 3
   auto v = validate(c);
   ASSERT_FALSE(v);
   EXPECT_EQ(v.error().key, "mass.inertia_kg_m2");
-  c.spacecraft.mass.inertia_B(0, 1) = 1e-4;
+  c.spacecraft.mass.inertia_B_kgm2(0, 1) = 1e-4;
   EXPECT_EQ(validate(c).error().reason, "must be symmetric");
 }
 

@@ -63,7 +63,7 @@ TEST(PlantConvention, KinematicsSignAgainstEigen) {
   const double w = 0.3, t = 2.0;
   RigidBody body(Eigen::Matrix3d::Identity());
   RigidState s;
-  s.omega_BI_B = Eigen::Vector3d(0.0, 0.0, w);
+  s.omega_BI_B_radps = Eigen::Vector3d(0.0, 0.0, w);
   for (int k = 0; k < 2000; ++k) s = body.rk4Step(s, 0.0, t / 2000.0, [](double, const Quat&, const Eigen::Vector3d&) {
     return Eigen::Vector3d::Zero().eval();
   });

@@ -21,7 +21,7 @@ TEST(PlantDisturbances, BoxSurfacesOfPegasus) {
   const BoxSurfaces f = boxSurfaces(pegasusGeometry());
   EXPECT_NEAR(f[0].area_m2, 0.01, 1e-15);      // +X face 100 x 100 mm
   EXPECT_NEAR(f[2].area_m2, 0.0227, 1e-15);    // +Y face 227 x 100 mm
-  EXPECT_TRUE(f[0].centreFromCom_B.isApprox(Eigen::Vector3d(0.1135 - 0.003, -0.0005, -0.0005)));
+  EXPECT_TRUE(f[0].centreFromCom_B_m.isApprox(Eigen::Vector3d(0.1135 - 0.003, -0.0005, -0.0005)));
   EXPECT_TRUE(f[5].normal_B.isApprox(-Eigen::Vector3d::UnitZ()));
 }
 
@@ -48,7 +48,7 @@ TEST(PlantDisturbances, AerodynamicPerFaceHandValue) {
   const double rho = 1.585e-12, cd = 2.0, v = 7645.3;
   const Eigen::Vector3d tau = aerodynamicTorque(f, rho, cd, Eigen::Vector3d(v, 0.0, 0.0));
   const double force = 0.5 * rho * cd * v * v * 0.01;  // on +X face, along -x
-  const Eigen::Vector3d expected = f[0].centreFromCom_B.cross(Eigen::Vector3d(-force, 0.0, 0.0));
+  const Eigen::Vector3d expected = f[0].centreFromCom_B_m.cross(Eigen::Vector3d(-force, 0.0, 0.0));
   EXPECT_TRUE(tau.isApprox(expected, 1e-12));
   EXPECT_NEAR(tau.y(), 0.0005 * force, 1e-22);  // (r x F)_y = r_z F_x = (-0.5 mm)(-F)
   // A body centred on its CoM has no aerodynamic torque.
@@ -66,7 +66,7 @@ TEST(PlantDisturbances, AerodynamicObliqueFlowSumsLitFaces) {
   Eigen::Vector3d expected = Eigen::Vector3d::Zero();
   for (int k : {0, 2}) {  // +X and +Y
     const double c = f[static_cast<std::size_t>(k)].normal_B.dot(v_B.normalized());
-    expected += f[static_cast<std::size_t>(k)].centreFromCom_B.cross(-0.5 * rho * 2.0 * v_B.norm() * v_B * 0.01 * c);
+    expected += f[static_cast<std::size_t>(k)].centreFromCom_B_m.cross(-0.5 * rho * 2.0 * v_B.norm() * v_B * 0.01 * c);
   }
   EXPECT_TRUE(aerodynamicTorque(f, rho, 2.0, v_B).isApprox(expected, 1e-12));
 }
@@ -76,7 +76,7 @@ TEST(PlantDisturbances, SolarPressureHandValue) {
   const BoxSurfaces f = boxSurfaces(pegasusGeometry());
   const double p = 1361.0 / 299792458.0;
   const Eigen::Vector3d tau = solarPressureTorque(f, p, 0.6, Eigen::Vector3d::UnitX(), 1.0);
-  const Eigen::Vector3d expected = p * 0.01 * 1.6 * Eigen::Vector3d::UnitX().cross(f[0].centreFromCom_B);
+  const Eigen::Vector3d expected = p * 0.01 * 1.6 * Eigen::Vector3d::UnitX().cross(f[0].centreFromCom_B_m);
   EXPECT_TRUE(tau.isApprox(expected, 1e-12));
   EXPECT_NEAR(tau.norm(), p * 0.01 * 1.6 * std::hypot(0.0005, 0.0005), 1e-20);
   // Penumbra scales it, umbra removes it.
@@ -88,7 +88,7 @@ TEST(PlantDisturbances, SolarPressureHandValue) {
 TEST(PlantDisturbances, ResidualDipoleBoundsAndStatistics) {
   DisturbanceParams p;
   ResidualDipole d(p, 7);
-  const Eigen::Vector3d bound = p.residualDipoleConst_B.cwiseAbs() / 9.0;
+  const Eigen::Vector3d bound = p.residualDipoleConst_B_Am2.cwiseAbs() / 9.0;
   double sumSq = 0.0;
   const int n = 200000;
   for (int k = 0; k < n; ++k) {
@@ -98,7 +98,7 @@ TEST(PlantDisturbances, ResidualDipoleBoundsAndStatistics) {
   }
   const double sigma = std::sqrt(sumSq / n);
   EXPECT_NEAR(sigma, bound.x() / 3.0, 0.05 * bound.x() / 3.0);  // clamping at 3 sigma removes ~0.3 %
-  EXPECT_TRUE((d.dipole_B() - d.variablePart()).isApprox(p.residualDipoleConst_B));
+  EXPECT_TRUE((d.dipole_B_Am2() - d.variablePart()).isApprox(p.residualDipoleConst_B_Am2));
 }
 
 // Pegasus sec. 4.1: PSD 1e-20 N^2 m^2/Hz sampled at 0.1 s -> sigma = sqrt(1e-19) N m, held per sample.
@@ -145,25 +145,25 @@ TEST(PlantDisturbances, PegasusCircularOrbit) {
   const double mu = 6.67384e-11 * 5.974e24, re = 6371e3;
   EXPECT_NEAR(circularOrbitPeriod(o, mu, re), 5605.7, 0.1);
   const CircularOrbitState s0 = circularOrbitAt(o, mu, re, 0.0);
-  EXPECT_NEAR(s0.r_I.norm(), re + 450e3, 1e-6);
+  EXPECT_NEAR(s0.r_I_m.norm(), re + 450e3, 1e-6);
   // In-plane speed (the inertial velocity also carries the node precession Omega_dot z x r of eq. 2.15b).
   const double raanDot = 2.0 * 3.141592653589793 / 31556925.261;
-  const Eigen::Vector3d vPlane = s0.v_I - Eigen::Vector3d(0.0, 0.0, raanDot).cross(s0.r_I);
+  const Eigen::Vector3d vPlane = s0.v_I_mps - Eigen::Vector3d(0.0, 0.0, raanDot).cross(s0.r_I_m);
   EXPECT_NEAR(vPlane.norm(), 7645.3, 0.1);
-  EXPECT_NEAR((s0.v_I - vPlane).norm(), raanDot * std::hypot(s0.r_I.x(), s0.r_I.y()), 1e-9);
+  EXPECT_NEAR((s0.v_I_mps - vPlane).norm(), raanDot * std::hypot(s0.r_I_m.x(), s0.r_I_m.y()), 1e-9);
   // Inclination: the orbit normal makes 98 deg with z.
-  const Eigen::Vector3d h = s0.r_I.cross(vPlane).normalized();
+  const Eigen::Vector3d h = s0.r_I_m.cross(vPlane).normalized();
   EXPECT_NEAR(std::acos(h.z()) * 180.0 / 3.141592653589793, 98.0, 1e-4);
   // Initial position: argument of latitude 84 deg from the node at RAAN 250 deg.
   const Eigen::Vector3d node(std::cos(250.0 * 0.017453292519943295), std::sin(250.0 * 0.017453292519943295), 0.0);
-  EXPECT_NEAR(std::acos(s0.r_I.normalized().dot(node)) * 180.0 / 3.141592653589793, 84.0, 1e-6);
+  EXPECT_NEAR(std::acos(s0.r_I_m.normalized().dot(node)) * 180.0 / 3.141592653589793, 84.0, 1e-6);
   // The velocity is the time derivative of the position.
   const double dt = 1e-3;
-  const Eigen::Vector3d numeric = (circularOrbitAt(o, mu, re, dt).r_I - circularOrbitAt(o, mu, re, -dt).r_I) / (2 * dt);
-  EXPECT_LT((numeric - s0.v_I).norm(), 1e-4);
+  const Eigen::Vector3d numeric = (circularOrbitAt(o, mu, re, dt).r_I_m - circularOrbitAt(o, mu, re, -dt).r_I_m) / (2 * dt);
+  EXPECT_LT((numeric - s0.v_I_mps).norm(), 1e-4);
   // One period later the satellite is back (up to the node precession of eq. 2.15b).
   const CircularOrbitState s1 = circularOrbitAt(o, mu, re, 5605.7 + 0.0);
-  EXPECT_LT((s1.r_I - s0.r_I).norm(), 2.0 * 3.141592653589793 * 5605.7 / 31556925.261 * 6821e3 + 1000.0);
+  EXPECT_LT((s1.r_I_m - s0.r_I_m).norm(), 2.0 * 3.141592653589793 * 5605.7 / 31556925.261 * 6821e3 + 1000.0);
 }
 
 }  // namespace

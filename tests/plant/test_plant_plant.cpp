@@ -46,14 +46,14 @@ TEST(PlantPlant, JnanamDefaultEnvironmentIsPlausible) {
   Plant p = make(config(""));
   const Truth& t = p.truth();
   EXPECT_NEAR(t.altitude_m, 500e3, 25e3);                  // SSO TLE ~500 km
-  EXPECT_NEAR(t.v_I.norm(), 7.6e3, 0.1e3);
-  EXPECT_GT(t.magField_I.norm(), 15e-6);
-  EXPECT_LT(t.magField_I.norm(), 65e-6);
+  EXPECT_NEAR(t.v_I_mps.norm(), 7.6e3, 0.1e3);
+  EXPECT_GT(t.magField_I_T.norm(), 15e-6);
+  EXPECT_LT(t.magField_I_T.norm(), 65e-6);
   EXPECT_NEAR(t.sunDir_I.norm(), 1.0, 1e-12);
-  EXPECT_NEAR(t.r_E.norm(), t.r_I.norm(), 1e-6);
+  EXPECT_NEAR(t.r_E_m.norm(), t.r_I_m.norm(), 1e-6);
   EXPECT_NEAR(t.julianDateUtc, 2460127.5, 1e-9);            // 2023-07-02 00:00 UTC
-  // TEME -> ECEF velocity: |v_E| differs from |v_I| by about omega_E r.
-  EXPECT_LT(std::abs(t.v_E.norm() - t.v_I.norm()), 7.3e-5 * t.r_I.norm() + 1.0);
+  // TEME -> ECEF velocity: |v_E_mps| differs from |v_I_mps| by about omega_E r.
+  EXPECT_LT(std::abs(t.v_E_mps.norm() - t.v_I_mps.norm()), 7.3e-5 * t.r_I_m.norm() + 1.0);
 }
 
 // ECEF truth against astro's own TEME -> ECEF conversions at the same instant.
@@ -62,13 +62,13 @@ TEST(PlantPlant, EcefTruthMatchesAstroFrames) {
   for (int k = 0; k < 37; ++k) p.advance(MtqCommand{});
   const Truth& t = p.truth();
   const double gmst = astro::gmstRad(t.julianDateUtc);
-  EXPECT_LT((t.r_E - astro::ecefFromTemePosition(t.r_I, gmst)).norm(), 1e-3);
-  EXPECT_LT((t.v_E - astro::ecefFromTemeVelocity(t.r_I, t.v_I, gmst)).norm(), 1e-6);
+  EXPECT_LT((t.r_E_m - astro::ecefFromTemePosition(t.r_I_m, gmst)).norm(), 1e-3);
+  EXPECT_LT((t.v_E_mps - astro::ecefFromTemeVelocity(t.r_I_m, t.v_I_mps, gmst)).norm(), 1e-6);
   // And the field against IGRF evaluated directly in ECEF.
   const auto year = astro::decimalYear(astro::JulianDate{2460127.5, 0.0});
   const auto coeffs = astro::IgrfModel::builtin().coefficientsAt(*year);
-  const auto bE = coeffs->fieldEcef(t.r_E);
-  EXPECT_LT((astro::dcmEcefFromTeme(gmst).transpose() * *bE - t.magField_I).norm(), 1e-12 + 1e-6 * bE->norm());
+  const auto bE = coeffs->fieldEcef(t.r_E_m);
+  EXPECT_LT((astro::dcmEcefFromTeme(gmst).transpose() * *bE - t.magField_I_T).norm(), 1e-12 + 1e-6 * bE->norm());
 }
 
 TEST(PlantPlant, BitIdenticalRerunAndSeedMatters) {
@@ -84,14 +84,14 @@ TEST(PlantPlant, BitIdenticalRerunAndSeedMatters) {
     sensorsDiffer = sensorsDiffer || a.sensors().gyroscope.raw != d.sensors().gyroscope.raw;
   }
   EXPECT_TRUE(bitEqual(a.truth().q_BI, b.truth().q_BI));
-  EXPECT_TRUE(bitEqual(a.truth().omega_BI_B, b.truth().omega_BI_B));
-  EXPECT_TRUE(bitEqual(a.truth().r_I, b.truth().r_I));
-  EXPECT_TRUE(bitEqual(a.truth().torques.noise_B, b.truth().torques.noise_B));
+  EXPECT_TRUE(bitEqual(a.truth().omega_BI_B_radps, b.truth().omega_BI_B_radps));
+  EXPECT_TRUE(bitEqual(a.truth().r_I_m, b.truth().r_I_m));
+  EXPECT_TRUE(bitEqual(a.truth().torques.noise_B_Nm, b.truth().torques.noise_B_Nm));
   EXPECT_EQ(a.sensors().magnetometer.raw, b.sensors().magnetometer.raw);
   EXPECT_EQ(a.sensors().gyroscope.raw, b.sensors().gyroscope.raw);
   EXPECT_EQ(a.sensors().sunSensor.current_A, b.sensors().sunSensor.current_A);
   EXPECT_TRUE(sensorsDiffer);
-  EXPECT_FALSE(bitEqual(a.truth().omega_BI_B, d.truth().omega_BI_B));  // torque noise and m_var differ
+  EXPECT_FALSE(bitEqual(a.truth().omega_BI_B_radps, d.truth().omega_BI_B_radps));  // torque noise and m_var differ
   // A copy continues bit-identically.
   Plant e = a;
   a.advance(cmdAt(1));
@@ -107,7 +107,7 @@ TEST(PlantPlant, TruthIndependentOfAdvanceSplitting) {
   for (int k = 0; k < 10; ++k) a.advance(cmdAt(0));
   b.advance(1'000'000'000, cmdAt(0));
   EXPECT_TRUE(bitEqual(a.truth().q_BI, b.truth().q_BI));
-  EXPECT_TRUE(bitEqual(a.truth().omega_BI_B, b.truth().omega_BI_B));
+  EXPECT_TRUE(bitEqual(a.truth().omega_BI_B_radps, b.truth().omega_BI_B_radps));
   EXPECT_EQ(a.truth().t_ns, 1'000'000'000);
 }
 
@@ -127,10 +127,10 @@ magnetorquers = false
 )");
   Plant p = make(c);
   const double e0 = p.truth().kineticEnergy_J;
-  const Eigen::Vector3d h0 = p.truth().angularMomentum_I;
+  const Eigen::Vector3d h0 = p.truth().angularMomentum_I_Nms;
   for (int k = 0; k < 3000; ++k) p.advance(cmdAt(k));
   EXPECT_NEAR(p.truth().kineticEnergy_J / e0, 1.0, 1e-10);
-  EXPECT_LT((p.truth().angularMomentum_I - h0).norm() / h0.norm(), 1e-9);
+  EXPECT_LT((p.truth().angularMomentum_I_Nms - h0).norm() / h0.norm(), 1e-9);
 }
 
 // The logged torques are the seed equations evaluated on the logged truth.
@@ -144,26 +144,26 @@ TEST(PlantPlant, LoggedTorquesMatchModels) {
   const Truth& t = p.truth();
   // Magnetorquer: Pegasus 2.26 with the commanded dipole (x coil 81 turns; y, z two coils each).
   const Eigen::Vector3d m(0.5 * 0.1 * 81 * 4971e-6, -0.5 * 0.1 * 2 * 130 * 5313e-6, 0.25 * 0.1 * 2 * 130 * 5313e-6);
-  EXPECT_TRUE(t.dipole_B.isApprox(m, 1e-12));
+  EXPECT_TRUE(t.dipole_B_Am2.isApprox(m, 1e-12));
   EXPECT_NEAR(t.totalCoilPower_W, 5.0 * 0.1 * (0.5 + 2 * 0.5 + 2 * 0.25), 1e-12);  // eq. 89-90
-  // The logged torque is m x b at the substep start; b_B changes little in 10 ms.
-  EXPECT_LT((t.torques.magnetorquer_B - m.cross(t.magField_B)).norm(), 1e-3 * t.torques.magnetorquer_B.norm());
+  // The logged torque is m x b at the substep start; b_B_T changes little in 10 ms.
+  EXPECT_LT((t.torques.magnetorquer_B_Nm - m.cross(t.magField_B_T)).norm(), 1e-3 * t.torques.magnetorquer_B_Nm.norm());
   // Gravity gradient, J eq. 56 with table 4.1's tensor and table 4.3's mu on the logged state.
-  const Eigen::Vector3d nadir_B = -(dcmFromQuat(t.q_BI) * t.r_I).normalized();
-  const Eigen::Vector3d expectedGg = gravityGradientTorque(6.67384e-11 * 5.974e24, nadir_B, t.r_I.norm(), c.spacecraft.mass.inertia_B);
-  EXPECT_LT((t.torques.gravityGradient_B - expectedGg).norm(), 1e-3 * expectedGg.norm());
+  const Eigen::Vector3d nadir_B = -(dcmFromQuat(t.q_BI) * t.r_I_m).normalized();
+  const Eigen::Vector3d expectedGg = gravityGradientTorque(6.67384e-11 * 5.974e24, nadir_B, t.r_I_m.norm(), c.spacecraft.mass.inertia_B_kgm2);
+  EXPECT_LT((t.torques.gravityGradient_B_Nm - expectedGg).norm(), 1e-3 * expectedGg.norm());
   // Gravity gradient magnitude scale: 3 w0^2 dJ ~ 3 * 1.2e-6 * 5.6e-3 = 2e-8 N m at most.
-  EXPECT_LT(t.torques.gravityGradient_B.norm(), 2.1e-8);
-  EXPECT_GT(t.torques.gravityGradient_B.norm(), 0.0);
-  EXPECT_GT(t.torques.aerodynamic_B.norm(), 0.0);
+  EXPECT_LT(t.torques.gravityGradient_B_Nm.norm(), 2.1e-8);
+  EXPECT_GT(t.torques.gravityGradient_B_Nm.norm(), 0.0);
+  EXPECT_GT(t.torques.aerodynamic_B_Nm.norm(), 0.0);
   // Aerodynamic: for a box the per-face sum of eq. 2.25 reduces to (c_geo - c_m) x F_total with
   // F_total = -1/2 rho Cd |v| v A_proj (A_proj = sum of A cos(theta) over the faces in the flow).
-  const Eigen::Vector3d v_B = dcmFromQuat(t.q_BI) * t.v_I;
+  const Eigen::Vector3d v_B = dcmFromQuat(t.q_BI) * t.v_I_mps;
   const Eigen::Vector3d vHat = v_B.normalized();
   const double aProj = 0.01 * std::abs(vHat.x()) + 0.0227 * (std::abs(vHat.y()) + std::abs(vHat.z()));
   const Eigen::Vector3d force = -0.5 * t.atmosphereDensity_kg_m3 * 2.0 * v_B.norm() * v_B * aProj;
   const Eigen::Vector3d expectedAero = Eigen::Vector3d(-0.003, -0.0005, -0.0005).cross(force);
-  EXPECT_LT((t.torques.aerodynamic_B - expectedAero).norm(), 1e-3 * expectedAero.norm());
+  EXPECT_LT((t.torques.aerodynamic_B_Nm - expectedAero).norm(), 1e-3 * expectedAero.norm());
 }
 
 // B-dot (m = -k db/dt) through the plant's duty interface must remove energy: this pins the whole sign
@@ -190,7 +190,7 @@ step_ms = 50              # 2 substeps per period: plenty at 0.15 rad/s, 5x chea
       bPrev = b;
       for (int i = 0; i < 3; ++i) cmd.duty[static_cast<std::size_t>(i)] = std::clamp(-gain * bDot[i], -1.0, 1.0);
     }
-    return p.truth().omega_BI_B.norm();
+    return p.truth().omega_BI_B_radps.norm();
   };
   const double w0 = 5.0 * std::sqrt(3.0) * kDeg;
   // B-dot removes energy: over one orbit (5545 s, Variables Table) |w| falls below a third (the rate
@@ -208,10 +208,10 @@ TEST(PlantPlant, SensorsMatchTruthWithoutNoise) {
   EXPECT_EQ(s.t_ns, t.t_ns);
   EXPECT_TRUE(s.magnetometer.valid);
   // Sensitivity drift at the board temperature is the only remaining error: 1e-4/K * |dT| * |b|.
-  const double drift = 1e-4 * std::abs(t.temperature_K - 298.15) * t.magField_B.norm();
-  EXPECT_LT((s.magnetometer.field_T - t.magField_B).cwiseAbs().maxCoeff(), 0.15e-6 + drift + 1e-12);
-  EXPECT_LT((s.gyroscope.rate_radps - t.omega_BI_B).cwiseAbs().maxCoeff(), 0.5 * kDeg / 262.4 + 2e-4 * 10.0 * t.omega_BI_B.norm());
-  EXPECT_TRUE(bitEqual(s.gnss.r_E, t.r_E));
+  const double drift = 1e-4 * std::abs(t.temperature_K - 298.15) * t.magField_B_T.norm();
+  EXPECT_LT((s.magnetometer.field_T - t.magField_B_T).cwiseAbs().maxCoeff(), 0.15e-6 + drift + 1e-12);
+  EXPECT_LT((s.gyroscope.rate_radps - t.omega_BI_B_radps).cwiseAbs().maxCoeff(), 0.5 * kDeg / 262.4 + 2e-4 * 10.0 * t.omega_BI_B_radps.norm());
+  EXPECT_TRUE(bitEqual(s.gnss.r_E_m, t.r_E_m));
   EXPECT_NEAR(s.temperature.temperature_K, t.temperature_K, 0.001);
   EXPECT_DOUBLE_EQ(s.battery.stateOfCharge, 0.9);
 }
@@ -305,24 +305,24 @@ start_s = 0.2
   cmd.duty = {0.5, 0.5, 0.1};
   cmd.enableMask = 0x7;
   p.advance(cmd);
-  EXPECT_EQ(p.truth().dipole_B.x(), 0.0);  // open coil
-  EXPECT_GT(p.truth().dipole_B.y(), 0.0);
+  EXPECT_EQ(p.truth().dipole_B_Am2.x(), 0.0);  // open coil
+  EXPECT_GT(p.truth().dipole_B_Am2.y(), 0.0);
   p.advance(cmd);                // 0.1 .. 0.2 s, duty 0.1 on z
-  const double zHeld = p.truth().dipole_B.z();
+  const double zHeld = p.truth().dipole_B_Am2.z();
   EXPECT_NEAR(zHeld, 0.1 * 3.3 / 12.9 * 325 * 8.5e-3, 1e-12);
   cmd.duty = {0.5, -0.5, -0.9};  // stuck from 0.2 s at the duty applied before: 0.1
   p.advance(cmd);
-  EXPECT_DOUBLE_EQ(p.truth().dipole_B.z(), zHeld);
-  EXPECT_LT(p.truth().dipole_B.y(), 0.0);
+  EXPECT_DOUBLE_EQ(p.truth().dipole_B_Am2.z(), zHeld);
+  EXPECT_LT(p.truth().dipole_B_Am2.y(), 0.0);
   cmd.enableMask = 0x1;          // y and z channels disabled
   p.advance(cmd);
-  EXPECT_EQ(p.truth().dipole_B.y(), 0.0);
+  EXPECT_EQ(p.truth().dipole_B_Am2.y(), 0.0);
   cmd.duty = {std::nan(""), 2.0, 0.0};
   cmd.enableMask = 0x7;
   p.advance(cmd);
   EXPECT_EQ(p.counters().nonFiniteCommand, 1U);
   EXPECT_EQ(p.counters().dutyClipped, 1U);
-  EXPECT_TRUE(p.truth().omega_BI_B.allFinite());
+  EXPECT_TRUE(p.truth().omega_BI_B_radps.allFinite());
 }
 
 TEST(PlantPlant, GyroRangeSelection) {
@@ -333,7 +333,7 @@ TEST(PlantPlant, GyroRangeSelection) {
   p.advance(MtqCommand{});
   EXPECT_FALSE(p.sensors().gyroscope.saturated[0]);
   EXPECT_EQ(p.sensors().gyroscope.range, GyroRange::Dps250);
-  EXPECT_NEAR(p.sensors().gyroscope.raw[0] / 131.2, p.truth().omega_BI_B.x() / kDeg, 0.05);
+  EXPECT_NEAR(p.sensors().gyroscope.raw[0] / 131.2, p.truth().omega_BI_B_radps.x() / kDeg, 0.05);
 }
 
 TEST(PlantPlant, CreateRejectsBadConfig) {

@@ -99,10 +99,10 @@ TEST(PlantSensors, GyroscopeScalesRangesSaturation) {
 GyroscopeConfig noiseOnlyGyro(double sv, double su) {
   GyroscopeConfig c;
   c.range = GyroRange::Dps2000;  // keep quantisation small against the noise
-  c.arwDensity_rad_s_sqrtHz = sv;
-  c.biasRandomWalk_rad_s2_sqrtHz = su;
+  c.arwDensity_radpsPerRtHz = sv;
+  c.biasRandomWalk_radps2PerRtHz = su;
   c.zeroRateOffsetBound_radps = 0.0;
-  c.offsetTempDriftBound_rad_s_K = 0.0;
+  c.offsetTempDriftBound_radpsPerK = 0.0;
   c.crossAxisBound = 0.0;
   c.sensitivityTempDrift_per_K = 0.0;
   return c;
@@ -146,7 +146,7 @@ TEST(PlantSensors, GyroscopeUnitErrorsWithinDatasheetBounds) {
     }
   }
   GyroscopeConfig d = noiseOnlyGyro(0.0, 0.0);
-  d.offsetTempDriftBound_rad_s_K = 0.05 * kDeg;
+  d.offsetTempDriftBound_radpsPerK = 0.05 * kDeg;
   GyroscopeModel g(d, 9, true);
   const double at25 = g.sample(Eigen::Vector3d::Zero(), 298.15, 0.1, FaultEffect{}).rate_radps.x();
   const double at45 = g.sample(Eigen::Vector3d::Zero(), 318.15, 0.1, FaultEffect{}).rate_radps.x();
@@ -233,7 +233,7 @@ TEST(PlantSensors, GnssNoise) {
   GnssModel g(c, 2, true);
   double sumSq = 0.0;
   const int n = 10000;
-  for (int k = 0; k < n; ++k) sumSq += (g.sample(Eigen::Vector3d(7e6, 0, 0), Eigen::Vector3d::Zero(), FaultEffect{}).r_E - Eigen::Vector3d(7e6, 0, 0)).squaredNorm();
+  for (int k = 0; k < n; ++k) sumSq += (g.sample(Eigen::Vector3d(7e6, 0, 0), Eigen::Vector3d::Zero(), FaultEffect{}).r_E_m - Eigen::Vector3d(7e6, 0, 0)).squaredNorm();
   EXPECT_NEAR(std::sqrt(sumSq / (3.0 * n)), 1.5, 0.05);
 }
 

@@ -148,7 +148,7 @@ TEST(ProtocolGolden, AdcsTelemetry) {
   EXPECT_EQ(d.mode, AdcsMode::Nominal);
   EXPECT_TRUE(d.eclipse);
   EXPECT_TRUE(d.estimateValid);
-  EXPECT_NEAR(d.omega_BI_B[1], -0.02, 1e-12);
+  EXPECT_NEAR(d.omega_BI_B_radps[1], -0.02, 1e-12);
   EXPECT_EQ(formatFrameText(encode(AdcsFaultCounters{1, 2, 3, 4, 5, 6, 7, 8})), "1D0#0102030405060708");
 }
 

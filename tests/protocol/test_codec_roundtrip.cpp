@@ -107,8 +107,8 @@ TEST_F(ProtocolRoundTrip, GnssFix) {
     }
     ASSERT_TRUE(out.has_value());
     for (std::size_t k = 0; k < 3; ++k) {
-      ASSERT_LE(std::fabs(out->r_E[k] - fix.r_E[k]), resolution::kGnssPosition_m / 2 + 1e-9);
-      ASSERT_LE(std::fabs(out->v_E[k] - fix.v_E[k]), resolution::kGnssVelocity_mps / 2 + 1e-12);
+      ASSERT_LE(std::fabs(out->r_E_m[k] - fix.r_E_m[k]), resolution::kGnssPosition_m / 2 + 1e-9);
+      ASSERT_LE(std::fabs(out->v_E_mps[k] - fix.v_E_mps[k]), resolution::kGnssVelocity_mps / 2 + 1e-12);
     }
   }
 }
@@ -142,7 +142,7 @@ TEST_F(ProtocolRoundTrip, AdcsTelemetryAndQuaternionResolution) {
     ASSERT_EQ(d.eclipse, r.eclipse);
     ASSERT_EQ(d.estimateValid, r.estimateValid);
     ASSERT_EQ(d.controlActive, r.controlActive);
-    for (std::size_t k = 0; k < 3; ++k) ASSERT_LE(std::fabs(d.omega_BI_B[k] - r.omega_BI_B[k]), resolution::kRate_radps / 2 + 1e-15);
+    for (std::size_t k = 0; k < 3; ++k) ASSERT_LE(std::fabs(d.omega_BI_B_radps[k] - r.omega_BI_B_radps[k]), resolution::kRate_radps / 2 + 1e-15);
     AdcsGyroBias b{{uni(-0.065, 0.065), uni(-0.01, 0.01), 0.0}, {true, false, true, false, true, false}, sync()};
     const auto db = roundTrip(b);
     ASSERT_EQ(db.sensorValidity, b.sensorValidity);

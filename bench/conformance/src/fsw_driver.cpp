@@ -104,8 +104,8 @@ void FswDriver::sendCycle() {
   if (second) {
     loop_.send(p::encode(p::timeOfDayFromUnix_ns(detail::realtimeNow_ns())));
     p::GnssFix fix;
-    fix.r_E = {6'878'000.0, 0.0, 0.0};
-    fix.v_E = {0.0, 7'600.0, 0.0};
+    fix.r_E_m = {6'878'000.0, 0.0, 0.0};
+    fix.v_E_mps = {0.0, 7'600.0, 0.0};
     fix.fixValid = true;
     fix.fixSequence = gnssSeq_;
     gnssSeq_ = static_cast<std::uint8_t>((gnssSeq_ + 1) & 0x0F);

@@ -130,7 +130,7 @@ tl::expected<BusTelemetry, std::string> readBusTelemetry(const std::string& path
     } else if (const auto* rate = std::get_if<p::AdcsRateEstimate>(&*msg)) {
       curUsed = true;
       cur.haveRate = true;
-      cur.omega_BI_B_est = rate->omega_BI_B;
+      cur.omega_BI_B_est = rate->omega_BI_B_radps;
       cur.mode = static_cast<int>(rate->mode);
       cur.eclipse = rate->eclipse;
       cur.estimateValid = rate->estimateValid;

@@ -25,7 +25,7 @@ json adcsJson(const Latest& l) {
   json j = json::object();
   if (l.attitude) j["q_BI"] = arr(l.attitude->q_BI);
   if (l.rate) {
-    j["omega_BI_B_radps"] = arr(l.rate->omega_BI_B);
+    j["omega_BI_B_radps"] = arr(l.rate->omega_BI_B_radps);
     j["mode"] = static_cast<int>(l.rate->mode);
     j["mode_name"] = std::string(adcsModeName(l.rate->mode));
     j["eclipse"] = l.rate->eclipse;
@@ -67,7 +67,7 @@ json sensorsJson(const Latest& l) {
   }
   if (l.battery) j["battery"] = {{"voltage_V", num(l.battery->voltage_V)}, {"current_A", num(l.battery->current_A)},
                                  {"state_of_charge", num(l.battery->stateOfCharge)}, {"temperature_K", num(l.battery->temperature_K)}};
-  if (l.gnss) j["gnss"] = {{"r_E_m", arr(l.gnss->r_E)}, {"v_E_mps", arr(l.gnss->v_E)}, {"fix_valid", l.gnss->fixValid}};
+  if (l.gnss) j["gnss"] = {{"r_E_m", arr(l.gnss->r_E_m)}, {"v_E_mps", arr(l.gnss->v_E_mps)}, {"fix_valid", l.gnss->fixValid}};
   if (l.mtqStatus) j["mtq_status"] = {{"coilCurrent_A", arr(l.mtqStatus->coilCurrent_A)},
                                       {"overcurrent", l.mtqStatus->faults.overcurrent}, {"open_coil", l.mtqStatus->faults.openCoil},
                                       {"driver_fault", l.mtqStatus->faults.driverFault},

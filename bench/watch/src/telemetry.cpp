@@ -65,7 +65,7 @@ bool Telemetry::onMessage(const p::Message& m, double busTime_s) {
       if (modes_.size() > kModeHistory) modes_.erase(modes_.begin());
     }
     latest_.rate = *r;
-    put3(kOmega, r->omega_BI_B, kDeg);
+    put3(kOmega, r->omega_BI_B_radps, kDeg);
     row_[kMode] = static_cast<double>(r->mode);
     row_[kEclipse] = r->eclipse ? 1.0 : 0.0;
     row_[kEstimateValid] = r->estimateValid ? 1.0 : 0.0;

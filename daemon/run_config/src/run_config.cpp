@@ -78,7 +78,7 @@ tl::expected<void, ScenarioError> parseRun(const Ctx& c, const toml::table& t, R
     const double periods = 10.0 / *rate;
     if (std::abs(periods - std::round(periods)) > 1e-9)
       return Err(c.error("run.truth_rate_hz", "1/rate must be a whole number of 0.1 s control periods"));
-    run.truthRate_hz = *rate;
+    run.truthRate_Hz = *rate;
   }
   if (mStart) {
     if (*mStart < 0.0) return Err(c.error("run.metrics_start_s", "must be >= 0"));

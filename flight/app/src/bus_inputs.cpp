@@ -119,8 +119,8 @@ f::CycleInputs BusInputs::build(const ClosedCycle& cycle, const f::MissionTime& 
   in.sunSensor.status.valid = sunValid;
 
   if (gnss_) {
-    in.gnss.r_E_m = f::Vec3(gnss_->r_E[0], gnss_->r_E[1], gnss_->r_E[2]);
-    in.gnss.v_E_mps = f::Vec3(gnss_->v_E[0], gnss_->v_E[1], gnss_->v_E[2]);
+    in.gnss.r_E_m = f::Vec3(gnss_->r_E_m[0], gnss_->r_E_m[1], gnss_->r_E_m[2]);
+    in.gnss.v_E_mps = f::Vec3(gnss_->v_E_mps[0], gnss_->v_E_mps[1], gnss_->v_E_mps[2]);
   }
   in.gnss.status.stale = !gnssFresh_;
   in.gnss.status.valid = gnssAlive && gnss_.has_value() && gnss_->fixValid;
@@ -139,7 +139,7 @@ void encodeCycleOutputs(const f::CycleOutputs& out, std::uint8_t counter, bool c
   frames.push_back(p::encode(att));
 
   p::AdcsRateEstimate rate;
-  rate.omega_BI_B = {out.omega_BI_B_radps.x(), out.omega_BI_B_radps.y(), out.omega_BI_B_radps.z()};
+  rate.omega_BI_B_radps = {out.omega_BI_B_radps.x(), out.omega_BI_B_radps.y(), out.omega_BI_B_radps.z()};
   rate.mode = toWireMode(out.mode);
   rate.eclipse = out.eclipse;
   rate.estimateValid = out.estimatorState == f::EstimatorState::Running;

@@ -41,7 +41,7 @@ ActuatorCommand ControlStage::update(const ControlInputs& in, const OnboardEphem
   const bool useEstimate = p.actuator.residualEstimator.enabled && residual_.initialised();
   if (useEstimate) {
     withEstimate_ = p.actuator;
-    withEstimate_.residualDipole_Am2 = residual_.dipole_B();
+    withEstimate_.residualDipole_Am2 = residual_.dipole_B_Am2();
   }
   const ActuatorParameters& actuator = useEstimate ? withEstimate_ : p.actuator;
   out.residualDipoleEstimate_B_Am2 = actuator.residualDipole_Am2;
@@ -114,7 +114,7 @@ void ControlStage::pointLqr(const ControlInputs& in, const Quat& dq, const Actua
   out.lqrRateLimited = !rateOk;
   if (lqr_.ready(t) && rateOk) {
     // Magnetic LQR: the dipole directly (docs/flight.md "Magnetic LQR").
-    mRaw = lqr_.dipole_B(t, dq, omega_BT);
+    mRaw = lqr_.dipole_B_Am2(t, dq, omega_BT);
   } else {
     // No gain table yet (the first sweep takes ~60 s), or a rate above the LQR's limit: damp the
     // rate relative to the target, m = k (omega_BT x b) / |b|^2, torque -k omega_BT normal to b.

@@ -34,8 +34,8 @@ void OnboardEphemeris::full(double day, double frac, bool gnssUsable, const Vec3
   } else if (sgp4_ && p.orbitSource != OrbitSource::GnssOnly) {
     const auto st = sgp4_->propagateTo(jd);
     if (st) {
-      s.r_I_m = st->r_I;
-      s.v_I_mps = st->v_I;
+      s.r_I_m = st->r_I_m;
+      s.v_I_mps = st->v_I_mps;
       s.orbitValid = s.r_I_m.allFinite() && s.v_I_mps.allFinite();
     } else {
       s.error = true;
@@ -67,8 +67,8 @@ void OnboardEphemeris::full(double day, double frac, bool gnssUsable, const Vec3
       s.error = true;
     }
     if (coeffs_) {
-      const Vec3 r_E = astro::ecefFromTemePosition(s.r_I_m, s.gmst_rad);
-      const auto bE = coeffs_->fieldEcef(r_E);
+      const Vec3 r_E_m = astro::ecefFromTemePosition(s.r_I_m, s.gmst_rad);
+      const auto bE = coeffs_->fieldEcef(r_E_m);
       if (bE) {
         s.magField_I_T = astro::dcmEcefFromTeme(s.gmst_rad).transpose() * *bE;
         s.fieldValid = s.magField_I_T.allFinite();
@@ -128,8 +128,8 @@ std::optional<PredictedOrbit> OnboardEphemeris::predict(double day, double frac)
   if (sgp4_) {
     const auto st = sgp4_->propagateTo(jd);
     if (!st) return std::nullopt;
-    o.r_I_m = st->r_I;
-    o.v_I_mps = st->v_I;
+    o.r_I_m = st->r_I_m;
+    o.v_I_mps = st->v_I_mps;
   } else if (state_.orbitValid && state_.fromGnss) {
     // No TLE (the Pegasus case: GNSS only): the last GNSS state carried along its circular orbit,
     // r(t) = r0 cos(n dt) + (v0 / n) sin(n dt) with n = |r0 x v0| / |r0|^2. Exact for a circular orbit;

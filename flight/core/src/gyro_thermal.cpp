@@ -5,8 +5,8 @@
 
 namespace adcs::flight {
 
-bool GyroThermalModel::offer(double t_s, double T_K, const Vec3& bias_B, const GyroThermalParameters& p) noexcept {
-  if (!std::isfinite(t_s) || !std::isfinite(T_K) || !bias_B.allFinite()) return false;
+bool GyroThermalModel::offer(double t_s, double T_K, const Vec3& bias_B_radps, const GyroThermalParameters& p) noexcept {
+  if (!std::isfinite(t_s) || !std::isfinite(T_K) || !bias_B_radps.allFinite()) return false;
   if (!started_) {
     started_ = true;
     tRef_K_ = T_K;
@@ -22,7 +22,7 @@ bool GyroThermalModel::offer(double t_s, double T_K, const Vec3& bias_B, const G
   const double denom = lambda + x.dot(Px);
   const Eigen::Vector2d gain = Px / denom;
   for (int i = 0; i < 3; ++i) {
-    const double e = bias_B[i] - x.dot(theta_.col(i));
+    const double e = bias_B_radps[i] - x.dot(theta_.col(i));
     theta_.col(i) += gain * e;
   }
   P_ = (P_ - gain * Px.transpose()) / lambda;

@@ -169,14 +169,14 @@ LqrGain MagneticLqr::gain(double t) const noexcept {
   return (1.0 - f) * g[static_cast<std::size_t>(i)] + f * g[static_cast<std::size_t>(i + 1)];
 }
 
-Vec3 MagneticLqr::dipole_B(double t, const Quat& q_TB, const Vec3& omega_BT_B) const noexcept {
+Vec3 MagneticLqr::dipole_B_Am2(double t, const Quat& q_TB, const Vec3& omega_BT_B_radps) const noexcept {
   if (!ready(t)) return Vec3::Zero();
   // The error as the rotation vector phi e (the short way round, as eq. 35), not 2 q_v: both agree to
   // first order, but d|phi|/dt = e . omega holds at any angle while d|2 q_v|/dt = q_w e . omega fades
   // out near 180 deg, where the 2 q_v law left the error parked for most of an orbit.
   Eigen::Matrix<double, 6, 1> x;
   x.head<3>() = toRotationVector(positiveScalar(q_TB));
-  x.tail<3>() = rotate(q_TB, omega_BT_B);  // ω_BT in T
+  x.tail<3>() = rotate(q_TB, omega_BT_B_radps);  // ω_BT in T
   const Vec3 m_T = -(gain(t) * x);
   return rotate(conjugate(q_TB), m_T);
 }

@@ -123,8 +123,8 @@ UpdateResult Mekf::updateGeneric(const Vec3& z, const Vec3& h, const Mat36& H, d
   return r;
 }
 
-UpdateResult Mekf::updateVector(const Vec3& z, const Vec3& r_I, double sigma, double gate) noexcept {
-  const Vec3 h = rotate(q_, r_I.normalized());  // eq. 24
+UpdateResult Mekf::updateVector(const Vec3& z, const Vec3& r_I_m, double sigma, double gate) noexcept {
+  const Vec3 h = rotate(q_, r_I_m.normalized());  // eq. 24
   Mat36 H = Mat36::Zero();
   H.block<3, 3>(0, 0) = -skew(h);
   return updateGeneric(z.normalized(), h, H, sigma, gate);

@@ -11,7 +11,7 @@ using Mat6 = Eigen::Matrix<double, 6, 6>;
 bool finite(const Vec3& v) noexcept { return v.allFinite(); }
 }  // namespace
 
-Vec3 ResidualDipoleEstimator::dipoleSigma_B() const noexcept {
+Vec3 ResidualDipoleEstimator::dipoleSigma_B_Am2() const noexcept {
   return P_.diagonal().tail<3>().cwiseMax(0.0).cwiseSqrt();
 }
 

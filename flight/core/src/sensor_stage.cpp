@@ -18,8 +18,8 @@ SensedState SensorStage::process(const CycleInputs& in, const FlightParameters& 
     if (magGap_s_ > d.bdotMaxGap_s) bdot_.reset();
   }
   out.bdotReady = bdot_.ready();
-  out.bdot_B_Tps = bdot_.bdot_B();
-  out.omegaBdot_B_radps = bdot_.omega_B();
+  out.bdot_B_Tps = bdot_.bdot_B_Tps();
+  out.omegaBdot_B_radps = bdot_.omega_B_radps();
   return out;
 }
 

@@ -169,7 +169,7 @@ tl::expected<void, ConfigError> readCoil(const toml::table& t, const std::string
   ADCS_TRY(r.number("area_m2", c.area_m2));
   ADCS_TRY(r.number("rod_length_m", c.rodLength_m));
   ADCS_TRY(r.number("rod_diameter_m", c.rodDiameter_m));
-  ADCS_TRY(r.number("resistance_ohm", c.resistance_ohm));
+  ADCS_TRY(r.number("resistance_ohm", c.resistance_Ohm));
   ADCS_TRY(r.number("inductance_H", c.inductance_H));
   ADCS_TRY(r.number("max_dipole_Am2", c.maxDipole_Am2));
   ADCS_TRY(r.number("rated_current_A", c.ratedCurrent_A));
@@ -211,10 +211,10 @@ tl::expected<void, ConfigError> readSensors(const toml::table* t, SensorConfig& 
       }
     }
     if (!found) return Unexpected(ConfigError{"sensors.gyroscope.range_dps", "must be 125, 250, 500, 1000 or 2000"});
-    ADCS_TRY(r.number("noise_density_dps_sqrtHz", g.arwDensity_rad_s_sqrtHz, kDegToRad));
-    ADCS_TRY(r.number("bias_random_walk_rad_s2_sqrtHz", g.biasRandomWalk_rad_s2_sqrtHz));
+    ADCS_TRY(r.number("noise_density_dps_sqrtHz", g.arwDensity_radpsPerRtHz, kDegToRad));
+    ADCS_TRY(r.number("bias_random_walk_rad_s2_sqrtHz", g.biasRandomWalk_radps2PerRtHz));
     ADCS_TRY(r.number("zero_rate_offset_bound_dps", g.zeroRateOffsetBound_radps, kDegToRad));
-    ADCS_TRY(r.number("offset_temp_drift_bound_dps_K", g.offsetTempDriftBound_rad_s_K, kDegToRad));
+    ADCS_TRY(r.number("offset_temp_drift_bound_dps_K", g.offsetTempDriftBound_radpsPerK, kDegToRad));
     ADCS_TRY(r.number("cross_axis_bound", g.crossAxisBound));
     ADCS_TRY(r.number("scale_error_bound", g.scaleErrorBound));
     ADCS_TRY(r.number("sensitivity_temp_drift_per_K", g.sensitivityTempDrift_per_K));
@@ -248,7 +248,7 @@ tl::expected<void, ConfigError> readSensors(const toml::table* t, SensorConfig& 
   {
     Reader r(subTable(*t, "gnss"), "sensors.gnss");
     ADCS_TRY(r.number("position_sigma_m", s.gnss.positionSigma_m));
-    ADCS_TRY(r.number("velocity_sigma_m_s", s.gnss.velocitySigma_m_s));
+    ADCS_TRY(r.number("velocity_sigma_m_s", s.gnss.velocitySigma_mps));
     ADCS_TRY(r.finish());
   }
   {
@@ -280,7 +280,7 @@ tl::expected<void, ConfigError> readSpacecraftTables(const toml::table& t, Space
   {
     Reader r(subTable(t, "mass"), "mass");
     ADCS_TRY(r.number("mass_kg", s.mass.mass_kg));
-    ADCS_TRY(r.matrix3("inertia_kg_m2", s.mass.inertia_B));
+    ADCS_TRY(r.matrix3("inertia_kg_m2", s.mass.inertia_B_kgm2));
     ADCS_TRY(r.finish());
   }
   {
@@ -297,7 +297,7 @@ tl::expected<void, ConfigError> readSpacecraftTables(const toml::table& t, Space
     ADCS_TRY(r.number("gravitational_constant", e.gravitationalConstant));
     ADCS_TRY(r.number("earth_mass_kg", e.earthMass_kg));
     ADCS_TRY(r.number("solar_flux_W_m2", e.solarFlux_W_m2));
-    ADCS_TRY(r.number("speed_of_light_m_s", e.speedOfLight_m_s));
+    ADCS_TRY(r.number("speed_of_light_m_s", e.speedOfLight_mps));
     ADCS_TRY(r.number("atmosphere_density0_kg_m3", e.atmosphereDensity0_kg_m3));
     ADCS_TRY(r.number("atmosphere_reference_altitude_km", e.atmosphereReferenceAltitude_m, 1e3));
     ADCS_TRY(r.number("atmosphere_scale_height_km", e.atmosphereScaleHeight_m, 1e3));
@@ -309,7 +309,7 @@ tl::expected<void, ConfigError> readSpacecraftTables(const toml::table& t, Space
     auto& d = s.disturbances;
     ADCS_TRY(r.number("drag_coefficient", d.dragCoefficient));
     ADCS_TRY(r.number("srp_reflection_coefficient", d.srpReflectionCoefficient));
-    ADCS_TRY(r.vector<3>("residual_dipole_const_Am2", d.residualDipoleConst_B));
+    ADCS_TRY(r.vector<3>("residual_dipole_const_Am2", d.residualDipoleConst_B_Am2));
     ADCS_TRY(r.number("residual_dipole_var_fraction", d.residualDipoleVarFraction));
     ADCS_TRY(r.number("residual_dipole_var_time_constant_s", d.residualDipoleVarTimeConstant_s));
     ADCS_TRY(r.number("torque_noise_psd_N2m2_Hz", d.torqueNoisePsd_N2m2_Hz));
@@ -637,8 +637,8 @@ tl::expected<PlantConfig, ConfigError> loadScenario(const toml::table& scenario,
     ADCS_TRY(r.vector<4>("q_BI", cfg.initial.q_BI));
     if (r.has("omega_BI_B_rad_s") && r.has("omega_BI_B_dps"))
       return Unexpected(ConfigError{"initial.omega_BI_B_dps", "give omega_BI_B_rad_s or omega_BI_B_dps, not both"});
-    ADCS_TRY(r.vector<3>("omega_BI_B_rad_s", cfg.initial.omega_BI_B));
-    ADCS_TRY(r.vector<3>("omega_BI_B_dps", cfg.initial.omega_BI_B, kDegToRad));
+    ADCS_TRY(r.vector<3>("omega_BI_B_rad_s", cfg.initial.omega_BI_B_radps));
+    ADCS_TRY(r.vector<3>("omega_BI_B_dps", cfg.initial.omega_BI_B_radps, kDegToRad));
     ADCS_TRY(r.finish());
   }
   {

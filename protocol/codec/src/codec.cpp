@@ -299,7 +299,7 @@ Result decodeAdcsRate(const CanFrame& f) {
   if ((b & 0x07) > 3) return fail(DecodeErrc::BadEnum, f, "mode");
   if (!validSync(f.data[7])) return fail(DecodeErrc::ReservedValue, f, "syncCounter");
   AdcsRateEstimate r;
-  r.omega_BI_B = *v;
+  r.omega_BI_B_radps = *v;
   r.mode = static_cast<AdcsMode>(b & 0x07);
   r.eclipse = (b & 0x08) != 0;
   r.estimateValid = (b & 0x10) != 0;
@@ -591,7 +591,7 @@ CanFrame encode(const AdcsAttitudeEstimate& m) {
 
 CanFrame encode(const AdcsRateEstimate& m) {
   Bytes8 b{};
-  putTriplet(b, m.omega_BI_B, resolution::kRate_radps);
+  putTriplet(b, m.omega_BI_B_radps, resolution::kRate_radps);
   const std::uint8_t mode = static_cast<std::uint8_t>(m.mode) > 3 ? std::uint8_t{3} : static_cast<std::uint8_t>(m.mode);
   b[6] = static_cast<std::uint8_t>(mode | (m.eclipse ? 0x08 : 0) | (m.estimateValid ? 0x10 : 0) |
                                    (m.controlActive ? 0x20 : 0));
@@ -650,7 +650,7 @@ std::array<CanFrame, kSunSensorGroups> encodeSunSensor(const SunSensorSample& s)
 std::array<GnssAxisState, 3> splitGnssFix(const GnssFix& fix) {
   std::array<GnssAxisState, 3> a{};
   for (std::size_t i = 0; i < 3; ++i) {
-    a[i] = GnssAxisState{static_cast<Axis>(i), fix.r_E[i], fix.v_E[i], fix.fixValid,
+    a[i] = GnssAxisState{static_cast<Axis>(i), fix.r_E_m[i], fix.v_E_mps[i], fix.fixValid,
                          static_cast<std::uint8_t>(fix.fixSequence & 0x0F)};
   }
   return a;
@@ -692,8 +692,8 @@ std::optional<GnssFix> GnssFixAssembler::add(const GnssAxisState& a) {
     pending_.fixSequence = a.fixSequence;
     pending_.fixValid = true;
   }
-  pending_.r_E[axis] = a.position_m;
-  pending_.v_E[axis] = a.velocity_mps;
+  pending_.r_E_m[axis] = a.position_m;
+  pending_.v_E_mps[axis] = a.velocity_mps;
   pending_.fixValid = pending_.fixValid && a.fixValid;
   have_ = static_cast<std::uint8_t>(have_ | (1u << axis));
   if (have_ == 0x07) {

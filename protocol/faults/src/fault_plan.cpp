@@ -126,7 +126,7 @@ tl::expected<void, FaultConfigError> setKey(FaultRule& r, std::string_view key, 
   } else if (key == "jitter_s") {
     return num(r.jitter_s);
   } else if (key == "rate_hz") {
-    return num(r.rate_hz);
+    return num(r.rate_Hz);
   } else if (key == "burst") {
     auto v = integer(1, 1'000'000);
     if (!v) return Unexpected(v.error());
@@ -225,7 +225,7 @@ tl::expected<void, FaultConfigError> validate(const FaultRule& r, std::string_vi
   if (!(r.delay_s >= 0.0) || !std::isfinite(r.delay_s)) return Unexpected(err(where, "delay_s", "must be >= 0 and finite"));
   if (!(r.jitter_s >= 0.0) || !std::isfinite(r.jitter_s)) return Unexpected(err(where, "jitter_s", "must be >= 0 and finite"));
   if (r.kind == FaultKind::Babble) {
-    if (!(r.rate_hz > 0.0 && r.rate_hz <= 1e6)) return Unexpected(err(where, "rate_hz", "must be in (0, 1e6]"));
+    if (!(r.rate_Hz > 0.0 && r.rate_Hz <= 1e6)) return Unexpected(err(where, "rate_hz", "must be in (0, 1e6]"));
     if (!r.match.ids.empty() || r.match.node != 0) {
       return Unexpected(err(where, "ids", "a babble rule injects frames and matches none: use babble_id"));
     }

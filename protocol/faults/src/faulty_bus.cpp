@@ -310,7 +310,7 @@ tl::expected<void, t::BusError> FaultyBus::emitBabble() {
     }
     if (!st.babbling) continue;
     const double elapsed_s = static_cast<double>(now() - st.babbleStart_ns) * 1e-9;
-    const auto target = static_cast<std::uint64_t>(std::floor(elapsed_s * r.rate_hz)) + 1;  // one at onset
+    const auto target = static_cast<std::uint64_t>(std::floor(elapsed_s * r.rate_Hz)) + 1;  // one at onset
     std::uint64_t n = target > st.babbleEmitted ? target - st.babbleEmitted : 0;
     if (n > options_.maxBabblePerCall) {
       // A sender cannot catch up a flood it never had the bus time for: the excess never existed.

@@ -24,13 +24,13 @@ struct Shadow {
 };
 
 /// Conical model: state per Algorithm 2, sunFraction = 1 - (area of the solar disk hidden by the
-/// Earth disk) / (solar disk area), as seen from the satellite. r_I, rSun_I in metres, same frame.
+/// Earth disk) / (solar disk area), as seen from the satellite. r_I_m, rSun_I_m in metres, same frame.
 /// Errors: NotFinite ("r_I", "rSun_I"), ZeroVector, OutOfRange ("r_I" inside the Earth,
 /// "rSun_I" closer than 0.5 AU).
-Result<Shadow> shadowConical(const Eigen::Vector3d& r_I, const Eigen::Vector3d& rSun_I);
+Result<Shadow> shadowConical(const Eigen::Vector3d& r_I_m, const Eigen::Vector3d& rSun_I_m);
 
 /// Cylindrical model: umbra when behind the Earth (r . s < 0) and within one Earth radius of the
 /// shadow axis; no penumbra. sunDirection_I need not be normalised.
-Result<Shadow> shadowCylindrical(const Eigen::Vector3d& r_I, const Eigen::Vector3d& sunDirection_I);
+Result<Shadow> shadowCylindrical(const Eigen::Vector3d& r_I_m, const Eigen::Vector3d& sunDirection_I);
 
 }  // namespace adcs::astro

@@ -14,38 +14,38 @@ namespace adcs::astro {
 Eigen::Matrix3d dcmEcefFromTeme(double gmst_rad) noexcept;
 
 /// Position TEME -> ECEF [m].
-Eigen::Vector3d ecefFromTemePosition(const Eigen::Vector3d& r_I, double gmst_rad) noexcept;
-/// Velocity TEME -> ECEF [m/s], including -omega_E x r_E (Earth rotation rate kEarthRotationRate).
-Eigen::Vector3d ecefFromTemeVelocity(const Eigen::Vector3d& r_I, const Eigen::Vector3d& v_I,
+Eigen::Vector3d ecefFromTemePosition(const Eigen::Vector3d& r_I_m, double gmst_rad) noexcept;
+/// Velocity TEME -> ECEF [m/s], including -omega_E x r_E_m (Earth rotation rate kEarthRotationRate).
+Eigen::Vector3d ecefFromTemeVelocity(const Eigen::Vector3d& r_I_m, const Eigen::Vector3d& v_I_mps,
                                      double gmst_rad) noexcept;
 /// Position ECEF -> TEME [m].
-Eigen::Vector3d temeFromEcefPosition(const Eigen::Vector3d& r_E, double gmst_rad) noexcept;
+Eigen::Vector3d temeFromEcefPosition(const Eigen::Vector3d& r_E_m, double gmst_rad) noexcept;
 /// Velocity ECEF -> TEME [m/s], including +omega_E x r.
-Eigen::Vector3d temeFromEcefVelocity(const Eigen::Vector3d& r_E, const Eigen::Vector3d& v_E,
+Eigen::Vector3d temeFromEcefVelocity(const Eigen::Vector3d& r_E_m, const Eigen::Vector3d& v_E_mps,
                                      double gmst_rad) noexcept;
 
 /// WGS-84 geodetic coordinates: latitude and longitude [rad], height above the ellipsoid [m].
 struct Geodetic {
-  double latitude{0.0};   // geodetic latitude, [-pi/2, pi/2]
-  double longitude{0.0};  // east longitude, (-pi, pi]
-  double height{0.0};     // [m]
+  double latitude_rad{0.0};   // geodetic latitude, [-pi/2, pi/2]
+  double longitude_rad{0.0};  // east longitude, (-pi, pi]
+  double height_m{0.0};     // [m]
 };
 
 /// Geocentric spherical coordinates.
 struct Geocentric {
-  double radius{0.0};     // [m]
-  double latitude{0.0};   // geocentric latitude [rad]
-  double longitude{0.0};  // east longitude [rad]
+  double radius_m{0.0};     // [m]
+  double latitude_rad{0.0};   // geocentric latitude [rad]
+  double longitude_rad{0.0};  // east longitude [rad]
 };
 
 /// ECEF [m] -> WGS-84 geodetic (Bowring/Heikkinen closed form, < 1 mm). Errors: NotFinite ("r_E"),
 /// ZeroVector ("r_E") for |r| < 1 m.
-Result<Geodetic> geodeticFromEcef(const Eigen::Vector3d& r_E);
+Result<Geodetic> geodeticFromEcef(const Eigen::Vector3d& r_E_m);
 /// WGS-84 geodetic -> ECEF [m]. Errors: NotFinite, OutOfRange ("latitude" outside [-pi/2, pi/2]).
 Result<Eigen::Vector3d> ecefFromGeodetic(const Geodetic& g);
 
 /// ECEF -> geocentric spherical. Errors: NotFinite, ZeroVector ("r_E").
-Result<Geocentric> geocentricFromEcef(const Eigen::Vector3d& r_E);
+Result<Geocentric> geocentricFromEcef(const Eigen::Vector3d& r_E_m);
 /// Geocentric spherical -> ECEF [m].
 Eigen::Vector3d ecefFromGeocentric(const Geocentric& g) noexcept;
 

@@ -41,10 +41,10 @@ class IgrfCoefficients {
   /// Field [T] in geodetic (WGS-84) north-east-down at a geodetic point.
   [[nodiscard]] Result<Eigen::Vector3d> fieldGeodeticNed(const Geodetic& point) const;
   /// Field [T] in ECEF at an ECEF position [m]. Errors: NotFinite, ZeroVector ("r_E").
-  [[nodiscard]] Result<Eigen::Vector3d> fieldEcef(const Eigen::Vector3d& r_E) const;
+  [[nodiscard]] Result<Eigen::Vector3d> fieldEcef(const Eigen::Vector3d& r_E_m) const;
   /// Field [T] in TEME at a TEME position [m] (Pegasus eq. 2.19c: rotate to the Earth-fixed frame by
   /// GMST, evaluate, rotate back). Errors as fieldEcef, plus NotFinite ("gmst_rad").
-  [[nodiscard]] Result<Eigen::Vector3d> fieldTeme(const Eigen::Vector3d& r_I, double gmst_rad) const;
+  [[nodiscard]] Result<Eigen::Vector3d> fieldTeme(const Eigen::Vector3d& r_I_m, double gmst_rad) const;
 
   IgrfCoefficients() = default;
 

@@ -19,15 +19,15 @@ namespace adcs::astro {
 enum class OrbitConvention { Jnanam, Pegasus };
 
 struct OrbitFrame {
-  Eigen::Matrix3d dcm_OI;       // v_O = dcm_OI * v_I
-  Eigen::Quaterniond q_OI;      // same rotation, Hamilton, v_O = q_OI * v_I
-  Eigen::Vector3d omega_OI_O;   // angular velocity of O relative to I, components in O [rad/s]
+  Eigen::Matrix3d dcm_OI;       // x_O = dcm_OI * x_I
+  Eigen::Quaterniond q_OI;      // same rotation, Hamilton, x_O = q_OI * x_I
+  Eigen::Vector3d omega_OI_O_radps;   // angular velocity of O relative to I, components in O [rad/s]
 };
 
-/// Orbit frame from an inertial state (r_I [m], v_I [m/s], any inertial frame; the result is relative
+/// Orbit frame from an inertial state (r_I_m [m], v_I_mps [m/s], any inertial frame; the result is relative
 /// to that frame). Errors: NotFinite ("r_I"/"v_I"), ZeroVector ("r_I", "v_I"), OutOfRange ("v_I") when
 /// r and v are parallel (no orbit plane).
-Result<OrbitFrame> orbitFrame(const Eigen::Vector3d& r_I, const Eigen::Vector3d& v_I,
+Result<OrbitFrame> orbitFrame(const Eigen::Vector3d& r_I_m, const Eigen::Vector3d& v_I_mps,
                               OrbitConvention convention);
 
 /// dcm_OI from orbital angles, as the seeds write it: right ascension of the ascending node raan,

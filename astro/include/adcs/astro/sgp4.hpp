@@ -24,16 +24,16 @@ enum class OpsMode { Improved, Afspc };  // 'i' and 'a' of Vallado 2006
 ///  6 satellite has decayed
 const char* sgp4ErrorMessage(int sgp4Code) noexcept;
 
-/// TEME state. SI: r_I [m], v_I [m/s], I = TEME.
+/// TEME state. SI: r_I_m [m], v_I_mps [m/s], I = TEME.
 struct TemeState {
-  Eigen::Vector3d r_I;
-  Eigen::Vector3d v_I;
+  Eigen::Vector3d r_I_m;
+  Eigen::Vector3d v_I_mps;
 };
 
 /// TEME state in the units of the verification file (km, km/s), exactly as SGP4 computes it.
 struct TemeStateKm {
   Eigen::Vector3d r_km;
-  Eigen::Vector3d v_km_s;
+  Eigen::Vector3d v_kmps;
 };
 
 /// An initialised propagator. Immutable after creation: propagate() is const and thread-safe

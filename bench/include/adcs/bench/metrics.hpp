@@ -23,9 +23,9 @@ using Vec3 = std::array<double, 3>;
 struct TruthSample {
   double t_s = 0.0;
   Quat q_BI{1, 0, 0, 0};
-  Vec3 omega_BI_B{};
+  Vec3 omega_BI_B_radps{};
   Vec3 r_I_km{};
-  Vec3 v_I_km_s{};
+  Vec3 v_I_kmps{};
   double sunFraction = 1.0;
 };
 

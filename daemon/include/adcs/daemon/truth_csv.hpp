@@ -12,17 +12,17 @@ namespace adcs::daemon {
 
 struct TruthRow {
   double t_s = 0.0;
-  std::array<double, 4> q_BI{1.0, 0.0, 0.0, 0.0};  // w, x, y, z (Hamilton, v_B = q_BI * v_I)
-  std::array<double, 3> omega_BI_B{};              // rad/s
+  std::array<double, 4> q_BI{1.0, 0.0, 0.0, 0.0};  // w, x, y, z (Hamilton, x_B = q_BI * x_I)
+  std::array<double, 3> omega_BI_B_radps{};              // rad/s
   std::array<double, 3> r_I_km{};                  // TEME
-  std::array<double, 3> v_I_km_s{};                // TEME
+  std::array<double, 3> v_I_kmps{};                // TEME
   double sunFraction = 1.0;                        // 0 umbra .. 1 full sun
-  std::array<double, 3> dipole_B{};                // A m^2, applied magnetorquer dipole
-  std::array<double, 3> torqueGravityGradient_B{}; // N m
-  std::array<double, 3> torqueAero_B{};            // N m
-  std::array<double, 3> torqueSrp_B{};             // N m
-  std::array<double, 3> torqueResidual_B{};        // N m (residual magnetic dipole)
-  std::array<double, 3> torqueMagnetorquer_B{};    // N m
+  std::array<double, 3> dipole_B_Am2{};                // A m^2, applied magnetorquer dipole
+  std::array<double, 3> torqueGravityGradient_B_Nm{}; // N m
+  std::array<double, 3> torqueAero_B_Nm{};            // N m
+  std::array<double, 3> torqueSrp_B_Nm{};             // N m
+  std::array<double, 3> torqueResidual_B_Nm{};        // N m (residual magnetic dipole)
+  std::array<double, 3> torqueMagnetorquer_B_Nm{};    // N m
   double coilPower_W = 0.0;
 };
 

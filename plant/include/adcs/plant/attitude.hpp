@@ -3,10 +3,10 @@
 // against Eigen by tests/plant/test_plant_convention.cpp so that a shared sign error cannot hide).
 //
 // Convention (ARCHITECTURE.md "Naming"): a quaternion is stored scalar first, q = [w x y z], Hamilton
-// product. q_BI rotates inertial components into body components: v_B = q_BI * v_I * conj(q_BI).
-// omega_BI_B is the rate of B relative to I in B components; the kinematics is then
-//   d/dt q_BI = -1/2 [0, omega_BI_B] (x) q_BI                                  (equivalent to Pegasus 2.6
-// written for q_IB: d/dt q_IB = 1/2 q_IB (x) [0, omega_BI_B]).
+// product. q_BI rotates inertial components into body components: x_B = q_BI * x_I * conj(q_BI).
+// omega_BI_B_radps is the rate of B relative to I in B components; the kinematics is then
+//   d/dt q_BI = -1/2 [0, omega_BI_B_radps] (x) q_BI                                  (equivalent to Pegasus 2.6
+// written for q_IB: d/dt q_IB = 1/2 q_IB (x) [0, omega_BI_B_radps]).
 #include <cmath>
 
 #include <Eigen/Core>
@@ -43,7 +43,7 @@ using Quat = Eigen::Vector4d;  // [w x y z], scalar first
   return r;
 }
 
-// v_B = q_BI * v_I (frame transformation of components).
+// x_B = q_BI * x_I (frame transformation of components).
 [[nodiscard]] inline Eigen::Vector3d rotate(const Quat& q, const Eigen::Vector3d& v) {
   return dcmFromQuat(q) * v;
 }
@@ -56,9 +56,9 @@ using Quat = Eigen::Vector4d;  // [w x y z], scalar first
   return Quat(std::cos(0.5 * angle_rad), a.x() * s, a.y() * s, a.z() * s);
 }
 
-// d/dt q_BI for the body rate omega_BI_B (see the header comment).
-[[nodiscard]] inline Quat quatDerivative(const Quat& q_BI, const Eigen::Vector3d& omega_BI_B) {
-  const Quat w(0.0, omega_BI_B.x(), omega_BI_B.y(), omega_BI_B.z());
+// d/dt q_BI for the body rate omega_BI_B_radps (see the header comment).
+[[nodiscard]] inline Quat quatDerivative(const Quat& q_BI, const Eigen::Vector3d& omega_BI_B_radps) {
+  const Quat w(0.0, omega_BI_B_radps.x(), omega_BI_B_radps.y(), omega_BI_B_radps.z());
   return -0.5 * quatMultiply(w, q_BI);
 }
 

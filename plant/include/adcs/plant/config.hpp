@@ -18,7 +18,7 @@ namespace adcs::plant {
 // ---------------------------------------------------------------- spacecraft body
 struct MassProperties {
   double mass_kg = 1.3;                                          // JNANAM Variables Table
-  Eigen::Matrix3d inertia_B = Eigen::Matrix3d::Identity() * 2.1667e-3;  // about the CoM, body axes
+  Eigen::Matrix3d inertia_B_kgm2 = Eigen::Matrix3d::Identity() * 2.1667e-3;  // about the CoM, body axes
 };
 
 // A box body. Positions are given relative to a stated reference origin (JNANAM: the corner the Variables
@@ -28,7 +28,7 @@ struct Geometry {
   Eigen::Vector3d size_m{0.1, 0.1, 0.1};                   // edge lengths along x_B, y_B, z_B
   Eigen::Vector3d geometricCentre_m{0.05, 0.05, 0.05};     // from the reference origin
   Eigen::Vector3d centreOfMass_m{0.05, 0.05, 0.05};        // from the reference origin
-  [[nodiscard]] Eigen::Vector3d geometricCentreFromCom_B() const { return geometricCentre_m - centreOfMass_m; }
+  [[nodiscard]] Eigen::Vector3d geometricCentreFromCom_B_m() const { return geometricCentre_m - centreOfMass_m; }
 };
 
 // ---------------------------------------------------------------- environment constants
@@ -37,7 +37,7 @@ struct EnvironmentConstants {
   double gravitationalConstant = 6.67428e-11;  // JNANAM Variables Table G [m^3 kg^-1 s^-2]
   double earthMass_kg = 5.972e24;              // JNANAM Variables Table M
   double solarFlux_W_m2 = 1361.0;              // Fs of JNANAM eq. 60 (not given there; IAU 2015 nominal)
-  double speedOfLight_m_s = 299792458.0;       // c of JNANAM eq. 60
+  double speedOfLight_mps = 299792458.0;       // c of JNANAM eq. 60
   // Exponential atmosphere rho = rho0 exp(-(h - h0)/H): Pegasus table 4.3 rho0 at h0 = 450 km; H is the
   // scale height of the 450-500 km band of the exponential model Pegasus cites ([31], Vallado table 8-4).
   double atmosphereDensity0_kg_m3 = 1.585e-12;
@@ -51,7 +51,7 @@ struct EnvironmentConstants {
 struct DisturbanceParams {
   double dragCoefficient = 2.0;                // JNANAM eq. 58 (FYS spec), Pegasus table 4.1
   double srpReflectionCoefficient = 0.6;       // q of JNANAM eq. 60
-  Eigen::Vector3d residualDipoleConst_B = Eigen::Vector3d(0.048, 0.051, 0.047);  // JNANAM eq. 62 / eq. 86
+  Eigen::Vector3d residualDipoleConst_B_Am2 = Eigen::Vector3d(0.048, 0.051, 0.047);  // JNANAM eq. 62 / eq. 86
   // m_var of eq. 62: first-order Gauss-Markov per axis, stationary sigma = bound/3 and clamped to the
   // bound |m_const,i|/9 of eq. 63 times this fraction (<= 1).
   double residualDipoleVarFraction = 1.0;
@@ -72,7 +72,7 @@ struct CoilConfig {
   double area_m2 = 0.0;    // A of JNANAM eq. 87
   double rodLength_m = 0.0;    // for the mu_t rule of eq. 87 (rods only)
   double rodDiameter_m = 0.0;
-  double resistance_ohm = 1.0;
+  double resistance_Ohm = 1.0;
   double inductance_H = 0.0;   // 0: the average current follows the duty instantly
   double maxDipole_Am2 = 0.0;  // saturation |m| <= m_max per coil
   double ratedCurrent_A = 0.0; // data-sheet rating; exceeding it is counted, not clipped (docs/plant.md)
@@ -93,7 +93,7 @@ struct MagnetometerConfig {
   double scaleErrorBound = 0.0;        // drawn uniform, diagonal of A in eq. 71
   double misalignmentBound_rad = 0.0;  // drawn uniform, small-angle off-diagonal part of A in eq. 71
   double sensitivityTempDrift_per_K = 0.0001;  // BMX160 table +-0.01 %/K, drawn sign per axis
-  // Field added at the sensor by the energised magnetorquers, per unit of coil dipole: b_S += C * m_B
+  // Field added at the sensor by the energised magnetorquers, per unit of coil dipole: b_S += C * m_B_Am2
   // [T/(A m^2)]. Off by default (no geometry in the seeds); docs/plant.md gives the dipole-field scale.
   Eigen::Matrix3d mtqCoupling_T_per_Am2 = Eigen::Matrix3d::Zero();
 };
@@ -115,12 +115,12 @@ enum class GyroRange : std::uint8_t { Dps125 = 0, Dps250, Dps500, Dps1000, Dps20
 
 struct GyroscopeConfig {
   GyroRange range = GyroRange::Dps125;
-  double arwDensity_rad_s_sqrtHz = 0.007 * 0.017453292519943295;  // sigma_v, BMX160 table 0.007 dps/sqrt(Hz)
+  double arwDensity_radpsPerRtHz = 0.007 * 0.017453292519943295;  // sigma_v, BMX160 table 0.007 dps/sqrt(Hz)
   // sigma_u of eq. 75: from the BMX160 "bias stability 3 deg/h" over a 1000 s correlation time
   // (sigma_u = 3 deg/h / sqrt(1000 s)); docs/plant.md.
-  double biasRandomWalk_rad_s2_sqrtHz = 3.0 / 3600.0 * 0.017453292519943295 / 31.622776601683793;
+  double biasRandomWalk_radps2PerRtHz = 3.0 / 3600.0 * 0.017453292519943295 / 31.622776601683793;
   double zeroRateOffsetBound_radps = 3.0 * 0.017453292519943295;  // BMX160 table +-3 deg/s
-  double offsetTempDriftBound_rad_s_K = 0.05 * 0.017453292519943295;  // BMX160 table +-0.05 deg/s/K
+  double offsetTempDriftBound_radpsPerK = 0.05 * 0.017453292519943295;  // BMX160 table +-0.05 deg/s/K
   double crossAxisBound = 0.02;        // BMX160 table 2 %
   double scaleErrorBound = 0.0;        // not in the seed table
   double sensitivityTempDrift_per_K = 0.0002;  // BMX160 table +-0.02 %/K
@@ -147,7 +147,7 @@ struct TemperatureConfig {
 
 struct GnssConfig {
   double positionSigma_m = 1.5;        // NovAtel OEM7700 single-point class (JNANAM "Orbit Propagator")
-  double velocitySigma_m_s = 0.03;
+  double velocitySigma_mps = 0.03;
 };
 
 struct BatteryConfig {
@@ -207,7 +207,7 @@ struct UtcEpoch {
 
 struct InitialState {
   Quat q_BI = quatIdentity();
-  Eigen::Vector3d omega_BI_B = Eigen::Vector3d::Zero();
+  Eigen::Vector3d omega_BI_B_radps = Eigen::Vector3d::Zero();
 };
 
 struct IntegrationConfig {

@@ -13,7 +13,7 @@ namespace adcs::plant {
 // One flat face of the body: outward normal, centre relative to the CoM, area.
 struct Surface {
   Eigen::Vector3d normal_B;
-  Eigen::Vector3d centreFromCom_B;
+  Eigen::Vector3d centreFromCom_B_m;
   double area_m2 = 0.0;
 };
 using BoxSurfaces = std::array<Surface, 6>;  // +X, -X, +Y, -Y, +Z, -Z
@@ -22,7 +22,7 @@ using BoxSurfaces = std::array<Surface, 6>;  // +X, -X, +Y, -Y, +Z, -Z
 
 // JNANAM eq. 56-57 / Pegasus eq. 2.23: tau = 3 mu/|r|^3 n_B x (J n_B), n_B the nadir unit vector in B.
 [[nodiscard]] Eigen::Vector3d gravityGradientTorque(double mu, const Eigen::Vector3d& nadir_B, double radius_m,
-                                                    const Eigen::Matrix3d& inertia_B);
+                                                    const Eigen::Matrix3d& inertia_B_kgm2);
 
 // Pegasus eq. 2.24-2.25: per face f = -1/2 rho Cd |v| v A max(cos theta, 0), tau = sum r x f; each face's
 // force acts at its centre, which is JNANAM eq. 59's centre of pressure for constant pressure.
@@ -41,7 +41,7 @@ class ResidualDipole {
  public:
   ResidualDipole(const DisturbanceParams& params, std::uint64_t seed);
   void advance(double dt_s);
-  [[nodiscard]] Eigen::Vector3d dipole_B() const { return mConst_ + mVar_; }
+  [[nodiscard]] Eigen::Vector3d dipole_B_Am2() const { return mConst_ + mVar_; }
   [[nodiscard]] const Eigen::Vector3d& variablePart() const { return mVar_; }
   [[nodiscard]] Eigen::Vector3d bound() const { return bound_; }
 

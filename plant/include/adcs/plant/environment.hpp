@@ -21,15 +21,15 @@ namespace adcs::plant {
 // Albedo irradiance arriving from nadir as a fraction of the solar constant: a * max(0, s.r_hat) *
 // (Re/|r|)^2 (Lambertian Earth lit at the sub-satellite point; substitute for the Earth Albedo Toolbox +
 // TOMS data of JNANAM "Albedo effect", docs/plant.md). Zero over the night side.
-[[nodiscard]] double albedoFraction(const EnvironmentConstants& env, const Eigen::Vector3d& r_I,
+[[nodiscard]] double albedoFraction(const EnvironmentConstants& env, const Eigen::Vector3d& r_I_m,
                                     const Eigen::Vector3d& sunDirFromEarth_I);
 
-// Pegasus sec. 2.2.1: r_I = R_z(Omega(t)) R_x(i) R_z(nu(t)) [r_O 0 0]^T with nu(t) = nu0 + 2 pi t / T_O
+// Pegasus sec. 2.2.1: r_I_m = R_z(Omega(t)) R_x(i) R_z(nu(t)) [r_O 0 0]^T with nu(t) = nu0 + 2 pi t / T_O
 // (eq. 2.15a), Omega(t) = Omega0 + 2 pi t / T_trop (eq. 2.15b), T_O = 2 pi sqrt(r_O^3 / mu) (eq. 2.16; the
 // thesis prints sqrt(r_O/mu), a typo). The inertial frame is taken as TEME (docs/plant.md).
 struct CircularOrbitState {
-  Eigen::Vector3d r_I;
-  Eigen::Vector3d v_I;
+  Eigen::Vector3d r_I_m;
+  Eigen::Vector3d v_I_mps;
 };
 [[nodiscard]] CircularOrbitState circularOrbitAt(const CircularOrbit& orbit, double mu, double earthRadius_m,
                                                  double t_s);

@@ -33,14 +33,14 @@ struct MtqCommand {
 };
 
 struct DisturbanceTorques {
-  Eigen::Vector3d gravityGradient_B = Eigen::Vector3d::Zero();   // JNANAM eq. 56 / Pegasus 2.23
-  Eigen::Vector3d aerodynamic_B = Eigen::Vector3d::Zero();       // Pegasus 2.24-2.25, JNANAM eq. 58-59
-  Eigen::Vector3d solarPressure_B = Eigen::Vector3d::Zero();     // JNANAM eq. 60
-  Eigen::Vector3d residualDipole_B = Eigen::Vector3d::Zero();    // JNANAM eq. 61-63
-  Eigen::Vector3d noise_B = Eigen::Vector3d::Zero();             // Pegasus eq. 4.9 tau_eta
-  Eigen::Vector3d magnetorquer_B = Eigen::Vector3d::Zero();      // Pegasus 2.26, m x b
+  Eigen::Vector3d gravityGradient_B_Nm = Eigen::Vector3d::Zero();   // JNANAM eq. 56 / Pegasus 2.23
+  Eigen::Vector3d aerodynamic_B_Nm = Eigen::Vector3d::Zero();       // Pegasus 2.24-2.25, JNANAM eq. 58-59
+  Eigen::Vector3d solarPressure_B_Nm = Eigen::Vector3d::Zero();     // JNANAM eq. 60
+  Eigen::Vector3d residualDipole_B_Nm = Eigen::Vector3d::Zero();    // JNANAM eq. 61-63
+  Eigen::Vector3d noise_B_Nm = Eigen::Vector3d::Zero();             // Pegasus eq. 4.9 tau_eta
+  Eigen::Vector3d magnetorquer_B_Nm = Eigen::Vector3d::Zero();      // Pegasus 2.26, m x b
   [[nodiscard]] Eigen::Vector3d disturbanceSum() const {
-    return gravityGradient_B + aerodynamic_B + solarPressure_B + residualDipole_B + noise_B;
+    return gravityGradient_B_Nm + aerodynamic_B_Nm + solarPressure_B_Nm + residualDipole_B_Nm + noise_B_Nm;
   }
 };
 
@@ -50,29 +50,29 @@ struct Truth {
   std::int64_t t_ns = 0;                 // since the scenario epoch
   double julianDateUtc = 0.0;            // of t
   Quat q_BI = quatIdentity();            // I = TEME
-  Eigen::Vector3d omega_BI_B = Eigen::Vector3d::Zero();  // rad/s
-  Eigen::Vector3d r_I = Eigen::Vector3d::Zero();          // TEME position [m]
-  Eigen::Vector3d v_I = Eigen::Vector3d::Zero();          // TEME velocity [m/s]
-  Eigen::Vector3d r_E = Eigen::Vector3d::Zero();          // ECEF position [m]
-  Eigen::Vector3d v_E = Eigen::Vector3d::Zero();          // ECEF velocity [m/s] (relative to ECEF)
+  Eigen::Vector3d omega_BI_B_radps = Eigen::Vector3d::Zero();  // rad/s
+  Eigen::Vector3d r_I_m = Eigen::Vector3d::Zero();          // TEME position [m]
+  Eigen::Vector3d v_I_mps = Eigen::Vector3d::Zero();          // TEME velocity [m/s]
+  Eigen::Vector3d r_E_m = Eigen::Vector3d::Zero();          // ECEF position [m]
+  Eigen::Vector3d v_E_mps = Eigen::Vector3d::Zero();          // ECEF velocity [m/s] (relative to ECEF)
   double altitude_m = 0.0;                                // |r| - Re (spherical Earth of the config)
   double atmosphereDensity_kg_m3 = 0.0;
-  Eigen::Vector3d magField_I = Eigen::Vector3d::Zero();   // IGRF-14 geomagnetic field [T], TEME
-  Eigen::Vector3d magField_B = Eigen::Vector3d::Zero();
+  Eigen::Vector3d magField_I_T = Eigen::Vector3d::Zero();   // IGRF-14 geomagnetic field [T], TEME
+  Eigen::Vector3d magField_B_T = Eigen::Vector3d::Zero();
   Eigen::Vector3d sunDir_I = Eigen::Vector3d::UnitX();    // unit vector satellite->Sun, TEME
   Eigen::Vector3d sunDir_B = Eigen::Vector3d::UnitX();
   double sunFraction = 1.0;              // 1 sunlit, 0 umbra, between: penumbra
   double albedoFraction = 0.0;           // albedo irradiance / solar constant, from nadir
   DisturbanceTorques torques;
-  Eigen::Vector3d dipole_B = Eigen::Vector3d::Zero();     // magnetorquer dipole [A m^2]
-  Eigen::Vector3d residualDipole_B = Eigen::Vector3d::Zero();
+  Eigen::Vector3d dipole_B_Am2 = Eigen::Vector3d::Zero();     // magnetorquer dipole [A m^2]
+  Eigen::Vector3d residualDipole_B_Am2 = Eigen::Vector3d::Zero();
   std::vector<double> coilCurrent_A;     // per configured coil, signed average current
   std::vector<double> coilPower_W;       // per coil, JNANAM eq. 89-90 averaged over the PWM period
   double totalCoilPower_W = 0.0;
   double temperature_K = 293.15;         // board (BMX160) temperature
   double batteryStateOfCharge = 1.0;
   double kineticEnergy_J = 0.0;
-  Eigen::Vector3d angularMomentum_I = Eigen::Vector3d::Zero();  // TEME [N m s]
+  Eigen::Vector3d angularMomentum_I_Nms = Eigen::Vector3d::Zero();  // TEME [N m s]
 };
 
 // ---------------------------------------------------------------- sensor readings (bus-ready)
@@ -108,8 +108,8 @@ struct SunSensorReading {
 
 struct GnssReading {
   bool valid = false;
-  Eigen::Vector3d r_E = Eigen::Vector3d::Zero();   // ECEF position with noise [m]
-  Eigen::Vector3d v_E = Eigen::Vector3d::Zero();   // ECEF velocity with noise [m/s]
+  Eigen::Vector3d r_E_m = Eigen::Vector3d::Zero();   // ECEF position with noise [m]
+  Eigen::Vector3d v_E_mps = Eigen::Vector3d::Zero();   // ECEF velocity with noise [m/s]
 };
 
 struct BatteryReading {
@@ -141,9 +141,9 @@ class PlantImpl;
 // Orbit + environment source. The default (astro-backed) one is made by Plant::create; tests may inject
 // their own through the second constructor.
 struct EnvironmentSample {
-  Eigen::Vector3d r_I = Eigen::Vector3d::Zero();
-  Eigen::Vector3d v_I = Eigen::Vector3d::Zero();
-  Eigen::Vector3d magField_I = Eigen::Vector3d::Zero();
+  Eigen::Vector3d r_I_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d v_I_mps = Eigen::Vector3d::Zero();
+  Eigen::Vector3d magField_I_T = Eigen::Vector3d::Zero();
   Eigen::Vector3d sunDir_I = Eigen::Vector3d::UnitX();
   double sunFraction = 1.0;
   Eigen::Matrix3d dcm_EI = Eigen::Matrix3d::Identity();   // TEME -> ECEF

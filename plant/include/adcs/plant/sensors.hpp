@@ -31,7 +31,7 @@ struct FaultEffect {
 class MagnetometerModel {
  public:
   MagnetometerModel(const MagnetometerConfig& config, std::uint64_t seed, bool randomErrors);
-  [[nodiscard]] MagnetometerReading sample(const Eigen::Vector3d& field_B, const Eigen::Vector3d& mtqDipole_B,
+  [[nodiscard]] MagnetometerReading sample(const Eigen::Vector3d& field_B_T, const Eigen::Vector3d& mtqDipole_B_Am2,
                                            double temperature_K, const FaultEffect& fault);
   [[nodiscard]] const Eigen::Matrix3d& errorMatrix() const { return iPlusA_; }
   [[nodiscard]] const Eigen::Vector3d& zeroOffset() const { return offset_; }
@@ -51,7 +51,7 @@ class MagnetometerModel {
 class GyroscopeModel {
  public:
   GyroscopeModel(const GyroscopeConfig& config, std::uint64_t seed, bool randomErrors);
-  [[nodiscard]] GyroscopeReading sample(const Eigen::Vector3d& omega_B, double temperature_K, double dt_s,
+  [[nodiscard]] GyroscopeReading sample(const Eigen::Vector3d& omega_B_radps, double temperature_K, double dt_s,
                                         const FaultEffect& fault);
   void setRange(GyroRange range) { range_ = range; }
   [[nodiscard]] GyroRange range() const { return range_; }
@@ -121,7 +121,7 @@ class SunSensorModel {
 class GnssModel {
  public:
   GnssModel(const GnssConfig& config, std::uint64_t seed, bool randomErrors);
-  [[nodiscard]] GnssReading sample(const Eigen::Vector3d& r_E, const Eigen::Vector3d& v_E, const FaultEffect& fault);
+  [[nodiscard]] GnssReading sample(const Eigen::Vector3d& r_E_m, const Eigen::Vector3d& v_E_mps, const FaultEffect& fault);
 
  private:
   GnssConfig cfg_;

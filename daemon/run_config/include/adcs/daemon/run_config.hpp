@@ -22,7 +22,7 @@ struct RunTable {
   std::string name;                 // default: the file's stem
   std::string description;
   double duration_s = 0.0;          // required, > 0
-  double truthRate_hz = 1.0;        // >= 1 Hz; 1/rate a whole number of control periods
+  double truthRate_Hz = 1.0;        // >= 1 Hz; 1/rate a whole number of control periods
   double metricsStart_s = 0.0;      // evaluation window of the pointing metrics
   std::optional<double> metricsEnd_s;  // default: the end of the run
   bool metricsFromNominal = false;  // window starts at the first Nominal on the bus + metricsStart_s

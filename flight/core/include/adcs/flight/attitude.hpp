@@ -2,9 +2,9 @@
 // Small attitude helpers of the flight software (ARCHITECTURE.md: each side keeps its own; one
 // convention test pins them against Eigen, tests/flight/test_flight_attitude.cpp).
 //
-// Convention: Hamilton product, scalar first, q_BI rotates I into B: v_B = q_BI * v_I * conj(q_BI),
+// Convention: Hamilton product, scalar first, q_BI rotates I into B: x_B = q_BI * x_I * conj(q_BI),
 // i.e. dcm_BI = dcm(q_BI) is the active Hamilton rotation matrix (Eigen's toRotationMatrix()).
-// Kinematics in this convention: dq_BI/dt = -1/2 [0, omega_BI_B] (x) q_BI.
+// Kinematics in this convention: dq_BI/dt = -1/2 [0, omega_BI_B_radps] (x) q_BI.
 #include <cmath>
 
 #include <Eigen/Core>
@@ -56,7 +56,7 @@ inline Mat3 skew(const Vec3& v) noexcept {
   return m;
 }
 
-/// dcm_BI of q_BI: v_B = dcm(q_BI) v_I.
+/// dcm_BI of q_BI: x_B = dcm(q_BI) x_I.
 inline Mat3 toDcm(const Quat& q) noexcept {
   const double ww = q.w * q.w, xx = q.x * q.x, yy = q.y * q.y, zz = q.z * q.z;
   const double xy = q.x * q.y, xz = q.x * q.z, yz = q.y * q.z, wx = q.w * q.x, wy = q.w * q.y, wz = q.w * q.z;
@@ -67,7 +67,7 @@ inline Mat3 toDcm(const Quat& q) noexcept {
   return m;
 }
 
-/// v_B = q_BI * v_I (the frame change of ARCHITECTURE.md "Naming").
+/// x_B = q_BI * x_I (the frame change of ARCHITECTURE.md "Naming").
 inline Vec3 rotate(const Quat& q, const Vec3& v) noexcept { return toDcm(q) * v; }
 
 /// Quaternion of a proper orthogonal matrix (Shepperd's method), scalar part >= 0.
@@ -82,10 +82,10 @@ Vec3 toRotationVector(const Quat& q) noexcept;
 /// Rotation angle of q in [0, pi] rad.
 double rotationAngle(const Quat& q) noexcept;
 
-/// Propagate q_BI over dt with a constant omega_BI_B (exact for constant rate):
+/// Propagate q_BI over dt with a constant omega_BI_B_radps (exact for constant rate):
 /// q_BI(t+dt) = exp(-omega dt / 2) (x) q_BI(t).
-inline Quat propagate(const Quat& q_BI, const Vec3& omega_BI_B, double dt) noexcept {
-  return normalized(multiply(fromRotationVector(-omega_BI_B * dt), q_BI));
+inline Quat propagate(const Quat& q_BI, const Vec3& omega_BI_B_radps, double dt) noexcept {
+  return normalized(multiply(fromRotationVector(-omega_BI_B_radps * dt), q_BI));
 }
 
 /// True when every component is finite.

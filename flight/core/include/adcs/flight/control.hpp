@@ -5,7 +5,7 @@
 //
 // Error convention (docs/flight.md): dq = q_TB = q_TI (x) conj(q_BI), whose vector part is +sin(phi/2) e
 // when the body is rotated by +phi about e from the target; the restoring law is then
-// T = -sign(dq_w) Kp dq_v - Kd omega_BT_B (eq. 35), which is what the seed's q_c^-1 (x) q means in
+// T = -sign(dq_w) Kp dq_v - Kd omega_BT_B_radps (eq. 35), which is what the seed's q_c^-1 (x) q means in
 // its own (Markley) product convention.
 #include "adcs/flight/attitude.hpp"
 #include "adcs/flight/parameters.hpp"

@@ -18,10 +18,10 @@ class BdotEstimator {
   void reset() noexcept { havePrevious_ = false; haveFiltered_ = false; }
 
   [[nodiscard]] bool ready() const noexcept { return haveFiltered_; }
-  [[nodiscard]] const Vec3& bdotRaw_B() const noexcept { return bdotRaw_B_Tps_; }      // eq. 32 [T/s]
-  [[nodiscard]] const Vec3& bdot_B() const noexcept { return bdotFiltered_B_Tps_; }     // filtered [T/s]
-  [[nodiscard]] const Vec3& omegaRaw_B() const noexcept { return omegaRaw_B_radps_; }     // eq. 3 [rad/s]
-  [[nodiscard]] const Vec3& omega_B() const noexcept { return omegaFiltered_B_radps_; }   // filtered eq. 3
+  [[nodiscard]] const Vec3& bdotRaw_B_Tps() const noexcept { return bdotRaw_B_Tps_; }      // eq. 32 [T/s]
+  [[nodiscard]] const Vec3& bdot_B_Tps() const noexcept { return bdotFiltered_B_Tps_; }     // filtered [T/s]
+  [[nodiscard]] const Vec3& omegaRaw_B_radps() const noexcept { return omegaRaw_B_radps_; }     // eq. 3 [rad/s]
+  [[nodiscard]] const Vec3& omega_B_radps() const noexcept { return omegaFiltered_B_radps_; }   // filtered eq. 3
 
  private:
   bool havePrevious_{false};

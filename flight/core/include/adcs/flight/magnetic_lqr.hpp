@@ -17,7 +17,7 @@
 //   orbit-rate coupling of the rotating target frame; control.lqrOrbitDynamics = 0 drops them, the
 //   double integrator of session 3), discretised on a grid of h seconds with m held (zero-order hold):
 //   A_d = e^{A h}, B_d = (∫_0^h e^{A s} ds) [0; -J^-1 [B_T(t)×]].
-// The gain is applied in the target frame and rotated to the body: m_B = R_BT (-K(t) x), so the
+// The gain is applied in the target frame and rotated to the body: m_B_Am2 = R_BT (-K(t) x), so the
 // torque the plan expects is the torque a large error gets as well (tested from 20 deg and 0.01 rad/s).
 //
 // Receding horizon, computed in the background: a backward Riccati sweep from t0 + H to t0 (terminal
@@ -80,8 +80,8 @@ class MagneticLqr {
   /// Whether a gain exists for timeline second t.
   [[nodiscard]] bool ready(double t_s) const noexcept;
 
-  /// m_B = R_BT (-K(t) [θ; ω_T]) (not saturated, no eq. 86 compensation). Zero when !ready(t).
-  [[nodiscard]] Vec3 dipole_B(double t_s, const Quat& q_TB, const Vec3& omega_BT_B_radps) const noexcept;
+  /// m_B_Am2 = R_BT (-K(t) [θ; ω_T]) (not saturated, no eq. 86 compensation). Zero when !ready(t).
+  [[nodiscard]] Vec3 dipole_B_Am2(double t_s, const Quat& q_TB, const Vec3& omega_BT_B_radps) const noexcept;
 
   /// K(t) by linear interpolation on the table; zero when !ready(t).
   [[nodiscard]] LqrGain gain(double t_s) const noexcept;

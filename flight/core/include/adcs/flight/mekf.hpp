@@ -48,7 +48,7 @@ struct UpdateResult {
 
 class Mekf {
  public:
-  void initialise(const Quat& q_BI, const Vec3& bias_B, double attitudeSigma_rad, double biasSigma_radps) noexcept;
+  void initialise(const Quat& q_BI, const Vec3& bias_B_radps, double attitudeSigma_rad, double biasSigma_radps) noexcept;
   [[nodiscard]] bool initialised() const noexcept { return initialised_; }
   void reset() noexcept { initialised_ = false; }
 
@@ -57,8 +57,8 @@ class Mekf {
   /// Propagate the quaternion only (no covariance change): the Pegasus "switched off" variant.
   void propagateStateOnly(const Vec3& omegaMeas_B_radps, double dt_s) noexcept;
 
-  /// Algorithm 5 for one unit-vector measurement z_B = A(q) r_I with isotropic sigma, gated by chi2.
-  UpdateResult updateVector(const Vec3& z_B, const Vec3& r_I, double sigma_rad, double gateChi2) noexcept;
+  /// Algorithm 5 for one unit-vector measurement z_B = A(q) r_I_m with isotropic sigma, gated by chi2.
+  UpdateResult updateVector(const Vec3& z_B, const Vec3& r_I_m, double sigma_rad, double gateChi2) noexcept;
   /// Same with a caller-given prediction h and Jacobian H (e.g. the albedo sun model).
   UpdateResult updateGeneric(const Vec3& z, const Vec3& h, const Mat36& H, double sigma_rad, double gateChi2) noexcept;
 

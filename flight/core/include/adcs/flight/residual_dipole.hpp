@@ -9,7 +9,7 @@
 // known it can be cancelled exactly by commanding -m_res. It is observable: the body's angular
 // acceleration is J^-1 ((m_cmd + m_res) x B - omega x J omega), and B turns in the body over an orbit.
 //
-// A 6-state Kalman filter, x = [omega_B (rad/s); m_res_B (A m^2)], measurement = the gyro rate with
+// A 6-state Kalman filter, x = [omega_B_radps (rad/s); m_res_B (A m^2)], measurement = the gyro rate with
 // the MEKF's bias removed. The residual dipole is a random walk (the eq. 63 variable part drifts over
 // minutes); unmodelled torques enter as process noise on omega. Fixed-size Eigen, no allocation.
 #include "adcs/flight/attitude.hpp"
@@ -36,15 +36,15 @@ class ResidualDipoleEstimator {
   /// Forget the rate state only (the gyro bias removed from the measurement has changed).
   void resetRate() noexcept { rateValid_ = false; }
 
-  /// One cycle. omega_B: gyro minus bias [rad/s]; b_B: measured field [T]; mCmd_B: the dipole commanded
+  /// One cycle. omega_B_radps: gyro minus bias [rad/s]; b_B_T: measured field [T]; mCmd_B: the dipole commanded
   /// by the previous cycle, in effect since then [A m^2]; m0_B: the prior (eq. 86 m_hat); J: inertia
   /// diagonal [kg m^2]. Returns false (and does nothing) when an input is not finite.
   bool update(const Vec3& omega_B_radps, const Vec3& b_B_T, const Vec3& mCmd_B_Am2, const Vec3& m0_B_Am2, const Vec3& J_kgm2,
               double dt_s, const ResidualDipoleParameters& p) noexcept;
 
   bool initialised() const noexcept { return initialised_; }
-  const Vec3& dipole_B() const noexcept { return dipole_B_Am2_; }
-  Vec3 dipoleSigma_B() const noexcept;
+  const Vec3& dipole_B_Am2() const noexcept { return dipole_B_Am2_; }
+  Vec3 dipoleSigma_B_Am2() const noexcept;
   int rejected() const noexcept { return rejected_; }
 
  private:

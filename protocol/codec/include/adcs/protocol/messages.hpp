@@ -2,7 +2,7 @@
 // Message structs of the adcs-hil ICD in SI units (docs/icd.md "Messages"). The wire form (scaled
 // little-endian integers, fixed DLC) lives only in codec.cpp; these structs never carry raw counts.
 //
-// Conventions (ARCHITECTURE.md "Naming"): q_BI rotates I->B, v_B = q_BI * v_I, Hamilton product, scalar
+// Conventions (ARCHITECTURE.md "Naming"): q_BI rotates I->B, x_B = q_BI * x_I, Hamilton product, scalar
 // first on the wire; I = ECI/TEME; E = ECEF; S = sensor frame (the BMX160 axes are aligned with B,
 // JNANAM "Sensors placement", so S == B for this ICD); SI units everywhere.
 #include <array>
@@ -192,15 +192,15 @@ enum class Axis : std::uint8_t { X = 0, Y = 1, Z = 2 };
 // share it), bits 1..3 reserved.
 struct GnssAxisState {  // COB 0x194/0x294/0x394 for X/Y/Z, DLC 8
   Axis axis = Axis::X;
-  double position_m = 0.0;    // r_E component
-  double velocity_mps = 0.0;  // v_E component (ECEF-relative velocity)
+  double position_m = 0.0;    // r_E_m component
+  double velocity_mps = 0.0;  // v_E_mps component (ECEF-relative velocity)
   bool fixValid = false;
   std::uint8_t fixSequence = 0;  // 0..15
   friend bool operator==(const GnssAxisState&, const GnssAxisState&) = default;
 };
 struct GnssFix {
-  std::array<double, 3> r_E{};  // m
-  std::array<double, 3> v_E{};  // m/s
+  std::array<double, 3> r_E_m{};  // m
+  std::array<double, 3> v_E_mps{};  // m/s
   bool fixValid = false;
   std::uint8_t fixSequence = 0;  // 0..15
   friend bool operator==(const GnssFix&, const GnssFix&) = default;
@@ -242,7 +242,7 @@ struct AdcsAttitudeEstimate {  // COB 0x190, DLC 8
   friend bool operator==(const AdcsAttitudeEstimate&, const AdcsAttitudeEstimate&) = default;
 };
 struct AdcsRateEstimate {  // COB 0x290, DLC 8
-  std::array<double, 3> omega_BI_B{};  // rad/s, int16 1e-4 rad/s/LSB (+-3.2767 rad/s)
+  std::array<double, 3> omega_BI_B_radps{};  // rad/s, int16 1e-4 rad/s/LSB (+-3.2767 rad/s)
   AdcsMode mode = AdcsMode::Standby;   // byte 6 bits 0..2 (4..7 reserved)
   bool eclipse = false;                // byte 6 bit 3
   bool estimateValid = false;          // byte 6 bit 4: q_BI / omega / bias come from a converged estimator

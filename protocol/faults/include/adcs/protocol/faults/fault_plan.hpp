@@ -26,7 +26,7 @@
 //        bits = 1                    # corrupt: data bits flipped
 //        babble_id = 0x7F0           # babble: identifier, DLC, rate of the flood
 //        babble_dlc = 8
-//        rate_hz = 8000.0            # default 8000/s: a 1 Mbit/s bus full of 8-byte frames
+//        rate_Hz = 8000.0            # default 8000/s: a 1 Mbit/s bus full of 8-byte frames
 //  - Command line, one rule per spec "KIND[:key=value,key=value...]" with the same keys; ids are joined
 //    with '+': "drop:probability=0.1,ids=0x191+0x291,direction=receive", "silent:node=bmx160,start_s=10,end_s=70".
 //    Plan-level keys in a spec list: "seed=N", "time_base=sync|clock", "period_s=X".
@@ -52,7 +52,7 @@ enum class FaultKind : std::uint8_t {
   Reorder,     // frame held back and passed after the next frame in the same direction
   Corrupt,     // `bits` data bits flipped (an identifier bit when DLC is 0)
   WrongDlc,    // DLC replaced (payload bytes kept)
-  Babble,      // a node flooding the bus: frames injected at rate_hz while active (matches nothing)
+  Babble,      // a node flooding the bus: frames injected at rate_Hz while active (matches nothing)
   Silent,      // every matching frame dropped while active: a node going silent and coming back
   ErrorFrame,  // an error frame injected (receive side) before the matching frame
 };
@@ -82,7 +82,7 @@ struct FaultRule {
   int bits = 1;
   std::uint32_t babbleId = 0x7F0;  // not a COB-ID of the ICD: the receivers count it as unknown
   std::uint8_t babbleDlc = 8;
-  double rate_hz = 8000.0;
+  double rate_Hz = 8000.0;
   std::string text;  // the rule as written (for logs)
 };
 
