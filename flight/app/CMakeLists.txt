@@ -13,6 +13,13 @@ target_include_directories(adcs_fsw_executive PUBLIC include)
 target_link_libraries(adcs_fsw_executive PUBLIC adcs_fsw_cycle adcs_flight_core adcs_protocol_codec spdlog::spdlog)
 adcs_set_warnings(adcs_fsw_executive)
 
+# The executive's options from a run's [bus] table (adcs_run_config owns the [bus] defaults and bounds):
+# adcs-fsw and the in-process closed loops.
+add_library(adcs_fsw_run_options STATIC src/run_options.cpp)
+target_include_directories(adcs_fsw_run_options PUBLIC include)
+target_link_libraries(adcs_fsw_run_options PUBLIC adcs_fsw_executive adcs_run_config)
+adcs_set_warnings(adcs_fsw_run_options)
+
 # Flight parameter files and overrides (config/flight/*.toml, --param): adcs-fsw and the closed-loop tests.
 add_library(adcs_fsw_param_file STATIC src/param_file.cpp)
 target_include_directories(adcs_fsw_param_file PUBLIC include)
@@ -25,7 +32,7 @@ if(TARGET adcs_protocol_transport AND "src/flight_core.cpp" IN_LIST _adcs_flight
   add_executable(adcs-fsw src/fsw_main.cpp)
   # The run's configuration ([bus], [flight], the clock spec) and the monotonic clock are the daemon's
   # process-side libraries (adcs_run_config, adcs_daemon_support), shared so both processes read a run alike.
-  target_link_libraries(adcs-fsw PRIVATE adcs_fsw_executive adcs_fsw_param_file adcs_process_bus adcs_run_config
+  target_link_libraries(adcs-fsw PRIVATE adcs_fsw_executive adcs_fsw_run_options adcs_fsw_param_file adcs_process_bus adcs_run_config
                                          adcs_daemon_support CLI11::CLI11 nlohmann_json::nlohmann_json)
   adcs_set_warnings(adcs-fsw)
 endif()

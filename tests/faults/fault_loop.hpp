@@ -22,6 +22,7 @@
 #include "adcs/flight/flight_core.hpp"
 #include "adcs/fsw/executive.hpp"
 #include "adcs/fsw/param_file.hpp"
+#include "adcs/fsw/run_options.hpp"
 #include "adcs/plant/config_loader.hpp"
 #include "adcs/protocol/codec.hpp"
 #include "adcs/protocol/faults/faulty_bus.hpp"
@@ -118,13 +119,10 @@ class FaultLoop {
   void startFsw() {
     auto core = flight::FlightCore::create(params_);
     if (!core) throw std::runtime_error("flight core");
-    fsw::ExecutiveOptions eo;
-    eo.lockstep = setup_.lockstepExecutive;  // default: real-time semantics on the simulated clock
-    eo.sensorDeadline_ns = static_cast<std::int64_t>(tables_.bus.sensorDeadline_s * 1e9);
-    eo.syncLossPeriods = setup_.syncLossPeriods > 0 ? setup_.syncLossPeriods : tables_.bus.syncLossPeriods;
-    eo.syncStandbyPeriods = setup_.syncStandbyPeriods > 0 ? setup_.syncStandbyPeriods : tables_.bus.syncStandbyPeriods;
-    eo.lockstepDeadline_ns = static_cast<std::int64_t>(tables_.bus.lockstepSensorDeadline_s * 1e9);
-    eo.heartbeatTimeout_ns = static_cast<std::int64_t>(tables_.bus.heartbeatTimeout_s * 1e9);
+    // [bus] from the scenario; lockstepExecutive default false: real-time semantics on the simulated clock.
+    fsw::ExecutiveOptions eo = fsw::executiveOptions(tables_.bus, setup_.lockstepExecutive);
+    if (setup_.syncLossPeriods > 0) eo.syncLossPeriods = setup_.syncLossPeriods;
+    if (setup_.syncStandbyPeriods > 0) eo.syncStandbyPeriods = setup_.syncStandbyPeriods;
     exec_ = std::make_unique<fsw::Executive>(std::move(*core), eo, nullptr);
     std::vector<p::CanFrame> out;
     exec_->boot(now_, out);

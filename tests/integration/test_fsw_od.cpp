@@ -4,11 +4,13 @@
 // changes, 0x1003 EMCY history, 0x1016 consumer heartbeat times.
 #include <gtest/gtest.h>
 
+#include <stdexcept>
 #include <vector>
 
 #include "adcs/flight/flight_core.hpp"
 #include "adcs/flight/parameter_table.hpp"
 #include "adcs/fsw/executive.hpp"
+#include "adcs/fsw/run_options.hpp"
 #include "adcs/protocol/codec.hpp"
 #include "adcs/protocol/object_dictionary.hpp"
 #include "adcs/protocol/sdo_client.hpp"
@@ -29,8 +31,8 @@ struct Node {
     out.clear();
   }
   static w::ExecutiveOptions options(bool lockstep) {
-    w::ExecutiveOptions o;
-    o.lockstep = lockstep;
+    w::ExecutiveOptions o = w::executiveOptions(adcs::daemon::BusTable{}, lockstep);
+    o.heartbeatTimeout_ns = 0;  // no override: these tests exercise the OD 0x1016 consumer times
     return o;
   }
   void frame(const p::CanFrame& f) { exec.onFrame(f, now, out); }
@@ -89,6 +91,48 @@ std::vector<std::uint8_t> u32(std::uint32_t v) {
 
 // Every object of the table (= of the EDS) is readable with its declared size, or refused with 0x06010001
 // when write-only; after boot-up each reads the table's default (the EDS DefaultValue).
+// ExecutiveOptions has no [bus] defaults of its own (issue 13 item 2): executiveOptions() takes every
+// one from adcs_run_config's BusTable, and options that skip it are refused rather than run with zero
+// deadlines and watchdogs.
+TEST(FswExecutiveOptions, FromTheRunConfigBusTable) {
+  adcs::daemon::BusTable bus;
+  bus.sensorDeadline_s = 0.04;
+  bus.syncLossPeriods = 4;
+  bus.syncStandbyPeriods = 12;
+  bus.lockstepSensorDeadline_s = 0.25;
+  bus.lockstepSyncLoss_s = 7.0;
+  bus.heartbeatTimeout_s = 2.5;
+  const w::ExecutiveOptions rt = w::executiveOptions(bus, false, 4.0);
+  EXPECT_FALSE(rt.lockstep);
+  EXPECT_EQ(rt.scale, 4.0);
+  EXPECT_EQ(rt.sensorDeadline_ns, 40 * kMs);
+  EXPECT_EQ(rt.syncLossPeriods, 4);
+  EXPECT_EQ(rt.syncStandbyPeriods, 12);
+  EXPECT_EQ(rt.lockstepDeadline_ns, 250 * kMs);
+  EXPECT_EQ(rt.lockstepSyncLoss_ns, 7'000 * kMs);
+  EXPECT_EQ(rt.heartbeatTimeout_ns, 2'500 * kMs);
+  const w::ExecutiveOptions ls = w::executiveOptions(bus, true, 4.0);
+  EXPECT_TRUE(ls.lockstep);
+  EXPECT_EQ(ls.scale, 1.0) << "lock-step ignores a scaled clock's factor";
+  // The defaults are BusTable's (docs/running.md [bus]): 50 ms, 3 and 10 periods, 0.5 s, 10 s, 3 s.
+  const w::ExecutiveOptions d = w::executiveOptions(adcs::daemon::BusTable{}, false);
+  EXPECT_EQ(d.sensorDeadline_ns, 50 * kMs);
+  EXPECT_EQ(d.syncLossPeriods, 3);
+  EXPECT_EQ(d.syncStandbyPeriods, 10);
+  EXPECT_EQ(d.lockstepDeadline_ns, 500 * kMs);
+  EXPECT_EQ(d.lockstepSyncLoss_ns, 10'000 * kMs);
+  EXPECT_EQ(d.heartbeatTimeout_ns, 3'000 * kMs);
+}
+
+TEST(FswExecutiveOptions, OptionsNotFilledFromBusAreRefused) {
+  EXPECT_THROW(w::Executive(*adcs::flight::FlightCore::create({}), w::ExecutiveOptions{}, nullptr),
+               std::invalid_argument);
+  w::ExecutiveOptions o = w::executiveOptions(adcs::daemon::BusTable{}, false);
+  o.syncLossPeriods = 0;
+  EXPECT_THROW(w::Executive(*adcs::flight::FlightCore::create({}), o, nullptr), std::invalid_argument);
+  EXPECT_NO_THROW(w::Executive(*adcs::flight::FlightCore::create({}), w::executiveOptions({}, true), nullptr));
+}
+
 TEST(FswObjectDictionary, EveryEntryReadsItsDeclaredSizeAndTableDefault) {
   Node n(false);
   int read = 0;

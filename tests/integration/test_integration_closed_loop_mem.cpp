@@ -15,6 +15,7 @@
 #include "adcs/flight/flight_core.hpp"
 #include "adcs/fsw/executive.hpp"
 #include "adcs/fsw/param_file.hpp"
+#include "adcs/fsw/run_options.hpp"
 #include "adcs/plant/config_loader.hpp"
 #include "adcs/protocol/codec.hpp"
 #include "adcs/protocol/frame_text.hpp"
@@ -77,8 +78,8 @@ LoopResult runLockstep(const std::string& scenario, double duration_s) {
   auto fswBus = hub->attach("fsw");
 
   std::atomic<bool> stop{false};
-  adcs::fsw::ExecutiveOptions eo;
-  eo.lockstep = true;
+  adcs::fsw::ExecutiveOptions eo = adcs::fsw::executiveOptions(adcs::daemon::BusTable{}, true);
+  eo.heartbeatTimeout_ns = 0;  // OD 0x1016's consumer times
   adcs::fsw::Executive exec(std::move(*core), eo, nullptr);
   std::thread fsw([&] {
     std::vector<p::CanFrame> out;

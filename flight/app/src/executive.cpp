@@ -5,6 +5,7 @@
 #include <cstring>
 #include <map>
 #include <optional>
+#include <stdexcept>
 #include <fmt/format.h>
 
 #include "adcs/flight/obc_commands.hpp"
@@ -19,6 +20,18 @@ namespace f = adcs::flight;
 
 namespace {
 constexpr std::int64_t kNsPerS = 1'000'000'000;
+
+// ExecutiveOptions has no [bus] defaults of its own (they are adcs_run_config's BusTable's): options
+// built without executiveOptions() would run with zero deadlines and watchdogs, so refuse them.
+const ExecutiveOptions& checkedOptions(const ExecutiveOptions& o) {
+  if (o.period_ns <= 0 || o.sensorDeadline_ns <= 0 || o.lockstepDeadline_ns <= 0 || o.syncLossPeriods <= 0 ||
+      o.syncStandbyPeriods <= 0 || o.lockstepSyncLoss_ns <= 0 || !(o.scale > 0.0) || o.heartbeatTimeout_ns < 0) {
+    throw std::invalid_argument(
+        "ExecutiveOptions: deadlines, watchdog periods and scale must be > 0 (fill them from the run's [bus] "
+        "table with fsw::executiveOptions, adcs/fsw/run_options.hpp)");
+  }
+  return o;
+}
 // A TIME frame up to this many periods ahead, outside an open cycle, is one whose SYNC was lost.
 constexpr std::int64_t kMaxLostSyncsForTime = 10;
 
@@ -238,7 +251,7 @@ class AdcsOdHandler final : public p::OdHandler {
 // ------------------------------------------------------------------------------------------ executive
 Executive::Executive(f::FlightCore core, ExecutiveOptions options, ExecutiveLog log)
     : core_(std::move(core)),
-      options_(options),
+      options_(checkedOptions(options)),
       log_(std::move(log)),
       collector_(kAllSensorPdos, options.lockstep ? options.lockstepDeadline_ns
                                                   : static_cast<std::int64_t>(static_cast<double>(options.sensorDeadline_ns) / options.scale)),

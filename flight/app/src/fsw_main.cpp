@@ -23,6 +23,7 @@
 #include "adcs/flight/flight_core.hpp"
 #include "adcs/fsw/executive.hpp"
 #include "adcs/fsw/param_file.hpp"
+#include "adcs/fsw/run_options.hpp"
 #include "adcs/protocol/process_bus.hpp"
 
 namespace {
@@ -108,20 +109,6 @@ void writeStats(const std::string& path, const w::Executive& e, const adcs::prot
   if (!out.flush()) spdlog::error("cannot write {}", path);
 }
 
-// The executive's watchdogs and deadlines from the run's [bus] table (adcs_run_config owns their
-// defaults and bounds) and the plant's pacing.
-w::ExecutiveOptions executiveOptions(const d::BusTable& bus, const d::ClockSpec& clock) {
-  w::ExecutiveOptions eo;
-  eo.lockstep = clock.kind == d::PacingKind::Lockstep;
-  if (!eo.lockstep) eo.scale = clock.scale;
-  eo.sensorDeadline_ns = static_cast<std::int64_t>(bus.sensorDeadline_s * 1e9);
-  eo.syncLossPeriods = bus.syncLossPeriods;
-  eo.syncStandbyPeriods = bus.syncStandbyPeriods;
-  eo.lockstepDeadline_ns = static_cast<std::int64_t>(bus.lockstepSensorDeadline_s * 1e9);
-  eo.lockstepSyncLoss_ns = static_cast<std::int64_t>(bus.lockstepSyncLoss_s * 1e9);
-  eo.heartbeatTimeout_ns = static_cast<std::int64_t>(bus.heartbeatTimeout_s * 1e9);
-  return eo;
-}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -208,7 +195,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "adcs-fsw: %s: %s (see --help)\n", ok.error().key.c_str(), ok.error().reason.c_str());
     return kExitUsage;
   }
-  const w::ExecutiveOptions eo = executiveOptions(busTable, *clockSpec);
+  // The watchdogs and deadlines from [bus]; the pacing from the plant's clock spec.
+  const w::ExecutiveOptions eo =
+      w::executiveOptions(busTable, clockSpec->kind == d::PacingKind::Lockstep, clockSpec->scale);
 
   f::FlightParameters fp;
   if (tables) {

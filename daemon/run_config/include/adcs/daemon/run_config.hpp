@@ -56,8 +56,10 @@ struct BusTable {
   LockstepTimeoutPolicy lockstepPolicy = LockstepTimeoutPolicy::Abort;
   double computeLatency_s = 0.01;           // lock-step: command takes effect this long after SYNC
   double sensorDeadline_s = 0.05;           // fsw: step at the latest this long after SYNC (real time)
-  int syncLossPeriods = 3;                  // fsw SYNC watchdog stage 1 (coils off), control periods
+  int syncLossPeriods = 3;                  // fsw SYNC watchdog stage 1 (coils off), control periods (issue 8:
+                                            // "within 3 periods")
   int syncStandbyPeriods = 10;              // fsw SYNC watchdog stage 2 (EMCY, Stand-by), control periods
+                                            // (10 lost SYNCs in a row: p = 1e-10 at 10 % loss)
   double lockstepSyncLoss_s = 10.0;         // fsw: relaxed SYNC watchdog in lock-step (wall time)
   double lockstepSensorDeadline_s = 0.5;    // fsw: lock-step sensor deadline (wall time, < lockstep_timeout_s)
   double heartbeatTimeout_s = 3.0;          // heartbeat consumer time (bus time)

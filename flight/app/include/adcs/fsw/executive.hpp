@@ -31,20 +31,24 @@
 
 namespace adcs::fsw {
 
+// The [bus] values (deadlines, watchdogs, heartbeat override) have no defaults here: adcs_run_config's
+// BusTable is their one source, and executiveOptions() (adcs/fsw/run_options.hpp) fills them from it.
+// The Executive refuses options whose deadlines or watchdog periods are not set (std::invalid_argument).
 struct ExecutiveOptions {
   bool lockstep = false;
   std::int64_t period_ns = 100'000'000;
-  std::int64_t sensorDeadline_ns = 50'000'000;   // real time; lock-step uses lockstepDeadline_ns
+  std::int64_t sensorDeadline_ns = 0;      // [bus] sensor_deadline_s; real time (lock-step: lockstepDeadline_ns)
   // Lock-step: the plant sends a cycle's PDOs right behind its SYNC, so a PDO still missing after this
-  // wall time was lost; well below the plant's [bus] lockstep_timeout_s (2 s), so one lost frame costs
-  // this much wall time and never aborts a lock-step run (docs/reliability.md).
-  std::int64_t lockstepDeadline_ns = 500'000'000;
-  int syncLossPeriods = 3;      // stage 1: coils off (issue 8: "within 3 periods")
-  int syncStandbyPeriods = 10;  // stage 2: EMCY + Stand-by (10 lost SYNCs in a row: p = 1e-10 at 10 % loss)
-  double scale = 1.0;                            // scaled:K -> periods are period/K of wall time
-  std::int64_t lockstepSyncLoss_ns = 10'000'000'000;
+  // wall time was lost; well below the plant's [bus] lockstep_timeout_s, so one lost frame costs this
+  // much wall time and never aborts a lock-step run (docs/reliability.md).
+  std::int64_t lockstepDeadline_ns = 0;    // [bus] lockstep_sensor_deadline_s
+  int syncLossPeriods = 0;                 // [bus] sync_loss_periods: stage 1, coils off
+  int syncStandbyPeriods = 0;              // [bus] sync_standby_periods: stage 2, EMCY + Stand-by
+  double scale = 1.0;                      // scaled:K -> periods are period/K of wall time
+  std::int64_t lockstepSyncLoss_ns = 0;    // [bus] lockstep_sync_loss_s
   // Sensor-node heartbeat consumer time (bus time): 0 = OD 0x1016 (3000 ms per node after boot-up);
-  // > 0 = this for every monitored node, overriding 0x1016 (adcs-fsw --heartbeat-timeout).
+  // > 0 = this for every monitored node, overriding 0x1016 ([bus] heartbeat_timeout_s, which adcs-fsw
+  // always applies; the object-dictionary tests keep 0 to exercise 0x1016).
   std::int64_t heartbeatTimeout_ns = 0;
 };
 
