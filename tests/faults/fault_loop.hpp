@@ -22,6 +22,7 @@
 #include "adcs/flight/flight_core.hpp"
 #include "adcs/fsw/executive.hpp"
 #include "adcs/fsw/param_file.hpp"
+#include "adcs/fsw/run_options.hpp"
 #include "adcs/plant/config_loader.hpp"
 #include "adcs/protocol/codec.hpp"
 #include "adcs/protocol/faults/faulty_bus.hpp"
@@ -71,7 +72,7 @@ struct Step {  // what one control cycle produced, as the bus and the processes 
   bool stepped = false;
   double ape_deg = std::numeric_limits<double>::quiet_NaN();               // truth vs commanded attitude (flight's q_TI) at the cycle start
   double sunFraction = 1.0;
-  double rate_radps = 0.0;            // truth |omega_BI_B| at the cycle start
+  double rate_radps = 0.0;            // truth |omega_BI_B_radps| at the cycle start
   double ake_deg = std::numeric_limits<double>::quiet_NaN();  // truth vs estimated q_BI (estimator running)
   double dipole_Am2 = 0.0;            // |commanded dipole| of the cycle
   flight::EstimatorState estimator = flight::EstimatorState::Off;
@@ -118,13 +119,10 @@ class FaultLoop {
   void startFsw() {
     auto core = flight::FlightCore::create(params_);
     if (!core) throw std::runtime_error("flight core");
-    fsw::ExecutiveOptions eo;
-    eo.lockstep = setup_.lockstepExecutive;  // default: real-time semantics on the simulated clock
-    eo.sensorDeadline_ns = static_cast<std::int64_t>(tables_.bus.sensorDeadline_s * 1e9);
-    eo.syncLossPeriods = setup_.syncLossPeriods > 0 ? setup_.syncLossPeriods : tables_.bus.syncLossPeriods;
-    eo.syncStandbyPeriods = setup_.syncStandbyPeriods > 0 ? setup_.syncStandbyPeriods : tables_.bus.syncStandbyPeriods;
-    eo.lockstepDeadline_ns = static_cast<std::int64_t>(tables_.bus.lockstepSensorDeadline_s * 1e9);
-    eo.heartbeatTimeout_ns = static_cast<std::int64_t>(tables_.bus.heartbeatTimeout_s * 1e9);
+    // [bus] from the scenario; lockstepExecutive default false: real-time semantics on the simulated clock.
+    fsw::ExecutiveOptions eo = fsw::executiveOptions(tables_.bus, setup_.lockstepExecutive);
+    if (setup_.syncLossPeriods > 0) eo.syncLossPeriods = setup_.syncLossPeriods;
+    if (setup_.syncStandbyPeriods > 0) eo.syncStandbyPeriods = setup_.syncStandbyPeriods;
     exec_ = std::make_unique<fsw::Executive>(std::move(*core), eo, nullptr);
     std::vector<p::CanFrame> out;
     exec_->boot(now_, out);
@@ -184,7 +182,7 @@ class FaultLoop {
       st.dipole_Am2 = o.dipoleCommand_B_Am2.norm();
     }
     st.sunFraction = truth.sunFraction;
-    st.rate_radps = truth.omega_BI_B.norm();
+    st.rate_radps = truth.omega_BI_B_radps.norm();
     return st;
   }
 

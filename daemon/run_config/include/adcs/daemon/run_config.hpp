@@ -22,7 +22,7 @@ struct RunTable {
   std::string name;                 // default: the file's stem
   std::string description;
   double duration_s = 0.0;          // required, > 0
-  double truthRate_hz = 1.0;        // >= 1 Hz; 1/rate a whole number of control periods
+  double truthRate_Hz = 1.0;        // >= 1 Hz; 1/rate a whole number of control periods
   double metricsStart_s = 0.0;      // evaluation window of the pointing metrics
   std::optional<double> metricsEnd_s;  // default: the end of the run
   bool metricsFromNominal = false;  // window starts at the first Nominal on the bus + metricsStart_s
@@ -56,8 +56,10 @@ struct BusTable {
   LockstepTimeoutPolicy lockstepPolicy = LockstepTimeoutPolicy::Abort;
   double computeLatency_s = 0.01;           // lock-step: command takes effect this long after SYNC
   double sensorDeadline_s = 0.05;           // fsw: step at the latest this long after SYNC (real time)
-  int syncLossPeriods = 3;                  // fsw SYNC watchdog stage 1 (coils off), control periods
+  int syncLossPeriods = 3;                  // fsw SYNC watchdog stage 1 (coils off), control periods (issue 8:
+                                            // "within 3 periods")
   int syncStandbyPeriods = 10;              // fsw SYNC watchdog stage 2 (EMCY, Stand-by), control periods
+                                            // (10 lost SYNCs in a row: p = 1e-10 at 10 % loss)
   double lockstepSyncLoss_s = 10.0;         // fsw: relaxed SYNC watchdog in lock-step (wall time)
   double lockstepSensorDeadline_s = 0.5;    // fsw: lock-step sensor deadline (wall time, < lockstep_timeout_s)
   double heartbeatTimeout_s = 3.0;          // heartbeat consumer time (bus time)
