@@ -110,7 +110,8 @@ TEST(FlightTelemetry, ResidualDipoleEstimateAndStatusReachTheOutputs) {
     return t.publish(r.view(), p);
   };
   FlightParameters p;
-  ASSERT_FALSE(p.actuator.residualEstimator.enabled) << "off by default";
+  ASSERT_TRUE(p.actuator.residualEstimator.enabled) << "on by default (docs/results.md \"Issue 14\")";
+  p.actuator.residualEstimator.enabled = false;
   ControlStage off;
   const CycleOutputs o = cycle(off, p);
   EXPECT_FALSE(o.residualEstimationEnabled);

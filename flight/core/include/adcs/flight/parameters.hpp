@@ -196,8 +196,10 @@ struct ControlParameters {
   double lqrRateLimit_radps{0.015};
   // Rate damping while |omega_BT| is above the limit (after the first table). Strong damping locks a
   // spin onto the field line (the B-dot trap: the part along b is undamped and b drags it along), which
-  // held 0.02 rad/s for 7500 s in jnanam-commissioning campaigns; docs/flight.md "Magnetic LQR".
-  double lqrRateLimitDamping_Nms{1.0e-4};
+  // held 0.02 rad/s for 7500 s in jnanam-commissioning campaigns at 1e-4. The default is the B-dot
+  // optimum of docs/flight.md "B-dot gain" as a torque gain, 2 w0 (1 + sin xi) J_min = 2 x 1.108e-3 x
+  // 1.99 x 2.17e-3 ~ 1e-5 N m s (Avanzini & Giulietti); docs/flight.md "Magnetic LQR".
+  double lqrRateLimitDamping_Nms{1.0e-5};
   // The LQR's model with the gravity gradient and the orbit-rate (Euler) coupling of the rotating
   // target frame; off: the double integrator. Off for JNANAM (a near-cube: measured no better, docs/
   // flight.md "Magnetic LQR"), on for Pegasus (J = diag(2.7, 8.3, 8.3) e-3: its pitch is unstable).

@@ -17,7 +17,7 @@
 namespace adcs::flight {
 
 struct ResidualDipoleParameters {
-  bool enabled{false};
+  bool enabled{true};  // on by default since session 6: campaigns in docs/results.md "Issue 14"
   double gyroSigma_radps{4e-4};        // per-sample gyro noise (BMX160 0.007 deg/s/sqrt(Hz) at 10 Hz, x1.5)
   double torqueSigma_Nm{2e-9};         // unmodelled torque (aero, SRP, gravity gradient mismatch, noise)
   double dipoleRandomWalk_Am2PerRtS{2e-5};  // m_var drift: ~0.005 A m^2 over ~600 s (plant's Gauss-Markov)
