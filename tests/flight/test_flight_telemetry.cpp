@@ -105,7 +105,7 @@ TEST(FlightTelemetry, ResidualDipoleEstimateAndStatusReachTheOutputs) {
   r.sensed.sensors.gyroUsable = true;
   r.sensed.sensors.magField_B_T = Vec3(20e-6, -10e-6, 30e-6);
   const auto cycle = [&](ControlStage& stage, const FlightParameters& p) {
-    r.command = stage.update({r.time, Mode::Detumbling, false, r.sensed, r.env, EstimatorPrior{}, r.estimate, r.pointing}, eph, p);
+    r.command = stage.update({r.time, Mode::Nominal, false, r.sensed, r.env, EstimatorPrior{}, r.estimate, r.pointing}, eph, p);  // the filter runs in Nominal only
     Telemetry t;
     return t.publish(r.view(), p);
   };

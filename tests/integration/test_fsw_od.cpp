@@ -25,7 +25,8 @@ struct Node {
   w::Executive exec;
   std::vector<p::CanFrame> out;
   std::int64_t now = 1'000 * kMs;
-  explicit Node(bool lockstep) : exec(*adcs::flight::FlightCore::create({}), options(lockstep), nullptr) {
+  explicit Node(bool lockstep, const adcs::flight::FlightParameters& fp = {})
+      : exec(*adcs::flight::FlightCore::create(fp), options(lockstep), nullptr) {
     exec.boot(now, out);
     EXPECT_EQ(out.size(), 1u);  // the boot-up, once
     EXPECT_EQ(out.at(0).data[0], 0x00);
@@ -297,10 +298,13 @@ TEST(FswObjectDictionary, PdoParametersAreStaticAndMappedObjectsReadTheLastPdo) 
 }
 
 // TPDO7 0x3D0 (docs/icd.md "0x3D0 AdcsResidualDipole"): once every 10 cycles, before that cycle's 0x213,
-// with estimation off (the default) m_hat = (0.048, 0.051, 0.047) A m^2 at 2e-5 A m^2 = (2400, 2550, 2350),
-// both flags clear and sigma at its top code 63 ("no estimate"); 0x2486 reads the frame sent.
+// with estimation off (actuator.residualEstimation = 0; on by default) m_hat = (0.048, 0.051, 0.047) A m^2
+// at 2e-5 A m^2 = (2400, 2550, 2350), both flags clear and sigma at its top code 63 ("no estimate");
+// 0x2486 reads the frame sent.
 TEST(FswObjectDictionary, ResidualDipoleTpdoOncePerSecondBeforeTheCommandAndReadBack) {
-  Node n(true);
+  adcs::flight::FlightParameters estimationOff;
+  estimationOff.actuator.residualEstimator.enabled = false;
+  Node n(true, estimationOff);
   EXPECT_EQ(le(n.sdo({0x1806, 1}).data), 0x4000'03D0);  // TPDO7, no RTR
   EXPECT_EQ(le(n.sdo({0x1806, 2}).data), 10);           // every 10th SYNC
   n.frame(p::encode(p::NmtCommand{p::NmtCommandSpecifier::Start, 0}));

@@ -19,7 +19,10 @@ void ControlStage::estimateResidualDipole(const ControlInputs& in, const FlightP
   // with the dipole commanded last cycle (still in the coils).
   const ProcessedSensors& s = in.sensed.sensors;
   const ResidualDipoleParameters& rp = p.actuator.residualEstimator;
-  if (rp.enabled && !in.safe && s.magUsable && s.gyroUsable) {
+  // Nominal only: while detumbling, rates of 0.1-0.5 rad/s make the model's errors (inertia, gyro
+  // scale) look like dipoles; on from detumbling, the filter's estimate spun FlightClosedLoop's
+  // detumbling back up to 0.19 rad/s at the Nominal trigger.
+  if (rp.enabled && !in.safe && in.mode == Mode::Nominal && s.magUsable && s.gyroUsable) {
     const Vec3& bias = in.estimate.gyroBias_B_radps;  // zero while the MEKF is not initialised
     // A bias jump (MEKF start or reset) would look like an angular acceleration: restart the rate state.
     if ((bias - residualBias_B_radps_).cwiseAbs().maxCoeff() > rp.biasJumpSigmas * rp.gyroSigma_radps) {
@@ -28,8 +31,8 @@ void ControlStage::estimateResidualDipole(const ControlInputs& in, const FlightP
     residualBias_B_radps_ = bias;
     residual_.update(s.omega_B_radps - bias, s.magField_B_T, lastDipole_B_Am2_, p.actuator.residualDipole_Am2,
                      p.control.inertiaDiag_kgm2, in.time.dt_s, rp);
-  } else if (!s.gyroUsable || !s.magUsable) {
-    residual_.resetRate();
+  } else {
+    residual_.resetRate();  // a cycle without an update: the rate state is stale when updates resume
   }
 }
 
@@ -38,7 +41,7 @@ ActuatorCommand ControlStage::update(const ControlInputs& in, const OnboardEphem
   ActuatorCommand out;
   estimateResidualDipole(in, p);
   // eq. 86 with the online estimate in place of m_hat (a copy of the actuator set only when it is used).
-  const bool useEstimate = p.actuator.residualEstimator.enabled && residual_.initialised();
+  const bool useEstimate = p.actuator.residualEstimator.enabled && in.mode == Mode::Nominal && residual_.initialised();
   if (useEstimate) {
     withEstimate_ = p.actuator;
     withEstimate_.residualDipole_Am2 = residual_.dipole_B_Am2();
