@@ -21,7 +21,12 @@
 set -euo pipefail
 
 dry_run=0
-[[ "${1:-}" == "--dry-run" ]] && dry_run=1
+case "${1:-}" in
+  "") ;;
+  --dry-run) dry_run=1 ;;
+  -h|--help) sed -n '2,20p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+  *) echo "rename-units.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
+esac
 
 root=$(git rev-parse --show-toplevel)
 cd "$root"
