@@ -6,7 +6,10 @@ import sys
 if len(sys.argv) < 2 or sys.argv[1] in ("-h", "--help"):
     print(__doc__); sys.exit(0)
 import numpy as np,sys
+import os
 for d in sys.argv[1:]:
+    if not os.path.exists(f'{d}/metrics/ape.csv'):
+        print(f'{d}: no metrics/ape.csv; run `adcs-bench metrics {d}` first', file=sys.stderr); continue
     a=np.genfromtxt(f'{d}/metrics/ape.csv',delimiter=',',names=True)
     k=np.genfromtxt(f'{d}/metrics/ake.csv',delimiter=',',names=True)
     out=[]
