@@ -38,6 +38,7 @@ void AttitudeDetermination::reset() noexcept {
   haveLastGyro_ = false;
   haveLastTemp_ = false;
   temperatureRate_Kps_ = 0.0;
+  driftSigmaU2_ = 0.0;
   omega_BI_B_radps_.setZero();
   consecutiveRejects_ = 0;
   consecutiveSunRejects_ = 0;
@@ -46,6 +47,7 @@ void AttitudeDetermination::reset() noexcept {
 AttitudeEstimate AttitudeDetermination::update(bool run, const SensedState& sensed, const Environment& env,
                                                const CycleTime& time, const FlightParameters& p) noexcept {
   AttitudeEstimate out;
+  driftSigmaU2_ = 0.0;  // set by runFilter when it propagates
   if (!run) {
     mekf_.reset();
     bias_.reset();
@@ -121,7 +123,8 @@ void AttitudeDetermination::runFilter(const ProcessedSensors& s, const Environme
     lastTemp_K_ = s.temperature_K;
     haveLastTemp_ = true;
   }
-  if (policy.learnsThermalBias(e)) q.sigmaU2 += thermalDriftNoise(e.thermal);
+  driftSigmaU2_ = policy.learnsThermalBias(e) ? thermalDriftNoise(e.thermal) : 0.0;
+  q.sigmaU2 += driftSigmaU2_;
   mekf_.propagate(omegaMeas, time.dt_s, q.sigmaV2, q.sigmaU2, e.discretisation);
   out.state = EstimatorState::Running;
 
@@ -160,6 +163,7 @@ void AttitudeDetermination::trackTemperatureRate(double dT_K, double dt_s, const
 double AttitudeDetermination::thermalDriftNoise(const GyroThermalParameters& p) const noexcept {
   // sigma_u^2 [(rad/s^2)^2/Hz] of the unknown drift dk x dT/dt, held for the correlation time
   // (gyro_thermal.hpp): the largest axis sigma, as Mekf::propagate takes one scalar.
+  if (!(p.driftCorrelationTime_s > 0.0)) return 0.0;  // off (the default): skip the RLS sigma
   const double sk = thermal_.coefficientSigma(p).maxCoeff();
   return sk * sk * temperatureRate_Kps_ * temperatureRate_Kps_ * p.driftCorrelationTime_s;
 }
@@ -246,7 +250,7 @@ void AttitudeDetermination::publish(const SensedState& sensed, const EstimatorPa
   th.coefficient_B_radpsPerK = thermal_.coefficient(e.thermal);
   th.coefficientSigma_B_radpsPerK = thermal_.coefficientSigma(e.thermal);
   th.biasSigmaMax_radps = out.initialised ? biasSigmaMax_radps() : 0.0;
-  th.driftNoise_radps2PerRtHz = std::sqrt(thermalDriftNoise(e.thermal));
+  th.driftNoise_radps2PerRtHz = std::sqrt(driftSigmaU2_);  // as applied by this cycle's propagation
 }
 
 void AttitudeDetermination::discardNonFinite(AttitudeEstimate& estimate) noexcept {

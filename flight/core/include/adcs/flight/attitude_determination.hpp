@@ -76,6 +76,7 @@ class AttitudeDetermination {
   double lastTemp_K_{0.0};                   // the last usable board temperature (thermal shift)
   double filterStart_s_{0.0};                // cycle time of the last MEKF initialisation (thermal settle)
   double temperatureRate_Kps_{0.0};          // filtered dT/dt of the board (thermal drift noise)
+  double driftSigmaU2_{0.0};                 // thermal drift noise added by the last propagation [(rad/s^2)^2/Hz]
   Vec3 omega_BI_B_radps_{Vec3::Zero()};      // the last published rate (held when the gyro drops out)
   int consecutiveRejects_{0};
   int consecutiveSunRejects_{0};             // sun rejected while the magnetometer was accepted
