@@ -21,6 +21,7 @@ set(ADCS_FLIGHT_CORE_SOURCES
   src/mode_stage.cpp
   src/obc_commands.cpp
   src/parameter_table.cpp
+  src/rate_filter.cpp
   src/residual_dipole.cpp
   src/sensor_processing.cpp
   src/sensor_stage.cpp

@@ -3,7 +3,7 @@
 set(ADCS_FLIGHT_TESTS attitude parameters modes sensors detumbling allocation control wahba mekf guidance core
     closed_loop no_alloc residual_dipole gyro_thermal magnetic_lqr cycle_time sensor_stage ephemeris_stage
     mode_stage attitude_determination estimator_policy sun_model guidance_stage control_stage telemetry obc_commands
-    sun_gate)
+    sun_gate rate_filter)
 foreach(name IN LISTS ADCS_FLIGHT_TESTS)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_flight_${name}.cpp)
     add_executable(test_flight_${name} test_flight_${name}.cpp)

@@ -12,6 +12,8 @@ void ControlStage::reset() noexcept {
   residual_.reset();
   residualBias_B_radps_.setZero();
   lastDipole_B_Am2_.setZero();
+  rateFilter_.reset();
+  omegaLqr_BT_B_radps_.setZero();
   pointingGateLatched_ = false;
 }
 
@@ -42,10 +44,32 @@ void ControlStage::estimateResidualDipole(const ControlInputs& in, const FlightP
   }
 }
 
+void ControlStage::filterLqrRate(const ControlInputs& in, const FlightParameters& p) noexcept {
+  const Vec3& measured = in.pointing.omega_BT_B_radps;
+  if (in.safe || in.mode != Mode::Nominal || !in.estimate.initialised || in.estimate.reset) {
+    rateFilter_.reset();
+    omegaLqr_BT_B_radps_ = measured;
+    return;
+  }
+  // Feed-forward: the torque of the dipole in the coils since the last cycle, with the residual dipole
+  // eq. 86 subtracted from it added back (the compensation cancels it in the plant, not in the command).
+  const ProcessedSensors& s = in.sensed.sensors;
+  Vec3 mResidual = Vec3::Zero();
+  if (residual_.initialised()) {
+    mResidual = residual_.dipole_B_Am2();
+  } else if (p.actuator.residualCompensation) {
+    mResidual = p.actuator.residualDipole_Am2;
+  }
+  const Vec3 torqueFf = s.magUsable ? Vec3((lastDipole_B_Am2_ + mResidual).cross(s.magField_B_T)) : Vec3::Zero();
+  omegaLqr_BT_B_radps_ = rateFilter_.update(measured, s.gyroUsable, torqueFf, p.control.inertiaDiag_kgm2, in.time.dt_s,
+                                            p.control.lqrRateFilterTime_s);
+}
+
 ActuatorCommand ControlStage::update(const ControlInputs& in, const OnboardEphemeris& ephemeris,
                                      const FlightParameters& p) noexcept {
   ActuatorCommand out;
   estimateResidualDipole(in, p);
+  filterLqrRate(in, p);
   // The pointing gate opens once the estimate has converged after its (re)initialisation and stays
   // open until the estimate is lost or reset: a filter whose sigma about b grows past the bound in an
   // eclipse is still the best attitude there is, and holding the law back then let the error drift
@@ -154,7 +178,7 @@ void ControlStage::point(const ControlInputs& in, const ActuatorParameters& actu
 void ControlStage::pointLqr(const ControlInputs& in, const Quat& dq, const ActuatorParameters& actuator,
                             const FlightParameters& p, ActuatorCommand& out) const noexcept {
   const ProcessedSensors& s = in.sensed.sensors;
-  const Vec3& omega_BT = in.pointing.omega_BT_B_radps;
+  const Vec3& omega_BT = omegaLqr_BT_B_radps_;  // filtered (control.lqrRateFilterTime) or as measured
   const double t = in.time.t_s;
   Vec3 mRaw = Vec3::Zero();
   const bool rateOk = omega_BT.norm() <= p.control.lqrRateLimit_radps;

@@ -157,6 +157,7 @@ const std::array kTable = {
     ADCS_BOOL(0x0618, "control.lqrOrbitDynamics", control.lqrOrbitDynamics),
     ADCS_REAL(0x0619, "control.lqrRateLimitDamping", "N m s", 0.0, 1.0, control.lqrRateLimitDamping_Nms),
     ADCS_REAL(0x061A, "control.pointingGateBiasSigma", "rad/s", 0.0, 1.0, control.pointingGateBiasSigma_radps),
+    ADCS_REAL(0x061B, "control.lqrRateFilterTime", "s", 0.0, 100.0, control.lqrRateFilterTime_s),
     // 0x07 actuators
     ADCS_VEC(0x0701, "actuator.maxDipole", "A m^2", 1e-4, 100.0, actuator.maxDipole_Am2),
     ADCS_ENUM(0x0704, "actuator.saturation", 0.0, 1.0, actuator.saturation, SaturationMethod),

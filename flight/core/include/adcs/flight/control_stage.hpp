@@ -14,6 +14,7 @@
 #include "adcs/flight/guidance_stage.hpp"
 #include "adcs/flight/magnetic_lqr.hpp"
 #include "adcs/flight/parameters.hpp"
+#include "adcs/flight/rate_filter.hpp"
 #include "adcs/flight/residual_dipole.hpp"
 #include "adcs/flight/sensor_stage.hpp"
 
@@ -77,6 +78,8 @@ class ControlStage {
 
  private:
   void estimateResidualDipole(const ControlInputs& in, const FlightParameters& p) noexcept;
+  /// The LQR's rate this cycle: omega_BT through LqrRateFilter (control.lqrRateFilterTime), or as measured.
+  void filterLqrRate(const ControlInputs& in, const FlightParameters& p) noexcept;
   void detumble(const ControlInputs& in, const ActuatorParameters& actuator, const FlightParameters& p,
                 ActuatorCommand& out) const noexcept;
   void point(const ControlInputs& in, const ActuatorParameters& actuator, const FlightParameters& p,
@@ -91,6 +94,8 @@ class ControlStage {
   ResidualDipoleEstimator residual_{};
   Vec3 residualBias_B_radps_{Vec3::Zero()};  // the MEKF bias the residual filter's rate state was built on
   Vec3 lastDipole_B_Am2_{Vec3::Zero()};      // the dipole in the coils since the last cycle
+  LqrRateFilter rateFilter_{};
+  Vec3 omegaLqr_BT_B_radps_{Vec3::Zero()};   // the LQR's rate this cycle (filterLqrRate)
   bool pointingGateLatched_{false};          // the estimate has converged since its last (re)initialisation
   ActuatorParameters withEstimate_{};        // scratch: the actuator set with the online residual estimate
 };

@@ -44,8 +44,10 @@ struct GyroThermalParameters {
   // Temperature") read as a uniform spread, 8.73e-4 / sqrt(3).
   double coeffInitSigma_radpsPerK{5.04e-4};
   // Random walk of k [rad/s/K/sqrt(s)]: lets the filter follow a coefficient that is not constant over
-  // the temperature range (5 % of the prior per orbit).
-  double coeffRandomWalk_radpsPerKPerRtS{3.0e-7};
+  // the temperature range (0.5 % of the prior per orbit). 3e-7 (5 %, session 7) kept k's sigma at
+  // ~1e-5 rad/s/K, 2e-4 rad/s of bias over an eclipse's 20 K, and 4 of 10 jnanam-commissioning runs
+  // above 5 deg of knowledge error where b lies along nadir (docs/results.md "Issue 14, session 8").
+  double coeffRandomWalk_radpsPerKPerRtS{3.0e-8};
 };
 
 class GyroThermalModel {

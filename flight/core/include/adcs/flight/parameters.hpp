@@ -213,6 +213,10 @@ struct ControlParameters {
   // estimator.convergedSigma and every gyro-bias sigma at most this. Until then: rate damping
   // (lqrRateLimitDamping) and eq. 86. 0 switches the bias condition off.
   double pointingGateBiasSigma_radps{2.0e-4};
+  // Time constant of the LQR's rate filter (rate_filter.hpp, docs/flight.md "LQR rate filter"): a
+  // complementary filter on omega_BT with the commanded torque as feed-forward. 0: the gyro rate as
+  // measured (before session 8).
+  double lqrRateFilterTime_s{0.0};
 };
 
 struct ActuatorParameters {
