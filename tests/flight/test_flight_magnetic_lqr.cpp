@@ -22,6 +22,7 @@
 #include "adcs/flight/guidance.hpp"
 #include "adcs/flight/magnetic_lqr.hpp"
 #include "adcs/flight/parameter_table.hpp"
+#include "adcs/flight/rate_filter.hpp"
 
 namespace adcs::flight {
 namespace {
@@ -255,9 +256,12 @@ TEST(FlightMagneticLqr, ErrorDynamicsHaveTheTextbookGravityGradientLibrationFreq
 struct PegasusLoopResult {
   double meanAxisDeg{0.0};
   double maxAxisDeg{0.0};
+  double saturatedFraction{0.0};  // cycles with a coil at its limit, third orbit
 };
 
-PegasusLoopResult pegasusLoop(bool orbitDynamics) {
+// gyroSigma: white noise on the rate the LQR sees [rad/s per 10 Hz sample]; rateFilterTau: the
+// LqrRateFilter's time constant (0: the noisy rate itself).
+PegasusLoopResult pegasusLoop(bool orbitDynamics, double gyroSigma_radps = 0.0, double rateFilterTau_s = 0.0) {
   Rig rig;
   ControlParameters p;
   p.inertiaDiag_kgm2 = Vec3(2.70e-3, 8.30e-3, 8.30e-3);
@@ -278,12 +282,24 @@ PegasusLoopResult pegasusLoop(bool orbitDynamics) {
   const double orbit_s = 5668.0;
   PegasusLoopResult r;
   int count = 0;
+  std::mt19937 rng(11);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  LqrRateFilter filter;
+  Vec3 lastTorque_B = Vec3::Zero();
   for (int k = 0; k < static_cast<int>(3.0 * orbit_s / kPeriod_s); ++k) {
     const double t = k * kPeriod_s;
     const EphemerisState& s = rig.at(t);
     const OrbitFrameState of = jnanamOrbitFrame(s.r_I_m, s.v_I_mps);
-    const auto [q_TB, m] = lqrCycle(lqr, rig, t, of, q_TO, q_BI, w_B, p, a, a.maxDipole_Am2);
+    Vec3 wSeen_B = w_B;
+    if (gyroSigma_radps > 0.0) {
+      // The filter works on omega_BT; the target rate is common to truth and measurement, so filtering
+      // the body rate with the same feed-forward is the same filter.
+      const Vec3 meas = w_B + gyroSigma_radps * Vec3(noise(rng), noise(rng), noise(rng));
+      wSeen_B = filter.update(meas, true, lastTorque_B, J, kPeriod_s, rateFilterTau_s);
+    }
+    const auto [q_TB, m] = lqrCycle(lqr, rig, t, of, q_TO, q_BI, wSeen_B, p, a, a.maxDipole_Am2);
     const Vec3 b_B_T = rotate(q_BI, s.magField_I_T);
+    lastTorque_B = m.cross(b_B_T);
     const double rn = s.r_I_m.norm();
     const Vec3 rHat_B = rotate(q_BI, Vec3(s.r_I_m / rn));
     const Vec3 gg = 3.0 * mu / (rn * rn * rn) * rHat_B.cross(Vec3(J.cwiseProduct(rHat_B)));
@@ -294,10 +310,12 @@ PegasusLoopResult pegasusLoop(bool orbitDynamics) {
       const Vec3 theta = toRotationVector(positiveScalar(q_TB)).cwiseAbs() * (180.0 / M_PI);
       r.meanAxisDeg += theta.mean();
       r.maxAxisDeg = std::max(r.maxAxisDeg, theta.maxCoeff());
+      if ((m.cwiseAbs() - 0.999 * a.maxDipole_Am2).maxCoeff() >= 0.0) r.saturatedFraction += 1.0;
       ++count;
     }
   }
   r.meanAxisDeg /= count;
+  r.saturatedFraction /= count;
   return r;
 }
 
@@ -312,6 +330,21 @@ TEST(FlightMagneticLqr, PegasusInItsOrbitalFrameStaysWithin10DegWithTheGravityGr
               with.meanAxisDeg, with.maxAxisDeg, without.meanAxisDeg, without.maxAxisDeg);
   EXPECT_LT(with.maxAxisDeg, 10.0);
   EXPECT_LT(with.meanAxisDeg, without.meanAxisDeg);
+}
+
+// The same loop with the Pegasus gyro's noise on the LQR's rate (0.0181 deg/s/sqrt(Hz), ~1e-3 rad/s
+// per 10 Hz sample, config/spacecraft/pegasus.toml): the LQR's rate gain turns it into a dipole that
+// flips sign every cycle at the coil limit, and the random torque walks the roll axis (no gravity-
+// gradient stiffness with J_y = J_z). The rate filter (rate_filter.hpp) with the commanded torque fed
+// forward removes that (pegasus-tipoff campaigns: docs/results.md "Issue 14, session 8").
+TEST(FlightMagneticLqr, PegasusGyroNoiseSaturatesTheCoilsUnlessTheRateIsFiltered) {
+  const PegasusLoopResult raw = pegasusLoop(true, 1e-3, 0.0);
+  const PegasusLoopResult filtered = pegasusLoop(true, 1e-3, 2.0);
+  std::printf("third orbit, gyro noise 1e-3 rad/s: raw rate max %.2f deg, saturated %.2f; filtered (2 s) max %.2f deg, saturated %.2f\n",
+              raw.maxAxisDeg, raw.saturatedFraction, filtered.maxAxisDeg, filtered.saturatedFraction);
+  EXPECT_LT(filtered.maxAxisDeg, 10.0);
+  EXPECT_LT(filtered.saturatedFraction, 0.5 * raw.saturatedFraction);
+  EXPECT_LT(filtered.meanAxisDeg, raw.meanAxisDeg);
 }
 
 // The per-axis dipole weight R_ii = r (m_mean / m_max,i)^2: a coil 10x weaker than the others is asked
