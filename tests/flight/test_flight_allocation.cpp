@@ -103,3 +103,46 @@ TEST(FlightAllocation, PwmDutyAndWindow) {
   EXPECT_NEAR(effectiveDipoleLimit(p).x(), 0.8 * mxFull, 1e-12);
   EXPECT_NEAR(effectiveDipoleLimit(p).z(), 0.33, 1e-15);
 }
+
+// desaturateAlongField: the dipole's component along b makes no torque, so it may be chosen freely.
+// Against a brute-force scan of that component: the same torque to rounding, the least largest ratio
+// |m_i| / max_i, and an unsaturated command left exactly as it was.
+TEST(FlightAllocation, DesaturatingAlongTheFieldKeepsTheTorqueAndMinimisesTheLargestRatio) {
+  const Vec3 limits(0.0322, 0.1105, 0.1105);  // Pegasus: one PCB coil on x, two on y and z, 0.8 window
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int improved = 0;
+  for (int k = 0; k < 500; ++k) {
+    const Vec3 b = 30e-6 * Vec3(u(rng), u(rng), u(rng)).normalized();
+    const Vec3 m = 0.12 * Vec3(u(rng), u(rng), u(rng));
+    const Vec3 d = desaturateAlongField(m, b, limits);
+    auto ratio = [&](const Vec3& v) { return v.cwiseAbs().cwiseQuotient(limits).maxCoeff(); };
+    if (ratio(m) <= 1.0) {
+      EXPECT_EQ(d, m);
+      continue;
+    }
+    EXPECT_LT((d.cross(b) - m.cross(b)).norm(), 1e-12 * m.norm() * b.norm());
+    // Brute force over the along-b component.
+    const Vec3 bh = b.normalized();
+    const Vec3 p = m - bh * bh.dot(m);
+    double best = ratio(m);
+    for (double l = -1.0; l <= 1.0; l += 1e-5) best = std::min(best, ratio(Vec3(p + l * bh)));
+    EXPECT_LE(ratio(d), best + 1e-6);
+    EXPECT_LE(ratio(d), ratio(m));
+    if (ratio(d) < 0.9 * ratio(m)) ++improved;
+  }
+  EXPECT_GT(improved, 50);  // it matters for a good share of random commands, not just in corner cases
+}
+
+TEST(FlightAllocation, DesaturatingAlongTheFieldFreesAWeakCoil) {
+  // b along body x + y: a command that saturates the weak x coil mostly along b is brought within all
+  // limits with the torque unchanged, where eq. 83 alone would have cut the whole vector by 3.
+  const Vec3 limits(0.0322, 0.1105, 0.1105);
+  const Vec3 b = 30e-6 * Vec3(1.0, 1.0, 0.0).normalized();
+  const Vec3 m(0.1, 0.06, 0.05);
+  const Vec3 d = desaturateAlongField(m, b, limits);
+  EXPECT_LE(d.cwiseAbs().cwiseQuotient(limits).maxCoeff(), 1.0);
+  EXPECT_LT((d.cross(b) - m.cross(b)).norm(), 1e-18);
+  // Zero field or non-finite input: nothing to choose, the command comes back.
+  EXPECT_EQ(desaturateAlongField(m, Vec3::Zero(), limits), m);
+}

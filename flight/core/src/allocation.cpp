@@ -1,6 +1,7 @@
 #include "adcs/flight/allocation.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -46,6 +47,49 @@ bool scaleToLimits(Vec3& m, const Vec3& max) noexcept {
     return true;
   }
   return false;
+}
+
+namespace {
+double largestRatio(const Vec3& m, const Vec3& max) noexcept {
+  double r = 0.0;
+  for (int i = 0; i < 3; ++i) r = std::max(r, max[i] > 0.0 ? std::abs(m[i]) / max[i] : (m[i] != 0.0 ? HUGE_VAL : 0.0));
+  return r;
+}
+}  // namespace
+
+Vec3 desaturateAlongField(const Vec3& m, const Vec3& b, const Vec3& max) noexcept {
+  const double n = b.norm();
+  if (!(n > 0.0) || !m.allFinite() || !b.allFinite() || (max.array() <= 0.0).any()) return m;
+  if (largestRatio(m, max) <= 1.0) return m;
+  const Vec3 u = b / n;
+  const Vec3 p = m - u * u.dot(m);  // the torque-making part
+  // f(l) = max_i |p_i + l u_i| / max_i; lines a_i + l c_i with a = p / max, c = u / max.
+  const Vec3 a = p.cwiseQuotient(max);
+  const Vec3 c = u.cwiseQuotient(max);
+  std::array<double, 9> candidates{};
+  int k = 0;
+  for (int i = 0; i < 3; ++i) {
+    candidates[static_cast<std::size_t>(k++)] = c[i] != 0.0 ? -a[i] / c[i] : 0.0;  // |line i| = 0
+    for (int j = i + 1; j < 3; ++j) {
+      // a_i + l c_i = +-(a_j + l c_j)
+      const double dMinus = c[i] - c[j];
+      const double dPlus = c[i] + c[j];
+      candidates[static_cast<std::size_t>(k++)] = dMinus != 0.0 ? (a[j] - a[i]) / dMinus : 0.0;
+      candidates[static_cast<std::size_t>(k++)] = dPlus != 0.0 ? -(a[i] + a[j]) / dPlus : 0.0;
+    }
+  }
+  Vec3 best = m;
+  double bestRatio = largestRatio(m, max);
+  for (double l : candidates) {
+    if (!std::isfinite(l)) continue;
+    const Vec3 trial = p + l * u;
+    const double r = largestRatio(trial, max);
+    if (r < bestRatio) {
+      bestRatio = r;
+      best = trial;
+    }
+  }
+  return best;
 }
 
 Vec3 fullDutyDipole(const ActuatorParameters& p) noexcept {

@@ -199,6 +199,8 @@ void ControlStage::pointLqr(const ControlInputs& in, const Quat& dq, const Actua
   // Both: eq. 86 compensation, then eq. 83 scaling (the plan's direction matters more than any one
   // axis; per-axis clipping turned it and lost the 20 deg capture in the prototype).
   if (actuator.residualCompensation) mRaw -= actuator.residualDipole_Am2;
+  // Over a limit: first the torque-free component along b (docs/flight.md "Saturation along b").
+  if (actuator.desaturateAlongField) mRaw = desaturateAlongField(mRaw, s.magField_B_T, effectiveDipoleLimit(actuator));
   const AllocationResult a = saturateDipole(mRaw, actuator, SaturationMethod::DirectionPreserving);
   out.dipole_B_Am2 = a.dipole_B_Am2;
   out.saturated = a.saturated;

@@ -178,6 +178,7 @@ const std::array kTable = {
     ADCS_REAL(0x071D, "actuator.residualMaxDipole", "A m^2", 1e-3, 10.0, actuator.residualEstimator.maxDipole_Am2),
     ADCS_REAL(0x071E, "actuator.residualOutlierSigmas", "-", 1.0, 1e3, actuator.residualEstimator.outlierSigmas),
     ADCS_REAL(0x071F, "actuator.residualBiasJumpSigmas", "-", 0.0, 1e6, actuator.residualEstimator.biasJumpSigmas),
+    ADCS_BOOL(0x0720, "actuator.desaturateAlongField", actuator.desaturateAlongField),
     // 0x08 guidance
     ADCS_INT(0x0801, "guidance.sunRollPanelAxis", 0.0, 3.0, guidance.sunRollPanelAxis),
     ADCS_REAL(0x0802, "guidance.maxOffNadir", "rad", 0.0, 1.5707963267948966, guidance.maxOffNadir_rad),

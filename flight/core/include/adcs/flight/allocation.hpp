@@ -21,6 +21,14 @@ bool clipPerAxis(Vec3& m_Am2, const Vec3& max_Am2) noexcept;
 /// Eq. 83: scale the whole vector by k = min_i |max_i / m_i| when any axis exceeds (direction kept).
 bool scaleToLimits(Vec3& m_Am2, const Vec3& max_Am2) noexcept;
 
+/// The dipole's component along b makes no torque (m x b). When m exceeds a limit, choose that component
+/// to bring the largest ratio |m_i| / max_i as low as it goes, with m x b unchanged: m' = m_perp + l b_hat,
+/// l minimising max_i |m_perp,i + l b_hat_i| / max_i (convex, piecewise linear: the minimum is at one of
+/// the nine crossings of two of the six lines or at a zero of one). Returns m itself when it is within
+/// the limits or b is zero, so an unsaturated command is never changed. The result may still exceed a
+/// limit (then eq. 83 or Algorithm 6 follows), but by the least factor any m with the same torque can.
+Vec3 desaturateAlongField(const Vec3& m_Am2, const Vec3& b_B_T, const Vec3& max_Am2) noexcept;
+
 struct CoilTelemetry {
   Vec3 current_A{Vec3::Zero()};  // eq. 87-88: I_i = m_i / (mu_t N_i A_i)
   Vec3 voltage_V{Vec3::Zero()};  // eq. 89

@@ -234,6 +234,11 @@ struct ActuatorParameters {
   // mu_t N A V / R (eq. 87). The duty law divides by that, not by maxDipole: JNANAM's coils reach
   // 0.348 / 0.348 / 0.707 A m^2 at full duty, above the 0.3 / 0.3 / 0.33 A m^2 rating (docs/flight.md).
   double supplyVoltage_V{3.3};
+  // Before the LQR's dipole is scaled to the limits (eq. 83), its component along b (no torque) is
+  // chosen so that the largest |m_i| / max_i is least (allocation.hpp desaturateAlongField). Changes
+  // nothing within the limits. Why: Pegasus's 0.04 A m^2 x coil saturated and eq. 83 then scaled the
+  // y and z dipoles with it (docs/flight.md "Saturation along b").
+  bool desaturateAlongField{true};
   // Online residual-dipole estimate (residual_dipole.hpp); when enabled it replaces m_hat in eq. 86.
   ResidualDipoleParameters residualEstimator{};
 };
