@@ -162,3 +162,45 @@ TEST(FlightControlStage, DiscardAndTheCoilDrive) {
   s.magUsable = false;
   EXPECT_EQ(stage.actuate(m, s, a).torqueExpected_B_Nm, Vec3::Zero());
 }
+
+TEST(FlightControlStage, TheLqrRateGoesThroughTheRateFilterWhenItIsOn) {
+  // control.lqrRateFilterTime (rate_filter.hpp): the LQR path (here its rate damping before a table,
+  // m = k (omega x b) / |b|^2, linear in the rate it is given) sees the filtered rate. A step in the
+  // measured rate moves it by a = dt / (tau + dt) per cycle (no dipole in the coils, so no feed-forward);
+  // an MEKF reset restarts the filter on the measurement; off, the step passes at once.
+  FlightParameters p;
+  p.actuator.residualCompensation = false;
+  p.actuator.residualEstimator.enabled = false;
+  p.control.lqrRateFilterTime_s = 2.0;
+  const OnboardEphemeris eph(adcs::astro::IgrfModel::builtin());
+  ControlStage stage;
+  Cycle c = cycleWithField();
+  c.estimate.initialised = true;
+  c.estimate.notConverged = false;
+  c.pointing.target.ok = true;
+  c.sensed.sensors.magField_B_T = Vec3(0.0, 0.0, 30e-6);
+  const Vec3& b = c.sensed.sensors.magField_B_T;
+  auto dampingDipole = [&](const Vec3& w) { return Vec3(1e-4 * w.cross(b) / b.squaredNorm()); };
+  c.pointing.omega_BT_B_radps = Vec3(1e-3, 0.0, 0.0);
+  ActuatorCommand cmd = stage.update(c.inputs(Mode::Nominal), eph, p);
+  EXPECT_LT((cmd.dipole_B_Am2 - dampingDipole(Vec3(1e-3, 0.0, 0.0))).norm(), 1e-12) << "starts on the measurement";
+  stage.actuate(Vec3::Zero(), c.sensed.sensors, p.actuator);  // nothing in the coils: no feed-forward
+  c.pointing.omega_BT_B_radps = Vec3(2e-3, 0.0, 0.0);
+  cmd = stage.update(c.inputs(Mode::Nominal), eph, p);
+  const double a = 0.1 / 2.1;
+  EXPECT_LT((cmd.dipole_B_Am2 - dampingDipole(Vec3(1e-3 + a * 1e-3, 0.0, 0.0))).norm(), 1e-12);
+  // An MEKF reset: the filter restarts on the measurement.
+  stage.actuate(Vec3::Zero(), c.sensed.sensors, p.actuator);
+  c.estimate.reset = true;
+  cmd = stage.update(c.inputs(Mode::Nominal), eph, p);
+  EXPECT_LT((cmd.dipole_B_Am2 - dampingDipole(Vec3(2e-3, 0.0, 0.0))).norm(), 1e-12);
+  // Off: the measured rate itself.
+  c.estimate.reset = false;
+  FlightParameters off = p;
+  off.control.lqrRateFilterTime_s = 0.0;
+  ControlStage raw;
+  c.pointing.omega_BT_B_radps = Vec3(1e-3, 0.0, 0.0);
+  raw.update(c.inputs(Mode::Nominal), eph, off);
+  c.pointing.omega_BT_B_radps = Vec3(2e-3, 0.0, 0.0);
+  EXPECT_LT((raw.update(c.inputs(Mode::Nominal), eph, off).dipole_B_Am2 - dampingDipole(Vec3(2e-3, 0.0, 0.0))).norm(), 1e-12);
+}

@@ -46,7 +46,8 @@ void ControlStage::estimateResidualDipole(const ControlInputs& in, const FlightP
 
 void ControlStage::filterLqrRate(const ControlInputs& in, const FlightParameters& p) noexcept {
   const Vec3& measured = in.pointing.omega_BT_B_radps;
-  if (in.safe || in.mode != Mode::Nominal || !in.estimate.initialised || in.estimate.reset) {
+  if (!(p.control.lqrRateFilterTime_s > 0.0) || in.safe || in.mode != Mode::Nominal || !in.estimate.initialised ||
+      in.estimate.reset) {
     rateFilter_.reset();
     omegaLqr_BT_B_radps_ = measured;
     return;
