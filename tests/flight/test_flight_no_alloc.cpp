@@ -49,12 +49,15 @@ TEST(FlightNoAlloc, CounterWorks) {
   EXPECT_EQ(gNewCalls.load() - before, 1);
 }
 
-TEST(FlightNoAlloc, StepNeverAllocates) {
+namespace {
+// 40000 cycles through detumbling, Nominal, eclipses, the SGP4 path, profile changes and NaN faults
+// with parameters p; every check of the default run, and no allocation in any step().
+void flyWithoutAllocation(const FlightParameters& p) {
   SimOptions o;
   o.raan_deg = 101.0;  // eclipses
   o.omega0_B_radps = Vec3(0.05, -0.04, 0.03);
   TruthSim sim(o);
-  auto core = FlightCore::create(FlightParameters{});
+  auto core = FlightCore::create(p);
   ASSERT_TRUE(core.has_value());
   ASSERT_TRUE(core->uploadTle(sim.line1, sim.line2).has_value());
   long allocations = 0;
@@ -96,4 +99,14 @@ TEST(FlightNoAlloc, StepNeverAllocates) {
   EXPECT_EQ(core->parameters().control.law, AttitudeLaw::MagneticLqr);
   EXPECT_GT(core->outputs().faults.lqrSweeps, 10U);
   EXPECT_EQ(allocations, 0);
+}
+}  // namespace
+
+TEST(FlightNoAlloc, StepNeverAllocates) { flyWithoutAllocation(FlightParameters{}); }
+
+TEST(FlightNoAlloc, StepNeverAllocatesWithTheLqrRateFilterAndTheDesaturationOn) {
+  FlightParameters p;
+  p.control.lqrRateFilterTime_s = 2.0;      // as pegasus-tipoff flies it
+  p.actuator.desaturateAlongField = true;
+  flyWithoutAllocation(p);
 }
