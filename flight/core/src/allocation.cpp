@@ -50,17 +50,15 @@ bool scaleToLimits(Vec3& m, const Vec3& max) noexcept {
 }
 
 namespace {
-double largestRatio(const Vec3& m, const Vec3& max) noexcept {
-  double r = 0.0;
-  for (int i = 0; i < 3; ++i) r = std::max(r, max[i] > 0.0 ? std::abs(m[i]) / max[i] : (m[i] != 0.0 ? HUGE_VAL : 0.0));
-  return r;
-}
+// Every limit is positive here (desaturateAlongField returns before otherwise).
+double largestRatio(const Vec3& m, const Vec3& max) noexcept { return m.cwiseAbs().cwiseQuotient(max).maxCoeff(); }
 }  // namespace
 
 Vec3 desaturateAlongField(const Vec3& m, const Vec3& b, const Vec3& max) noexcept {
   const double n = b.norm();
   if (!(n > 0.0) || !m.allFinite() || !b.allFinite() || (max.array() <= 0.0).any()) return m;
-  if (largestRatio(m, max) <= 1.0) return m;
+  double bestRatio = largestRatio(m, max);
+  if (bestRatio <= 1.0) return m;
   const Vec3 u = b / n;
   const Vec3 p = m - u * u.dot(m);  // the torque-making part
   // f(l) = max_i |p_i + l u_i| / max_i; lines a_i + l c_i with a = p / max, c = u / max.
@@ -79,7 +77,6 @@ Vec3 desaturateAlongField(const Vec3& m, const Vec3& b, const Vec3& max) noexcep
     }
   }
   Vec3 best = m;
-  double bestRatio = largestRatio(m, max);
   for (double l : candidates) {
     if (!std::isfinite(l)) continue;
     const Vec3 trial = p + l * u;

@@ -44,7 +44,8 @@ void ControlStage::estimateResidualDipole(const ControlInputs& in, const FlightP
   }
 }
 
-void ControlStage::filterLqrRate(const ControlInputs& in, const FlightParameters& p) noexcept {
+void ControlStage::filterLqrRate(const ControlInputs& in, const ActuatorParameters& actuator,
+                                 const FlightParameters& p) noexcept {
   const Vec3& measured = in.pointing.omega_BT_B_radps;
   if (!(p.control.lqrRateFilterTime_s > 0.0) || in.safe || in.mode != Mode::Nominal || !in.estimate.initialised ||
       in.estimate.reset) {
@@ -52,15 +53,12 @@ void ControlStage::filterLqrRate(const ControlInputs& in, const FlightParameters
     omegaLqr_BT_B_radps_ = measured;
     return;
   }
-  // Feed-forward: the torque of the dipole in the coils since the last cycle, with the residual dipole
-  // eq. 86 subtracted from it added back (the compensation cancels it in the plant, not in the command).
+  // Feed-forward: the torque of the dipole in the coils since the last cycle plus the residual dipole the
+  // plant adds to it: the one eq. 86 subtracts (the online estimate or m_hat), or the online estimate
+  // alone when eq. 86 is off (the compensation cancels it in the plant, not in the command).
   const ProcessedSensors& s = in.sensed.sensors;
-  Vec3 mResidual = Vec3::Zero();
-  if (residual_.initialised()) {
-    mResidual = residual_.dipole_B_Am2();
-  } else if (p.actuator.residualCompensation) {
-    mResidual = p.actuator.residualDipole_Am2;
-  }
+  const bool residualKnown = actuator.residualCompensation || residual_.initialised();
+  const Vec3 mResidual = residualKnown ? actuator.residualDipole_Am2 : Vec3::Zero();
   const Vec3 torqueFf = s.magUsable ? Vec3((lastDipole_B_Am2_ + mResidual).cross(s.magField_B_T)) : Vec3::Zero();
   omegaLqr_BT_B_radps_ = rateFilter_.update(measured, s.gyroUsable, torqueFf, p.control.inertiaDiag_kgm2, in.time.dt_s,
                                             p.control.lqrRateFilterTime_s);
@@ -70,7 +68,6 @@ ActuatorCommand ControlStage::update(const ControlInputs& in, const OnboardEphem
                                      const FlightParameters& p) noexcept {
   ActuatorCommand out;
   estimateResidualDipole(in, p);
-  filterLqrRate(in, p);
   // The pointing gate opens once the estimate has converged after its (re)initialisation and stays
   // open until the estimate is lost or reset: a filter whose sigma about b grows past the bound in an
   // eclipse is still the best attitude there is, and holding the law back then let the error drift
@@ -89,6 +86,7 @@ ActuatorCommand ControlStage::update(const ControlInputs& in, const OnboardEphem
   out.residualEstimateActive = useEstimate;
   if (useEstimate) out.residualDipoleSigma_B_Am2 = residual_.dipoleSigma_B_Am2();
   out.residualRejected = static_cast<std::uint32_t>(residual_.rejected());
+  filterLqrRate(in, actuator, p);
 
   // The LQR's gain tables are computed in the background whenever the orbit and the target are known
   // (not only in Nominal), so that a table is ready when the Nominal trigger fires.

@@ -79,7 +79,8 @@ class ControlStage {
  private:
   void estimateResidualDipole(const ControlInputs& in, const FlightParameters& p) noexcept;
   /// The LQR's rate this cycle: omega_BT through LqrRateFilter (control.lqrRateFilterTime), or as measured.
-  void filterLqrRate(const ControlInputs& in, const FlightParameters& p) noexcept;
+  /// actuator: this cycle's set (its residualDipole is the online estimate when that is in use).
+  void filterLqrRate(const ControlInputs& in, const ActuatorParameters& actuator, const FlightParameters& p) noexcept;
   void detumble(const ControlInputs& in, const ActuatorParameters& actuator, const FlightParameters& p,
                 ActuatorCommand& out) const noexcept;
   void point(const ControlInputs& in, const ActuatorParameters& actuator, const FlightParameters& p,

@@ -239,7 +239,8 @@ struct ActuatorParameters {
   // nothing within the limits. Why: Pegasus's 0.04 A m^2 x coil saturated and eq. 83 then scaled the
   // y and z dipoles with it (docs/flight.md "Saturation along b"). Off by default: on JNANAM it changed
   // one capture of 20 in jnanam-nominal (0.64 -> 2.12 deg, a different path through a chaotic capture)
-  // and nothing else; pegasus-tipoff turns it on.
+  // and nothing else; on pegasus-tipoff it did not stop the one tumble (docs/results.md), so no
+  // scenario sets it.
   bool desaturateAlongField{false};
   // Online residual-dipole estimate (residual_dipole.hpp); when enabled it replaces m_hat in eq. 86.
   ResidualDipoleParameters residualEstimator{};

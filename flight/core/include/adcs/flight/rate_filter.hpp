@@ -28,8 +28,6 @@ class LqrRateFilter {
   const Vec3& update(const Vec3& omegaMeas_BT_B_radps, bool measured, const Vec3& torqueFf_B_Nm, const Vec3& J_kgm2,
                      double dt_s, double tau_s) noexcept;
 
-  const Vec3& omega_BT_B_radps() const noexcept { return omega_BT_B_radps_; }
-
  private:
   bool valid_{false};
   Vec3 omega_BT_B_radps_{Vec3::Zero()};
